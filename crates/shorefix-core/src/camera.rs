@@ -1,0 +1,340 @@
+//! The validated camera: `locate` (pixel → geodetic, SPEC §2) and `project`
+//! (geodetic → pixel, SPEC §2 "Inverse").
+
+use glam::{DMat3, DVec3};
+
+use crate::ellipsoid::{Ellipsoid, Geodetic};
+use crate::error::{ConfigError, ConfigErrorKind, LocateError, ProjectError};
+use crate::frame::{Enu, Normal};
+use crate::lens::Lens;
+use crate::math::{abs, atan2, deg, hypot, rad, sqrt, wrap_lon_deg};
+use crate::pose::{up_at, Attitude, Pose};
+use crate::surface::{Path, Surface, SurfaceModel};
+
+/// The `[surface]` table of the camera file.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct SurfaceConfig {
+    /// `ellipsoid` (default) or the paper's `plane`.
+    pub model: SurfaceModel,
+    /// Ellipsoidal height of the water, metres; `None`: the target's height for a
+    /// two-point pose, else 0.
+    pub height_m: Option<f64>,
+    /// Up normal of the plane, the two-point pose and the result's ENU frame.
+    pub normal: Normal,
+    /// Terrestrial refraction coefficient k, 0 ≤ k < 1 (ellipsoid model).
+    pub refraction: f64,
+}
+
+/// Everything that describes a camera (SPEC §3), before validation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraConfig {
+    /// The reference ellipsoid.
+    pub ellipsoid: Ellipsoid,
+    /// Intrinsics and distortion.
+    pub lens: Lens,
+    /// Projection centre and attitude.
+    pub pose: Pose,
+    /// The water surface.
+    pub surface: SurfaceConfig,
+}
+
+/// A located pixel (SPEC §2 item 5).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fix {
+    /// Geodetic latitude, degrees.
+    pub lat_deg: f64,
+    /// Longitude, degrees in (−180, 180].
+    pub lon_deg: f64,
+    /// Ellipsoidal height, metres (the surface height; for `plane`, the plane
+    /// point's own height).
+    pub h_m: f64,
+    /// Straight-line distance |P − P_C|, metres (also with refraction).
+    pub range_m: f64,
+    /// East of the frame origin (camera nadir at the surface height), metres.
+    pub east_m: f64,
+    /// North of the frame origin, metres.
+    pub north_m: f64,
+    /// |J_u·a| + |J_v·a|: the pixel's extent along the line of sight, metres.
+    pub footprint_along_m: f64,
+    /// |J_u·c| + |J_v·c|: the pixel's extent across the line of sight, metres.
+    pub footprint_cross_m: f64,
+}
+
+/// A projected point: pixel coordinates (u right, v down, top-left centre (0, 0)).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pixel {
+    /// Column, pixels.
+    pub u: f64,
+    /// Row, pixels.
+    pub v: f64,
+}
+
+/// A validated camera. Everything that does not depend on the pixel is
+/// computed once here; `locate` and `project` allocate nothing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    config: CameraConfig,
+    ellipsoid: Ellipsoid,
+    lens: Lens,
+    /// Camera → ECEF rotation (columns: camera x, y, z in ECEF).
+    rotation: DMat3,
+    /// P_C, ECEF metres.
+    centre: DVec3,
+    /// Geodetic up at the camera (the refraction plane's reference).
+    up: DVec3,
+    /// Refraction curvature κ = k / R, 1/metres.
+    kappa: f64,
+    surface: Surface,
+    surface_height: f64,
+    /// ENU frame at (camera lat, camera lon, surface height).
+    frame: Enu,
+}
+
+impl Camera {
+    /// Validates `config` (SPEC §2, "Invalid configuration") and precomputes.
+    pub fn new(config: &CameraConfig) -> Result<Self, ConfigError> {
+        let ell = Ellipsoid::new(config.ellipsoid.a(), config.ellipsoid.inv_f())?;
+        config.lens.validate()?;
+        config.pose.validate()?;
+        let sc = config.surface;
+        let k = sc.refraction;
+        if !k.is_finite() {
+            return Err(ConfigError::new(
+                "surface.refraction",
+                ConfigErrorKind::NotFinite,
+            ));
+        }
+        if !(0.0..1.0).contains(&k) {
+            return Err(ConfigError::new(
+                "surface.refraction",
+                ConfigErrorKind::OutOfRange("in [0, 1)"),
+            ));
+        }
+        if k != 0.0 && sc.model == SurfaceModel::Plane {
+            return Err(ConfigError::new(
+                "surface.refraction",
+                ConfigErrorKind::RefractionNeedsEllipsoid,
+            ));
+        }
+        let cam = config.pose.camera;
+        let height = match (sc.height_m, config.pose.attitude) {
+            (Some(h), _) => h,
+            (None, Attitude::TwoPoint { target, .. }) => target.h_m,
+            (None, Attitude::Explicit { .. }) => 0.0,
+        };
+        if !height.is_finite() {
+            return Err(ConfigError::new(
+                "surface.height",
+                ConfigErrorKind::NotFinite,
+            ));
+        }
+        if cam.h_m <= height {
+            return Err(ConfigError::new(
+                "pose.camera.h",
+                ConfigErrorKind::CameraNotAboveSurface,
+            ));
+        }
+        let rotation = config.pose.rotation(&ell, sc.normal)?;
+        let centre = ell.to_ecef(cam);
+        let frame = Enu::new(
+            &ell,
+            Geodetic::new(cam.lat_deg, cam.lon_deg, height),
+            sc.normal,
+        );
+        let surface = match sc.model {
+            SurfaceModel::Ellipsoid => Surface::Ellipsoid { height_m: height },
+            SurfaceModel::Plane => {
+                // P_H: the target at the surface height; with an explicit pose,
+                // the camera's nadir at that height (SPEC §2 item 3).
+                let ph = match config.pose.attitude {
+                    Attitude::TwoPoint { target, .. } => {
+                        Geodetic::new(target.lat_deg, target.lon_deg, height)
+                    }
+                    Attitude::Explicit { .. } => Geodetic::new(cam.lat_deg, cam.lon_deg, height),
+                };
+                let normal = up_at(&ell, ph, sc.normal);
+                let point = ell.to_ecef(ph);
+                if !((centre - point).dot(normal) > 0.0) {
+                    return Err(ConfigError::new(
+                        "pose.camera.h",
+                        ConfigErrorKind::CameraNotAboveSurface,
+                    ));
+                }
+                Surface::Plane { point, normal }
+            }
+        };
+        let kappa = k / ell.gaussian_radius(rad(cam.lat_deg));
+        Ok(Self {
+            config: *config,
+            ellipsoid: ell,
+            lens: config.lens,
+            rotation,
+            centre,
+            up: up_at(&ell, cam, Normal::Geodetic),
+            kappa,
+            surface,
+            surface_height: height,
+            frame,
+        })
+    }
+
+    /// The configuration this camera was built from.
+    pub fn config(&self) -> &CameraConfig {
+        &self.config
+    }
+    /// The lens.
+    pub fn lens(&self) -> &Lens {
+        &self.lens
+    }
+    /// The ellipsoid.
+    pub fn ellipsoid(&self) -> &Ellipsoid {
+        &self.ellipsoid
+    }
+    /// Camera → ECEF rotation: columns are the camera's x, y, z axes in ECEF.
+    pub fn rotation(&self) -> DMat3 {
+        self.rotation
+    }
+    /// P_C, ECEF metres.
+    pub fn centre(&self) -> DVec3 {
+        self.centre
+    }
+    /// The resolved surface.
+    pub fn surface(&self) -> &Surface {
+        &self.surface
+    }
+    /// The water's ellipsoidal height, metres.
+    pub fn surface_height(&self) -> f64 {
+        self.surface_height
+    }
+    /// The result frame: ENU at (camera lat, camera lon, surface height).
+    pub fn frame(&self) -> &Enu {
+        &self.frame
+    }
+    /// Its origin as geodetic coordinates.
+    pub fn frame_origin(&self) -> Geodetic {
+        let c = self.config.pose.camera;
+        Geodetic::new(c.lat_deg, c.lon_deg, self.surface_height)
+    }
+    /// Refraction curvature κ = k/R, 1/metres (R: Gaussian radius at the camera).
+    pub fn kappa(&self) -> f64 {
+        self.kappa
+    }
+
+    /// The ray of pixel (u, v) (SPEC §2 items 1–2), and ∂d/∂u, ∂d/∂v of its unit
+    /// ECEF direction.
+    pub fn ray(&self, u: f64, v: f64) -> Result<(Path, DVec3, DVec3), LocateError> {
+        if !(u.is_finite() && v.is_finite()) {
+            return Err(LocateError::NotFinite);
+        }
+        let und = self
+            .lens
+            .undistort(u, v)
+            .ok_or(LocateError::NoConvergence)?;
+        let w = self.rotation * DVec3::new(und.x, und.y, 1.0);
+        let len = w.length();
+        let d = w / len;
+        let j = und.jacobian;
+        // ∂w/∂u and ∂w/∂v; the derivative of unit(w) is (δw − d (d·δw)) / |w|.
+        let wu = self.rotation * DVec3::new(j[0][0], j[1][0], 0.0);
+        let wv = self.rotation * DVec3::new(j[0][1], j[1][1], 0.0);
+        let du = (wu - d * d.dot(wu)) / len;
+        let dv = (wv - d * d.dot(wv)) / len;
+        Ok((Path::refracted(self.centre, d, self.up, self.kappa), du, dv))
+    }
+
+    /// Pixel (u, v) → position on the water (SPEC §2).
+    pub fn locate(&self, u: f64, v: f64) -> Result<Fix, LocateError> {
+        let (path, du, dv) = self.ray(u, v)?;
+        let hit = self.surface.cross(&self.ellipsoid, &path)?;
+        let p = hit.point;
+        let enu = self.frame.to_local(p);
+        // Footprint: implicit derivative of the crossing, dP = F_d δd − P′ (N·F_d δd)/(N·P′).
+        let tangent = path.tangent(hit.s);
+        let n_t = hit.normal.dot(tangent);
+        let dp = |dd: DVec3| {
+            let fd = path.d_at_d_dir(hit.s, dd);
+            fd - tangent * (hit.normal.dot(fd) / n_t)
+        };
+        let (pu, pv) = (dp(du), dp(dv));
+        let (east, north) = (self.frame.east(), self.frame.north());
+        let ju = (pu.dot(east), pu.dot(north));
+        let jv = (pv.dot(east), pv.dot(north));
+        let dist = hypot(enu.x, enu.y);
+        // a: horizontal unit vector from the nadir toward the point; at the
+        // nadir itself take north.
+        let (ae, an) = if dist > 0.0 {
+            (enu.x / dist, enu.y / dist)
+        } else {
+            (0.0, 1.0)
+        };
+        let along = abs(ju.0 * ae + ju.1 * an) + abs(jv.0 * ae + jv.1 * an);
+        let cross = abs(-ju.0 * an + ju.1 * ae) + abs(-jv.0 * an + jv.1 * ae);
+        let r = hit.reverse;
+        let fix = Fix {
+            lat_deg: deg(atan2(r.sin_lat, r.cos_lat)),
+            lon_deg: wrap_lon_deg(deg(atan2(p.y, p.x))),
+            h_m: r.h,
+            range_m: (p - self.centre).length(),
+            east_m: enu.x,
+            north_m: enu.y,
+            footprint_along_m: along,
+            footprint_cross_m: cross,
+        };
+        if !(fix.footprint_along_m.is_finite()
+            && fix.footprint_cross_m.is_finite()
+            && fix.lat_deg.is_finite())
+        {
+            return Err(LocateError::NoConvergence);
+        }
+        Ok(fix)
+    }
+
+    /// Geodetic point (degrees, metres) → pixel, distortion and refraction
+    /// included (SPEC §2 "Inverse").
+    ///
+    /// With refraction the ray to P is the arc of curvature κ through P_C and
+    /// P in the vertical plane of the camera's up: its start direction is the
+    /// chord ĉ turned up by δ, sin δ = κ|P − P_C|/2 (a circle's tangent–chord
+    /// angle), toward m̂ = unit(up − ĉ(up·ĉ)). The point need not be on the
+    /// water, and no check is made that the earth hides it.
+    pub fn project(&self, lat_deg: f64, lon_deg: f64, h_m: f64) -> Result<Pixel, ProjectError> {
+        if !(lat_deg.is_finite() && lon_deg.is_finite() && h_m.is_finite()) || abs(lat_deg) > 90.0 {
+            return Err(ProjectError::NotFinite);
+        }
+        let p = self.ellipsoid.to_ecef(Geodetic::new(lat_deg, lon_deg, h_m));
+        let chord = p - self.centre;
+        let len = chord.length();
+        if !(len > 0.0) {
+            return Err(ProjectError::BehindCamera);
+        }
+        let c = chord / len;
+        let mut d = c;
+        if self.kappa > 0.0 && matches!(self.surface, Surface::Ellipsoid { .. }) {
+            let m = self.up - c * self.up.dot(c);
+            let m_len = m.length();
+            if m_len >= 1e-12 {
+                let sin_delta = 0.5 * self.kappa * len;
+                if sin_delta >= 1.0 {
+                    return Err(ProjectError::NoConvergence);
+                }
+                let cos_delta = sqrt(1.0 - sin_delta * sin_delta);
+                d = c * cos_delta + (m / m_len) * sin_delta;
+            }
+        }
+        let xc = self.rotation.transpose() * d;
+        if !(xc.z > 0.0) {
+            return Err(ProjectError::BehindCamera);
+        }
+        let (u, v) = self
+            .lens
+            .project(xc.x / xc.z, xc.y / xc.z)
+            .ok_or(ProjectError::NoConvergence)?;
+        if !(u.is_finite() && v.is_finite()) {
+            return Err(ProjectError::NoConvergence);
+        }
+        if !self.lens.contains(u, v) {
+            return Err(ProjectError::OutsideImage { u, v });
+        }
+        Ok(Pixel { u, v })
+    }
+}

@@ -1,0 +1,282 @@
+//! Reference ellipsoids and the geodetic ⇄ ECEF conversions (SPEC §1, §2 item 4).
+//!
+//! ECEF is the paper's geocentric frame 𝔗^G: Z on the rotation axis, X in the
+//! 0° meridian, Y at 90° E; metres. Geodetic coordinates are degrees at the
+//! public interface ([`Geodetic`]) and radians inside.
+
+use glam::DVec3;
+
+use crate::error::{ConfigError, ConfigErrorKind};
+use crate::math::{abs, atan, atan2, deg, hypot, rad, sin_cos, sqrt, wrap_lon_deg};
+
+/// A geodetic position: latitude φ and longitude λ in degrees, ellipsoidal
+/// height h in metres.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Geodetic {
+    /// Geodetic latitude φ, degrees, north positive.
+    pub lat_deg: f64,
+    /// Longitude λ, degrees, east positive.
+    pub lon_deg: f64,
+    /// Ellipsoidal height h, metres.
+    pub h_m: f64,
+}
+
+impl Geodetic {
+    /// A position from degrees and metres.
+    pub const fn new(lat_deg: f64, lon_deg: f64, h_m: f64) -> Self {
+        Self {
+            lat_deg,
+            lon_deg,
+            h_m,
+        }
+    }
+}
+
+/// An oblate ellipsoid of revolution given by its semi-major axis a (metres)
+/// and inverse flattening 1/f.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ellipsoid {
+    a: f64,
+    inv_f: f64,
+    f: f64,
+    b: f64,
+    /// First eccentricity squared e² = (a² − b²)/a² = f(2 − f).
+    e2: f64,
+    /// Second eccentricity squared e′² = (a² − b²)/b².
+    ep2: f64,
+}
+
+/// Convergence bound of the iterated Bowring reverse (change of the unit
+/// parametric-latitude vector between iterations).
+const REVERSE_TOL: f64 = 1e-15;
+/// Iterations of the iterated Bowring reverse; two suffice at the surface,
+/// four at 1000 km (measured); the rest is margin.
+const REVERSE_MAX_ITER: usize = 8;
+
+impl Ellipsoid {
+    /// WGS84: a = 6378137 m, 1/f = 298.257223563.
+    pub const WGS84: Ellipsoid = Ellipsoid::from_parts(6_378_137.0, 298.257_223_563);
+    /// GRS80: a = 6378137 m, 1/f = 298.257222101.
+    pub const GRS80: Ellipsoid = Ellipsoid::from_parts(6_378_137.0, 298.257_222_101);
+
+    const fn from_parts(a: f64, inv_f: f64) -> Self {
+        let f = 1.0 / inv_f;
+        let b = a * (1.0 - f);
+        let e2 = f * (2.0 - f);
+        Self {
+            a,
+            inv_f,
+            f,
+            b,
+            e2,
+            ep2: e2 / (1.0 - e2),
+        }
+    }
+
+    /// A custom ellipsoid. `a_m` must be finite and > 0; `inv_f` finite and > 1
+    /// (a sphere is not an ellipsoid here: use a tiny flattening instead).
+    pub fn new(a_m: f64, inv_f: f64) -> Result<Self, ConfigError> {
+        if !a_m.is_finite() {
+            return Err(ConfigError::new("ellipsoid.a", ConfigErrorKind::NotFinite));
+        }
+        if a_m <= 0.0 {
+            return Err(ConfigError::new(
+                "ellipsoid.a",
+                ConfigErrorKind::NotPositive,
+            ));
+        }
+        if !inv_f.is_finite() {
+            return Err(ConfigError::new(
+                "ellipsoid.inv_f",
+                ConfigErrorKind::NotFinite,
+            ));
+        }
+        if inv_f <= 1.0 {
+            return Err(ConfigError::new(
+                "ellipsoid.inv_f",
+                ConfigErrorKind::OutOfRange("greater than 1"),
+            ));
+        }
+        Ok(Self::from_parts(a_m, inv_f))
+    }
+
+    /// Semi-major axis a, metres.
+    pub const fn a(&self) -> f64 {
+        self.a
+    }
+    /// Semi-minor axis b = a(1 − f), metres.
+    pub const fn b(&self) -> f64 {
+        self.b
+    }
+    /// Inverse flattening 1/f.
+    pub const fn inv_f(&self) -> f64 {
+        self.inv_f
+    }
+    /// Flattening f.
+    pub const fn f(&self) -> f64 {
+        self.f
+    }
+    /// First eccentricity squared e².
+    pub const fn e2(&self) -> f64 {
+        self.e2
+    }
+
+    /// Geodetic (φ, λ in radians, h in metres) → ECEF metres, paper eq. 6:
+    /// x = (N + h) cos φ cos λ, y = (N + h) cos φ sin λ, z = (N(1 − e²) + h) sin φ,
+    /// N = a / √(1 − e² sin² φ).
+    pub fn ecef_from_rad(&self, lat: f64, lon: f64, h: f64) -> DVec3 {
+        let (sp, cp) = sin_cos(lat);
+        let (sl, cl) = sin_cos(lon);
+        let n = self.a / sqrt(1.0 - self.e2 * sp * sp);
+        DVec3::new(
+            (n + h) * cp * cl,
+            (n + h) * cp * sl,
+            (n * (1.0 - self.e2) + h) * sp,
+        )
+    }
+
+    /// Geodetic (degrees, metres) → ECEF metres (paper eq. 6).
+    pub fn to_ecef(&self, g: Geodetic) -> DVec3 {
+        self.ecef_from_rad(rad(g.lat_deg), rad(g.lon_deg), g.h_m)
+    }
+
+    /// ECEF metres → geodetic (degrees, metres), longitude in (−180, 180].
+    ///
+    /// Bowring's parametric-latitude formula (paper eq. 11) iterated to a fixed
+    /// point: β₀ = atan(a z / (b p)), tan φᵢ = (z + e′² b sin³βᵢ)/(p − e² a cos³βᵢ),
+    /// tan βᵢ₊₁ = (1 − f) tan φᵢ; h = p cos φ + z sin φ − a √(1 − e² sin² φ),
+    /// which has no cancellation near the poles. Worked with unnormalised
+    /// (sin, cos) pairs, so the poles (p = 0) need no special case.
+    ///
+    /// Accuracy, measured against GeographicLib's `CartConvert -r`
+    /// (`tests/data/ecef_geodetic*.csv`, `tests/geodesy.rs`): ≤ 1e-6 m
+    /// in position for h from −10 km to +1000 km (the SPEC §2 bound; the
+    /// measured worst case is a few nanometres, the rounding of f64 ECEF).
+    /// At the earth's centre (p = z = 0) it returns the north pole at h = −b.
+    pub fn to_geodetic(&self, p: DVec3) -> Geodetic {
+        let r = self.reverse(p);
+        Geodetic {
+            lat_deg: deg(atan2(r.sin_lat, r.cos_lat)),
+            lon_deg: wrap_lon_deg(deg(atan2(p.y, p.x))),
+            h_m: r.h,
+        }
+    }
+
+    /// The trigonometry-free part of [`Ellipsoid::to_geodetic`]: sin φ, cos φ,
+    /// h and the unit geodetic normal at `p` (the gradient of h).
+    pub(crate) fn reverse(&self, p: DVec3) -> Reverse {
+        let rho = hypot(p.x, p.y);
+        if rho == 0.0 && p.z == 0.0 {
+            // The centre: every direction is a normal. Take the north pole.
+            return Reverse {
+                sin_lat: 1.0,
+                cos_lat: 0.0,
+                h: -self.b,
+                normal: DVec3::Z,
+            };
+        }
+        let (a, b, e2, ep2) = (self.a, self.b, self.e2, self.ep2);
+        // β₀ from tan β = a z / (b p); kept as a unit (sin, cos) pair.
+        let (mut sb, mut cb) = unit2(a * p.z, b * rho);
+        let (mut num, mut den) = (0.0, 0.0);
+        for _ in 0..REVERSE_MAX_ITER {
+            num = p.z + ep2 * b * sb * sb * sb;
+            den = rho - e2 * a * cb * cb * cb;
+            // tan β = (b/a) tan φ.
+            let (sb1, cb1) = unit2(b * num, a * den);
+            let change = abs(sb1 - sb) + abs(cb1 - cb);
+            sb = sb1;
+            cb = cb1;
+            if change <= REVERSE_TOL {
+                num = p.z + ep2 * b * sb * sb * sb;
+                den = rho - e2 * a * cb * cb * cb;
+                break;
+            }
+        }
+        let (sp, cp) = unit2(num, den);
+        let h = rho * cp + p.z * sp - a * sqrt(1.0 - e2 * sp * sp);
+        let (cl, sl) = if rho > 0.0 {
+            (p.x / rho, p.y / rho)
+        } else {
+            (1.0, 0.0)
+        };
+        Reverse {
+            sin_lat: sp,
+            cos_lat: cp,
+            h,
+            normal: DVec3::new(cp * cl, cp * sl, sp),
+        }
+    }
+
+    /// Bowring 1976, paper eqs. 11–12 exactly: one non-iterated step,
+    /// φ = atan((z + e′² b sin³u)/(p − e² a cos³u)), u = atan(a z/(b p)),
+    /// λ = atan(y/x) (taken as atan2 here: eq. 12 as printed loses the
+    /// quadrant). The paper gives no height; h is computed as in
+    /// [`Ellipsoid::to_geodetic`].
+    ///
+    /// Measured position error against GeographicLib (`tests/geodesy.rs`,
+    /// `tests/data/ecef_geodetic.csv`, three ellipsoids): at most 0.8 µm for
+    /// |h| ≤ 10 km (the worst at h = −10 km) and 5.2 mm at h = 1000 km — the
+    /// budgets asserted there are 1 µm and 5 cm. Use [`Ellipsoid::to_geodetic`]
+    /// unless the paper's exact arithmetic is wanted.
+    pub fn bowring_1976(&self, p: DVec3) -> Geodetic {
+        let (a, b, e2, ep2) = (self.a, self.b, self.e2, self.ep2);
+        let rho = hypot(p.x, p.y);
+        let u = atan2(a * p.z, b * rho);
+        let (su, cu) = sin_cos(u);
+        let lat = atan2(p.z + ep2 * b * su * su * su, rho - e2 * a * cu * cu * cu);
+        let (sp, cp) = sin_cos(lat);
+        let h = rho * cp + p.z * sp - a * sqrt(1.0 - e2 * sp * sp);
+        Geodetic {
+            lat_deg: deg(lat),
+            lon_deg: wrap_lon_deg(deg(atan2(p.y, p.x))),
+            h_m: h,
+        }
+    }
+
+    /// Gaussian mean radius of curvature R = √(M N) at latitude φ (radians),
+    /// metres: M = a(1 − e²)/W³, N = a/W, W = √(1 − e² sin² φ). SPEC §2 uses it
+    /// for the refraction curvature k/R.
+    pub fn gaussian_radius(&self, lat: f64) -> f64 {
+        let (sp, _) = sin_cos(lat);
+        let w2 = 1.0 - self.e2 * sp * sp;
+        self.a * sqrt(1.0 - self.e2) / w2
+    }
+
+    /// Geocentric latitude ψ (radians) of an ECEF point, paper eq. 7:
+    /// ψ = atan(z / √(x² + y²)).
+    pub fn geocentric_latitude(p: DVec3) -> f64 {
+        let rho = hypot(p.x, p.y);
+        if rho == 0.0 {
+            return if p.z >= 0.0 {
+                core::f64::consts::FRAC_PI_2
+            } else {
+                -core::f64::consts::FRAC_PI_2
+            };
+        }
+        atan(p.z / rho)
+    }
+}
+
+impl Default for Ellipsoid {
+    fn default() -> Self {
+        Self::WGS84
+    }
+}
+
+/// sin φ, cos φ, h and the geodetic normal of one ECEF point.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Reverse {
+    pub sin_lat: f64,
+    pub cos_lat: f64,
+    pub h: f64,
+    /// Unit geodetic normal (cos φ cos λ, cos φ sin λ, sin φ) = ∇h.
+    pub normal: DVec3,
+}
+
+/// (s, c) scaled to unit length.
+#[inline]
+fn unit2(s: f64, c: f64) -> (f64, f64) {
+    let n = hypot(s, c);
+    (s / n, c / n)
+}

@@ -1,0 +1,246 @@
+//! Intrinsics and OpenCV's lens distortion (SPEC §1 "intrinsics", "distortion").
+//!
+//! Coordinates: pixel (u, v), u right, v down, the centre of the top-left pixel
+//! at (0, 0). Normalised camera coordinates (x, y) = (X/Z, Y/Z) in the OpenCV
+//! camera frame (x right, y down, z forward); "distorted" (x_d, y_d) are what
+//! the lens makes of them.
+
+use crate::error::{ConfigError, ConfigErrorKind};
+use crate::math::abs;
+
+/// OpenCV's distortion coefficients in OpenCV's order:
+/// `[k1, k2, p1, p2, k3, k4, k5, k6]` (radial k1–k3, tangential p1 p2,
+/// rational denominator k4–k6). Shorter lists from `cv2.calibrateCamera` are
+/// zero-padded.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Distortion(pub [f64; 8]);
+
+/// A 2 × 2 matrix, row-major: `[[∂a/∂x, ∂a/∂y], [∂b/∂x, ∂b/∂y]]`.
+pub type Jacobian2 = [[f64; 2]; 2];
+
+impl Distortion {
+    /// No distortion.
+    pub const NONE: Distortion = Distortion([0.0; 8]);
+
+    /// From 0–8 coefficients in OpenCV order, zero-padded; `None` for more than 8.
+    pub fn from_slice(k: &[f64]) -> Option<Self> {
+        let mut out = [0.0; 8];
+        out.get_mut(..k.len())?.copy_from_slice(k);
+        Some(Self(out))
+    }
+
+    /// True when every coefficient is zero (the identity lens).
+    pub fn is_none(&self) -> bool {
+        self.0.iter().all(|&k| k == 0.0)
+    }
+
+    /// Forward distortion (OpenCV `projectPoints`):
+    /// r² = x² + y², q = (1 + k1 r² + k2 r⁴ + k3 r⁶)/(1 + k4 r² + k5 r⁴ + k6 r⁶),
+    /// x_d = x q + 2 p1 x y + p2 (r² + 2x²), y_d = y q + p1 (r² + 2y²) + 2 p2 x y.
+    /// Also returns ∂(x_d, y_d)/∂(x, y), and the rational denominator (≤ 0 is
+    /// past the model's pole).
+    pub fn apply(&self, x: f64, y: f64) -> ((f64, f64), Jacobian2, f64) {
+        let [k1, k2, p1, p2, k3, k4, k5, k6] = self.0;
+        let r2 = x * x + y * y;
+        let num = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+        let den = 1.0 + r2 * (k4 + r2 * (k5 + r2 * k6));
+        let q = num / den;
+        let dnum = k1 + r2 * (2.0 * k2 + 3.0 * r2 * k3);
+        let dden = k4 + r2 * (2.0 * k5 + 3.0 * r2 * k6);
+        // dq/d(r²)
+        let dq = (dnum * den - num * dden) / (den * den);
+        let xd = x * q + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
+        let yd = y * q + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
+        let j = [
+            [
+                q + 2.0 * x * x * dq + 2.0 * p1 * y + 6.0 * p2 * x,
+                2.0 * x * y * dq + 2.0 * p1 * x + 2.0 * p2 * y,
+            ],
+            [
+                2.0 * x * y * dq + 2.0 * p1 * x + 2.0 * p2 * y,
+                q + 2.0 * y * y * dq + 6.0 * p1 * y + 2.0 * p2 * x,
+            ],
+        ];
+        ((xd, yd), j, den)
+    }
+}
+
+/// Pixel-space tolerance of the distortion inverse (SPEC §2 item 1).
+pub const UNDISTORT_TOL_PX: f64 = 1e-9;
+/// Newton iterations allowed for the distortion inverse. A mild lens needs
+/// 3–4, the strongest in `tests/data/undistortion.csv` about 8.
+pub const UNDISTORT_MAX_ITER: usize = 40;
+
+/// The pinhole intrinsics plus the distortion: a whole lens.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lens {
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Focal length along u, pixels.
+    pub fx: f64,
+    /// Focal length along v, pixels.
+    pub fy: f64,
+    /// Principal point u, pixels.
+    pub cx: f64,
+    /// Principal point v, pixels.
+    pub cy: f64,
+    /// Skew, acting on distorted normalised coordinates: u = fx x_d + skew y_d + cx.
+    pub skew: f64,
+    /// OpenCV distortion.
+    pub distortion: Distortion,
+}
+
+/// A pixel's undistorted normalised coordinates and ∂(x, y)/∂(u, v).
+#[derive(Clone, Copy, Debug)]
+pub struct Undistorted {
+    /// x = X/Z.
+    pub x: f64,
+    /// y = Y/Z.
+    pub y: f64,
+    /// ∂(x, y)/∂(u, v).
+    pub jacobian: Jacobian2,
+}
+
+impl Lens {
+    /// Checks SPEC §2's conditions on the lens: finite numbers, fx, fy > 0,
+    /// width, height > 0.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        if self.width == 0 {
+            return Err(ConfigError::new(
+                "camera.width",
+                ConfigErrorKind::NotPositive,
+            ));
+        }
+        if self.height == 0 {
+            return Err(ConfigError::new(
+                "camera.height",
+                ConfigErrorKind::NotPositive,
+            ));
+        }
+        for (field, value) in [
+            ("camera.fx", self.fx),
+            ("camera.fy", self.fy),
+            ("camera.cx", self.cx),
+            ("camera.cy", self.cy),
+            ("camera.skew", self.skew),
+        ] {
+            if !value.is_finite() {
+                return Err(ConfigError::new(field, ConfigErrorKind::NotFinite));
+            }
+        }
+        if self.fx <= 0.0 {
+            return Err(ConfigError::new("camera.fx", ConfigErrorKind::NotPositive));
+        }
+        if self.fy <= 0.0 {
+            return Err(ConfigError::new("camera.fy", ConfigErrorKind::NotPositive));
+        }
+        if self.distortion.0.iter().any(|k| !k.is_finite()) {
+            return Err(ConfigError::new(
+                "camera.distortion",
+                ConfigErrorKind::NotFinite,
+            ));
+        }
+        Ok(())
+    }
+
+    /// Distorted normalised → pixel: u = fx x_d + skew y_d + cx, v = fy y_d + cy.
+    #[inline]
+    pub fn to_pixel(&self, xd: f64, yd: f64) -> (f64, f64) {
+        (
+            self.fx * xd + self.skew * yd + self.cx,
+            self.fy * yd + self.cy,
+        )
+    }
+
+    /// Pixel → distorted normalised (the inverse of [`Lens::to_pixel`]).
+    #[inline]
+    pub fn from_pixel(&self, u: f64, v: f64) -> (f64, f64) {
+        let yd = (v - self.cy) / self.fy;
+        ((u - self.cx - self.skew * yd) / self.fx, yd)
+    }
+
+    /// Undistorted normalised (x, y) → pixel, with OpenCV's forward model.
+    /// `None` past the rational model's pole (denominator ≤ 0).
+    pub fn project(&self, x: f64, y: f64) -> Option<(f64, f64)> {
+        let ((xd, yd), _, den) = self.distortion.apply(x, y);
+        if den <= 0.0 {
+            return None;
+        }
+        Some(self.to_pixel(xd, yd))
+    }
+
+    /// Pixel → undistorted normalised coordinates: Newton's method on the
+    /// forward model, from (x_d, y_d), until the reprojection error is below
+    /// [`UNDISTORT_TOL_PX`] in both u and v (SPEC §2 item 1). `None` when it does
+    /// not converge in [`UNDISTORT_MAX_ITER`] steps, or meets a fold of the lens
+    /// (Jacobian determinant ≤ 0: past it the inverse is not unique).
+    pub fn undistort(&self, u: f64, v: f64) -> Option<Undistorted> {
+        let (xd, yd) = self.from_pixel(u, v);
+        // ∂(x_d, y_d)/∂(u, v) of the affine part.
+        let a = [
+            [1.0 / self.fx, -self.skew / (self.fx * self.fy)],
+            [0.0, 1.0 / self.fy],
+        ];
+        if self.distortion.is_none() {
+            return Some(Undistorted {
+                x: xd,
+                y: yd,
+                jacobian: a,
+            });
+        }
+        let (mut x, mut y) = (xd, yd);
+        for _ in 0..UNDISTORT_MAX_ITER {
+            let ((fx_, fy_), j, den) = self.distortion.apply(x, y);
+            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+            if den <= 0.0 || !(det > 0.0) {
+                return None;
+            }
+            let (ex, ey) = (fx_ - xd, fy_ - yd);
+            // The residual in pixels (through the affine part of K).
+            let eu = self.fx * ex + self.skew * ey;
+            let ev = self.fy * ey;
+            if abs(eu) < UNDISTORT_TOL_PX && abs(ev) < UNDISTORT_TOL_PX {
+                // ∂(x, y)/∂(u, v) = J⁻¹ · ∂(x_d, y_d)/∂(u, v).
+                let inv = [
+                    [j[1][1] / det, -j[0][1] / det],
+                    [-j[1][0] / det, j[0][0] / det],
+                ];
+                return Some(Undistorted {
+                    x,
+                    y,
+                    jacobian: mul2(inv, a),
+                });
+            }
+            x -= (j[1][1] * ex - j[0][1] * ey) / det;
+            y -= (-j[1][0] * ex + j[0][0] * ey) / det;
+            if !(x.is_finite() && y.is_finite()) {
+                return None;
+            }
+        }
+        None
+    }
+
+    /// True when pixel (u, v) is inside the image, [−0.5, width − 0.5] ×
+    /// [−0.5, height − 0.5] (SPEC §2 "outside_image").
+    pub fn contains(&self, u: f64, v: f64) -> bool {
+        u >= -0.5
+            && u <= f64::from(self.width) - 0.5
+            && v >= -0.5
+            && v <= f64::from(self.height) - 0.5
+    }
+}
+
+fn mul2(a: Jacobian2, b: Jacobian2) -> Jacobian2 {
+    [
+        [
+            a[0][0] * b[0][0] + a[0][1] * b[1][0],
+            a[0][0] * b[0][1] + a[0][1] * b[1][1],
+        ],
+        [
+            a[1][0] * b[0][0] + a[1][1] * b[1][0],
+            a[1][0] * b[0][1] + a[1][1] * b[1][1],
+        ],
+    ]
+}
