@@ -11,6 +11,9 @@ use crate::math::{abs, atan2, deg, hypot, rad, sqrt, wrap_lon_deg};
 use crate::pose::{up_at, Attitude, Pose};
 use crate::surface::{Path, Surface, SurfaceModel};
 
+/// Newton steps for [`Camera::surface_point`]; two or three suffice.
+const SURFACE_POINT_MAX_ITER: usize = 20;
+
 /// The `[surface]` table of the camera file.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct SurfaceConfig {
@@ -218,6 +221,60 @@ impl Camera {
     /// Refraction curvature κ = k/R, 1/metres (R: Gaussian radius at the camera).
     pub fn kappa(&self) -> f64 {
         self.kappa
+    }
+    /// Geodetic up at the camera (unit, ECEF): the reference of the refraction
+    /// plane span(d, up).
+    pub fn up(&self) -> DVec3 {
+        self.up
+    }
+
+    /// The surface point with the given east/north (metres) in [`Camera::frame`]:
+    /// the inverse of a fix's (east, north), how a lookup-map reader rebuilds f64
+    /// lat/lon from the map's east/north channels (SPEC §4).
+    ///
+    /// Along the frame's up line through (east, north, 0): for `ellipsoid`, Newton
+    /// on the up coordinate U for h(P(U)) = height (dh/dU = ∇h·up), started from
+    /// the sphere's −(e² + n²)/(2R); for `plane`, the line–plane intersection.
+    /// `None` for non-finite input or when no crossing is found (|e|, |n| beyond
+    /// a quarter of the earth).
+    pub fn surface_point(&self, east_m: f64, north_m: f64) -> Option<Geodetic> {
+        if !(east_m.is_finite() && north_m.is_finite()) {
+            return None;
+        }
+        let f = &self.frame;
+        let base = f.to_ecef(DVec3::new(east_m, north_m, 0.0));
+        let up = f.up();
+        let p = match self.surface {
+            Surface::Plane { point, normal } => {
+                let denom = up.dot(normal);
+                if !(abs(denom) > 1e-12) {
+                    return None;
+                }
+                base + up * ((point - base).dot(normal) / denom)
+            }
+            Surface::Ellipsoid { height_m } => {
+                let r = self.ellipsoid.gaussian_radius(rad(self.config.pose.camera.lat_deg));
+                let mut u = -(east_m * east_m + north_m * north_m) / (2.0 * r);
+                let mut found = None;
+                for _ in 0..SURFACE_POINT_MAX_ITER {
+                    let p = base + up * u;
+                    let rev = self.ellipsoid.reverse(p);
+                    let g = rev.h - height_m;
+                    if abs(g) <= crate::surface::HEIGHT_TOL_M {
+                        found = Some(p);
+                        break;
+                    }
+                    let slope = rev.normal.dot(up);
+                    if !(slope > 1e-6) {
+                        return None;
+                    }
+                    u -= g / slope;
+                }
+                found?
+            }
+        };
+        let g = self.ellipsoid.to_geodetic(p);
+        g.lat_deg.is_finite().then_some(g)
     }
 
     /// The ray of pixel (u, v) (SPEC §2 items 1–2), and ∂d/∂u, ∂d/∂v of its unit

@@ -40,6 +40,9 @@ fn arb_camera() -> impl Strategy<Value = CameraConfig> {
         let ((lat, lon), (above, water), (yaw, pitch, roll), two_point, (dist, az)) = p;
         let (k, model) = s;
         let camera = Geodetic::new(lat, lon, water + above);
+        // Keep the camera above the paper's plane at the target: its drop d²/2R and
+        // its geocentric tilt (≤ 0.0034 rad) stay below the camera's height.
+        let dist = dist.min((above * 6.3e6).sqrt()).min(100.0 * above);
         let attitude = if two_point {
             // A target `dist` metres away along azimuth `az`, on the water.
             let enu = Enu::new(
@@ -118,6 +121,10 @@ proptest! {
             - e.to_ecef(Geodetic::new(fix.lat_deg, fix.lon_deg, fix.h_m))).length();
         prop_assert!(d <= POS_TOL_M, "moved {d} m");
         prop_assert!(fix.range_m > 0.0 && fix.footprint_along_m > 0.0 && fix.footprint_cross_m > 0.0);
+        // east/north → the same surface point (the lookup-map reader's path).
+        let back = cam.surface_point(fix.east_m, fix.north_m).expect("surface point");
+        let d = (e.to_ecef(back) - e.to_ecef(Geodetic::new(fix.lat_deg, fix.lon_deg, fix.h_m))).length();
+        prop_assert!(d <= POS_TOL_M, "surface_point off by {d} m");
     }
 
     #[test]
