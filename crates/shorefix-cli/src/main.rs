@@ -1,1 +1,77 @@
-fn main() {}
+//! `shorefix`: the command line (SPEC §5).
+//!
+//! Every command that prints results takes `--json`: one JSON object per line,
+//! per point, in input order. Exit status 0 on success (a point with a non-ok
+//! status is still a success), 1 on a usage or input error with one line on
+//! stderr naming what is wrong.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod cmd;
+mod output;
+
+/// Pixel ⇄ latitude/longitude on the sea surface for a fixed shore camera.
+#[derive(Parser, Debug)]
+#[command(name = "shorefix", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Pixel(s) → position on the water: `shorefix locate CAMERA.toml U V [U V …]`.
+    Locate(cmd::locate::Args),
+    /// Position → pixel: `shorefix project CAMERA.toml LAT LON [H]`.
+    Project(cmd::project::Args),
+}
+
+/// A usage or input error: printed as one line, exit status 1.
+#[derive(Debug)]
+pub struct CliError(pub String);
+
+impl<E: std::fmt::Display> From<E> for CliError {
+    fn from(e: E) -> Self {
+        CliError(e.to_string())
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                print!("{e}");
+                return ExitCode::SUCCESS;
+            }
+            if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                eprint!("{e}");
+                return ExitCode::from(1);
+            }
+            // clap's message up to its usage block, as one line.
+            let text = e.to_string();
+            let line: Vec<&str> = text
+                .lines()
+                .map(str::trim)
+                .take_while(|l| !l.starts_with("Usage:"))
+                .filter(|l| !l.is_empty())
+                .collect();
+            eprintln!("shorefix: {}", line.join(" ").trim_start_matches("error: "));
+            return ExitCode::from(1);
+        }
+    };
+    let result = match cli.command {
+        Command::Locate(a) => cmd::locate::run(a),
+        Command::Project(a) => cmd::project::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(CliError(msg)) => {
+            eprintln!("shorefix: {}", msg.replace('\n', " "));
+            ExitCode::from(1)
+        }
+    }
+}

@@ -12,8 +12,8 @@ use std::path::Path;
 
 use serde::Deserialize;
 use shorefix_core::{
-    Attitude, Camera, CameraConfig, Distortion, Ellipsoid, Geodetic, Lens, Normal, Pose, SurfaceConfig,
-    SurfaceModel,
+    Attitude, Camera, CameraConfig, Distortion, Ellipsoid, Geodetic, Lens, Normal, Pose,
+    SurfaceConfig, SurfaceModel,
 };
 
 /// A camera file that could not be read, parsed or validated: one line.
@@ -120,7 +120,10 @@ pub fn parse(text: &str) -> Result<CameraConfig, FileError> {
 
 fn toml_error(text: &str, e: &toml::de::Error, path: &str) -> FileError {
     let msg = e.message().trim().replace('\n', " ");
-    let line = e.span().map(|s| format!(" (line {})", line_of(text, s.start))).unwrap_or_default();
+    let line = e
+        .span()
+        .map(|s| format!(" (line {})", line_of(text, s.start)))
+        .unwrap_or_default();
     if path.is_empty() {
         FileError(format!("{msg}{line}"))
     } else {
@@ -131,41 +134,105 @@ fn toml_error(text: &str, e: &toml::de::Error, path: &str) -> FileError {
 fn convert(f: FileT) -> Result<CameraConfig, FileError> {
     let ellipsoid = match f.ellipsoid {
         None => Ellipsoid::WGS84,
-        Some(EllipsoidT { name: Some(name), a, inv_f }) => {
+        Some(EllipsoidT {
+            name: Some(name),
+            a,
+            inv_f,
+        }) => {
             if a.is_some() || inv_f.is_some() {
-                return Err(err("ellipsoid.name", "give a name or a and inv_f, not both"));
+                return Err(err(
+                    "ellipsoid.name",
+                    "give a name or a and inv_f, not both",
+                ));
             }
             match name.to_ascii_uppercase().as_str() {
                 "WGS84" => Ellipsoid::WGS84,
                 "GRS80" => Ellipsoid::GRS80,
-                _ => return Err(err("ellipsoid.name", format!("unknown ellipsoid {name:?} (WGS84 or GRS80, or give a and inv_f)"))),
+                _ => {
+                    return Err(err(
+                        "ellipsoid.name",
+                        format!("unknown ellipsoid {name:?} (WGS84 or GRS80, or give a and inv_f)"),
+                    ))
+                }
             }
         }
-        Some(EllipsoidT { name: None, a: Some(a), inv_f: Some(inv_f) }) => {
-            Ellipsoid::new(a, inv_f).map_err(|e| FileError(e.to_string()))?
-        }
+        Some(EllipsoidT {
+            name: None,
+            a: Some(a),
+            inv_f: Some(inv_f),
+        }) => Ellipsoid::new(a, inv_f).map_err(|e| FileError(e.to_string()))?,
         Some(EllipsoidT { name: None, a, .. }) => {
-            return Err(err(if a.is_none() { "ellipsoid.a" } else { "ellipsoid.inv_f" }, "missing (give both a and inv_f, or a name)"));
+            return Err(err(
+                if a.is_none() {
+                    "ellipsoid.a"
+                } else {
+                    "ellipsoid.inv_f"
+                },
+                "missing (give both a and inv_f, or a name)",
+            ));
         }
     };
     let c = f.camera;
     let distortion = match c.distortion {
         None => Distortion::NONE,
-        Some(k) => Distortion::from_slice(&k)
-            .ok_or_else(|| err("camera.distortion", format!("at most 8 coefficients (k1 k2 p1 p2 k3 k4 k5 k6), got {}", k.len())))?,
+        Some(k) => Distortion::from_slice(&k).ok_or_else(|| {
+            err(
+                "camera.distortion",
+                format!(
+                    "at most 8 coefficients (k1 k2 p1 p2 k3 k4 k5 k6), got {}",
+                    k.len()
+                ),
+            )
+        })?,
     };
-    let lens = Lens { width: c.width, height: c.height, fx: c.fx, fy: c.fy, cx: c.cx, cy: c.cy, skew: c.skew.unwrap_or(0.0), distortion };
+    let lens = Lens {
+        width: c.width,
+        height: c.height,
+        fx: c.fx,
+        fy: c.fy,
+        cx: c.cx,
+        cy: c.cy,
+        skew: c.skew.unwrap_or(0.0),
+        distortion,
+    };
     let p = f.pose;
     let camera = Geodetic::new(p.camera.lat, p.camera.lon, p.camera.h);
     let roll_deg = p.roll.unwrap_or(0.0);
     let attitude = match (p.target, p.yaw, p.pitch) {
-        (Some(t), None, None) => Attitude::TwoPoint { target: Geodetic::new(t.lat, t.lon, t.h), roll_deg },
-        (None, Some(yaw_deg), Some(pitch_deg)) => Attitude::Explicit { yaw_deg, pitch_deg, roll_deg },
-        (Some(_), _, _) => return Err(err("pose.target", "give either target (two-point) or yaw and pitch (explicit), not both")),
-        (None, None, _) => return Err(err("pose.yaw", "missing: give target (two-point) or yaw and pitch (explicit)")),
-        (None, Some(_), None) => return Err(err("pose.pitch", "missing: an explicit pose needs yaw and pitch")),
+        (Some(t), None, None) => Attitude::TwoPoint {
+            target: Geodetic::new(t.lat, t.lon, t.h),
+            roll_deg,
+        },
+        (None, Some(yaw_deg), Some(pitch_deg)) => Attitude::Explicit {
+            yaw_deg,
+            pitch_deg,
+            roll_deg,
+        },
+        (Some(_), _, _) => {
+            return Err(err(
+                "pose.target",
+                "give either target (two-point) or yaw and pitch (explicit), not both",
+            ))
+        }
+        (None, None, _) => {
+            return Err(err(
+                "pose.yaw",
+                "missing: give target (two-point) or yaw and pitch (explicit)",
+            ))
+        }
+        (None, Some(_), None) => {
+            return Err(err(
+                "pose.pitch",
+                "missing: an explicit pose needs yaw and pitch",
+            ))
+        }
     };
-    let s = f.surface.unwrap_or(SurfaceT { model: None, height: None, normal: None, refraction: None });
+    let s = f.surface.unwrap_or(SurfaceT {
+        model: None,
+        height: None,
+        normal: None,
+        refraction: None,
+    });
     let surface = SurfaceConfig {
         model: match s.model {
             Some(ModelT::Plane) => SurfaceModel::Plane,
@@ -178,7 +245,12 @@ fn convert(f: FileT) -> Result<CameraConfig, FileError> {
         },
         refraction: s.refraction.unwrap_or(0.0),
     };
-    Ok(CameraConfig { ellipsoid, lens, pose: Pose { camera, attitude }, surface })
+    Ok(CameraConfig {
+        ellipsoid,
+        lens,
+        pose: Pose { camera, attitude },
+        surface,
+    })
 }
 
 /// Parses and validates camera-file text.
@@ -190,7 +262,8 @@ pub fn load_str(text: &str) -> Result<Camera, FileError> {
 /// A camera file read from disk: the validated camera and the file's text
 /// (which lookup maps embed, SPEC §4). Errors start with the path.
 pub fn load(path: &Path) -> Result<(Camera, String), FileError> {
-    let text = std::fs::read_to_string(path).map_err(|e| FileError(format!("{}: {e}", path.display())))?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| FileError(format!("{}: {e}", path.display())))?;
     let camera = load_str(&text).map_err(|e| FileError(format!("{}: {e}", path.display())))?;
     Ok((camera, text))
 }
@@ -229,57 +302,110 @@ target = { lat = 54.5420, lon = 18.5900, h = 31.4 }
     fn unknown_keys_are_named() {
         let e = with("focal = 3").err().expect("rejected").0;
         assert!(e.contains("focal"), "{e}");
-        let e = load_str(&GDYNIA.replace("[pose]", "[pose]\nyawn = 3")).err().expect("rejected").0;
+        let e = load_str(&GDYNIA.replace("[pose]", "[pose]\nyawn = 3"))
+            .err()
+            .expect("rejected")
+            .0;
         assert!(e.contains("yawn"), "{e}");
-        let e = load_str(&format!("{GDYNIA}\n[surface]\nhieght = 3\n")).err().expect("rejected").0;
+        let e = load_str(&format!("{GDYNIA}\n[surface]\nhieght = 3\n"))
+            .err()
+            .expect("rejected")
+            .0;
         assert!(e.contains("hieght"), "{e}");
     }
 
     #[test]
     fn width_must_be_an_integer_and_cx_is_required() {
-        let e = load_str(&GDYNIA.replace("width = 1920", "width = 1920.0")).err().expect("rejected").0;
+        let e = load_str(&GDYNIA.replace("width = 1920", "width = 1920.0"))
+            .err()
+            .expect("rejected")
+            .0;
         assert!(e.starts_with("camera.width"), "{e}");
-        let e = load_str(&GDYNIA.replace("cx = 959.5\n", "")).err().expect("rejected").0;
+        let e = load_str(&GDYNIA.replace("cx = 959.5\n", ""))
+            .err()
+            .expect("rejected")
+            .0;
         assert!(e.contains("cx"), "{e}");
     }
 
     #[test]
     fn ellipsoid_names() {
         let t = format!("[ellipsoid]\nname = \"grs80\"\n{GDYNIA}");
-        assert_eq!(load_str(&t).expect("grs80").ellipsoid().inv_f(), 298.257_222_101);
+        assert_eq!(
+            load_str(&t).expect("grs80").ellipsoid().inv_f(),
+            298.257_222_101
+        );
         let t = format!("[ellipsoid]\nname = \"WGS84\"\na = 6378137.0\ninv_f = 298.0\n{GDYNIA}");
-        assert!(load_str(&t).err().expect("rejected").0.starts_with("ellipsoid.name"));
+        assert!(load_str(&t)
+            .err()
+            .expect("rejected")
+            .0
+            .starts_with("ellipsoid.name"));
         let t = format!("[ellipsoid]\nname = \"Clarke\"\n{GDYNIA}");
-        assert!(load_str(&t).err().expect("rejected").0.starts_with("ellipsoid.name"));
+        assert!(load_str(&t)
+            .err()
+            .expect("rejected")
+            .0
+            .starts_with("ellipsoid.name"));
         let t = format!("[ellipsoid]\na = 6377397.155\ninv_f = 299.1528128\n{GDYNIA}");
         assert_eq!(load_str(&t).expect("custom").ellipsoid().a(), 6_377_397.155);
     }
 
     #[test]
     fn pose_forms() {
-        let explicit = GDYNIA.replace("target = { lat = 54.5420, lon = 18.5900, h = 31.4 }", "yaw = 63.0\npitch = -1.2");
+        let explicit = GDYNIA.replace(
+            "target = { lat = 54.5420, lon = 18.5900, h = 31.4 }",
+            "yaw = 63.0\npitch = -1.2",
+        );
         assert!(load_str(&explicit).is_ok());
         let both = GDYNIA.replace("[pose]", "[pose]\nyaw = 3.0\npitch = -1.0");
-        assert!(load_str(&both).err().expect("rejected").0.starts_with("pose.target"));
+        assert!(load_str(&both)
+            .err()
+            .expect("rejected")
+            .0
+            .starts_with("pose.target"));
         let no_pitch = explicit.replace("pitch = -1.2", "");
-        assert!(load_str(&no_pitch).err().expect("rejected").0.starts_with("pose.pitch"));
+        assert!(load_str(&no_pitch)
+            .err()
+            .expect("rejected")
+            .0
+            .starts_with("pose.pitch"));
     }
 
     #[test]
     fn validation_errors_name_the_field() {
-        let e = load_str(&GDYNIA.replace("fx = 2200.0", "fx = -1.0")).err().expect("rejected").0;
+        let e = load_str(&GDYNIA.replace("fx = 2200.0", "fx = -1.0"))
+            .err()
+            .expect("rejected")
+            .0;
         assert!(e.starts_with("camera.fx"), "{e}");
-        let e = load_str(&format!("{GDYNIA}\n[surface]\nrefraction = 1.2\n")).err().expect("rejected").0;
+        let e = load_str(&format!("{GDYNIA}\n[surface]\nrefraction = 1.2\n"))
+            .err()
+            .expect("rejected")
+            .0;
         assert!(e.starts_with("surface.refraction"), "{e}");
-        let e = load_str(&GDYNIA.replace("distortion = [-0.12, 0.03, 0.0, 0.0, 0.0]", "distortion = [1,2,3,4,5,6,7,8,9]")).err().expect("rejected").0;
+        let e = load_str(&GDYNIA.replace(
+            "distortion = [-0.12, 0.03, 0.0, 0.0, 0.0]",
+            "distortion = [1,2,3,4,5,6,7,8,9]",
+        ))
+        .err()
+        .expect("rejected")
+        .0;
         assert!(e.starts_with("camera.distortion"), "{e}");
-        let e = load_str(&format!("{GDYNIA}\n[surface]\nmodel = \"sphere\"\n")).err().expect("rejected").0;
+        let e = load_str(&format!("{GDYNIA}\n[surface]\nmodel = \"sphere\"\n"))
+            .err()
+            .expect("rejected")
+            .0;
         assert!(e.starts_with("surface.model"), "{e}");
     }
 
     #[test]
     fn errors_are_one_line() {
-        for bad in ["[camera", "x = ", &GDYNIA.replace("width = 1920", "width = \"wide\"")] {
+        for bad in [
+            "[camera",
+            "x = ",
+            &GDYNIA.replace("width = 1920", "width = \"wide\""),
+        ] {
             let e = load_str(bad).err().expect("rejected").0;
             assert!(!e.contains('\n'), "{e}");
         }

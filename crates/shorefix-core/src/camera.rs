@@ -253,7 +253,9 @@ impl Camera {
                 base + up * ((point - base).dot(normal) / denom)
             }
             Surface::Ellipsoid { height_m } => {
-                let r = self.ellipsoid.gaussian_radius(rad(self.config.pose.camera.lat_deg));
+                let r = self
+                    .ellipsoid
+                    .gaussian_radius(rad(self.config.pose.camera.lat_deg));
                 let mut u = -(east_m * east_m + north_m * north_m) / (2.0 * r);
                 let mut found = None;
                 for _ in 0..SURFACE_POINT_MAX_ITER {

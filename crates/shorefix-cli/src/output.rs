@@ -1,0 +1,154 @@
+//! Result lines: SPEC §5's JSON objects, or a human table.
+
+use std::io::Write;
+
+use serde::Serialize;
+use shorefix_core::{Fix, LocateError, Pixel, ProjectError};
+
+use crate::CliError;
+
+/// One `locate` result (SPEC §5 field order).
+#[derive(Serialize, Debug)]
+pub struct LocateLine {
+    u: f64,
+    v: f64,
+    status: &'static str,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    fix: Option<FixJson>,
+}
+
+#[derive(Serialize, Debug)]
+struct FixJson {
+    lat: f64,
+    lon: f64,
+    h: f64,
+    range: f64,
+    east: f64,
+    north: f64,
+    footprint_along: f64,
+    footprint_cross: f64,
+}
+
+impl LocateLine {
+    /// A line for pixel (u, v) and its result.
+    pub fn new(u: f64, v: f64, r: Result<Fix, LocateError>) -> Self {
+        match r {
+            Ok(f) => Self {
+                u,
+                v,
+                status: "ok",
+                fix: Some(FixJson {
+                    lat: f.lat_deg,
+                    lon: f.lon_deg,
+                    h: f.h_m,
+                    range: f.range_m,
+                    east: f.east_m,
+                    north: f.north_m,
+                    footprint_along: f.footprint_along_m,
+                    footprint_cross: f.footprint_cross_m,
+                }),
+            },
+            Err(e) => Self {
+                u,
+                v,
+                status: e.status(),
+                fix: None,
+            },
+        }
+    }
+}
+
+/// One `project` result (SPEC §5 field order).
+#[derive(Serialize, Debug)]
+pub struct ProjectLine {
+    lat: f64,
+    lon: f64,
+    h: f64,
+    status: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    u: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    v: Option<f64>,
+}
+
+impl ProjectLine {
+    /// A line for point (lat, lon, h) and its result; `outside_image` keeps u, v.
+    pub fn new(lat: f64, lon: f64, h: f64, r: Result<Pixel, ProjectError>) -> Self {
+        let (status, px) = match r {
+            Ok(p) => ("ok", Some((p.u, p.v))),
+            Err(e @ ProjectError::OutsideImage { u, v }) => (e.status(), Some((u, v))),
+            Err(e) => (e.status(), None),
+        };
+        Self {
+            lat,
+            lon,
+            h,
+            status,
+            u: px.map(|p| p.0),
+            v: px.map(|p| p.1),
+        }
+    }
+}
+
+fn emit(text: &str) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        // A closed pipe (`| head`) is not an error of ours.
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(CliError(format!("stdout: {e}"))),
+    }
+}
+
+fn json_lines<T: Serialize>(lines: &[T]) -> Result<String, CliError> {
+    let mut s = String::new();
+    for l in lines {
+        s.push_str(&serde_json::to_string(l)?);
+        s.push('\n');
+    }
+    Ok(s)
+}
+
+/// Prints `locate` results.
+pub fn print_locate(lines: &[LocateLine], json: bool) -> Result<(), CliError> {
+    if json {
+        return emit(&json_lines(lines)?);
+    }
+    let mut s = format!(
+        "{:>10} {:>10}  {:<14} {:>13} {:>14} {:>8} {:>11} {:>11} {:>11} {:>9} {:>9}\n",
+        "u", "v", "status", "lat", "lon", "h", "range", "east", "north", "along", "cross"
+    );
+    for l in lines {
+        s.push_str(&format!("{:>10.3} {:>10.3}  {:<14}", l.u, l.v, l.status));
+        if let Some(f) = &l.fix {
+            s.push_str(&format!(
+                " {:>13.8} {:>14.8} {:>8.3} {:>11.3} {:>11.3} {:>11.3} {:>9.3} {:>9.3}",
+                f.lat, f.lon, f.h, f.range, f.east, f.north, f.footprint_along, f.footprint_cross
+            ));
+        }
+        s.push('\n');
+    }
+    emit(&s)
+}
+
+/// Prints `project` results.
+pub fn print_project(lines: &[ProjectLine], json: bool) -> Result<(), CliError> {
+    if json {
+        return emit(&json_lines(lines)?);
+    }
+    let mut s = format!(
+        "{:>13} {:>14} {:>9}  {:<14} {:>12} {:>12}\n",
+        "lat", "lon", "h", "status", "u", "v"
+    );
+    for l in lines {
+        s.push_str(&format!(
+            "{:>13.8} {:>14.8} {:>9.3}  {:<14}",
+            l.lat, l.lon, l.h, l.status
+        ));
+        if let (Some(u), Some(v)) = (l.u, l.v) {
+            s.push_str(&format!(" {u:>12.6} {v:>12.6}"));
+        }
+        s.push('\n');
+    }
+    emit(&s)
+}
