@@ -43,12 +43,16 @@ impl Distortion {
         let [k1, k2, p1, p2, k3, k4, k5, k6] = self.0;
         let r2 = x * x + y * y;
         let num = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-        let den = 1.0 + r2 * (k4 + r2 * (k5 + r2 * k6));
-        let q = num / den;
         let dnum = k1 + r2 * (2.0 * k2 + 3.0 * r2 * k3);
-        let dden = k4 + r2 * (2.0 * k5 + 3.0 * r2 * k6);
-        // dq/d(r²)
-        let dq = (dnum * den - num * dden) / (den * den);
+        // q and dq/d(r²); the rational denominator only when it is there (two
+        // divisions saved for the common five-coefficient lens).
+        let (q, dq, den) = if k4 == 0.0 && k5 == 0.0 && k6 == 0.0 {
+            (num, dnum, 1.0)
+        } else {
+            let den = 1.0 + r2 * (k4 + r2 * (k5 + r2 * k6));
+            let dden = k4 + r2 * (2.0 * k5 + 3.0 * r2 * k6);
+            (num / den, (dnum * den - num * dden) / (den * den), den)
+        };
         let xd = x * q + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
         let yd = y * q + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
         let j = [
@@ -190,7 +194,11 @@ impl Lens {
                 jacobian: a,
             });
         }
-        let (mut x, mut y) = (xd, yd);
+        // Start from one fixed-point step of the radial part, x ≈ x_d / q(r_d²):
+        // it saves one to two Newton steps on a typical lens.
+        let ((_, _), j0, den0) = self.distortion.apply(xd, yd);
+        let q0 = 0.5 * (j0[0][0] + j0[1][1]);
+        let (mut x, mut y) = if den0 > 0.0 && q0 > 0.1 { (xd / q0, yd / q0) } else { (xd, yd) };
         for _ in 0..UNDISTORT_MAX_ITER {
             let ((fx_, fy_), j, den) = self.distortion.apply(x, y);
             let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];

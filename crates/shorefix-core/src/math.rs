@@ -44,10 +44,12 @@ pub fn sqrt(x: f64) -> f64 {
 pub fn abs(x: f64) -> f64 {
     libm::fabs(x)
 }
-/// √(x² + y²) without undue overflow.
+/// √(x² + y²), plainly: the core's arguments are at most earth-sized (and
+/// squares stay finite below 1e154), so libm's overflow-safe `hypot`, four
+/// times slower, buys nothing here.
 #[inline]
 pub fn hypot(x: f64, y: f64) -> f64 {
-    libm::hypot(x, y)
+    libm::sqrt(x * x + y * y)
 }
 
 /// Degrees → radians.
@@ -63,6 +65,9 @@ pub fn deg(rad: f64) -> f64 {
 
 /// Longitude in degrees wrapped into (−180, 180] (SPEC §1).
 pub fn wrap_lon_deg(lon: f64) -> f64 {
+    if lon > -180.0 && lon <= 180.0 {
+        return lon;
+    }
     let mut l = libm::fmod(lon, 360.0);
     if l <= -180.0 {
         l += 360.0;
