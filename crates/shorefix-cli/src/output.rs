@@ -27,6 +27,8 @@ struct FixJson {
     north: f64,
     footprint_along: f64,
     footprint_cross: f64,
+    d_east_d_level: f64,
+    d_north_d_level: f64,
 }
 
 impl LocateLine {
@@ -46,6 +48,8 @@ impl LocateLine {
                     north: f.north_m,
                     footprint_along: f.footprint_along_m,
                     footprint_cross: f.footprint_cross_m,
+                    d_east_d_level: f.d_east_d_level,
+                    d_north_d_level: f.d_north_d_level,
                 }),
             },
             Err(e) => Self {

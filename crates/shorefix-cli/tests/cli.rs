@@ -62,7 +62,9 @@ fn locate_json_has_the_spec_fields_in_input_order() {
             "east",
             "north",
             "footprint_along",
-            "footprint_cross"
+            "footprint_cross",
+            "d_east_d_level",
+            "d_north_d_level"
         ]
     );
     assert_eq!(lines[0]["status"], "ok");

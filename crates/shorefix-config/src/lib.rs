@@ -7,12 +7,18 @@
 //! (`camera.fx: …`), and validation by [`shorefix_core::Camera::new`] follows
 //! parsing, so a loaded camera is a valid camera.
 
+mod uncertainty;
+mod write;
+
+pub use uncertainty::uncertainty;
+pub use write::to_toml;
+
 use std::fmt;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 use shorefix_core::{
-    Attitude, Camera, CameraConfig, Distortion, Ellipsoid, Geodetic, Lens, Normal, Pose,
+    Attitude, Camera, CameraConfig, Distortion, Ellipsoid, Geodetic, HeightRef, Lens, Normal, Pose,
     SurfaceConfig, SurfaceModel,
 };
 
@@ -31,9 +37,12 @@ impl std::error::Error for FileError {}
 #[serde(deny_unknown_fields)]
 struct FileT {
     ellipsoid: Option<EllipsoidT>,
+    datum: Option<DatumT>,
     camera: CameraT,
     pose: PoseT,
     surface: Option<SurfaceT>,
+    #[allow(dead_code)] // read by `uncertainty()`; here so the table is a known key
+    uncertainty: Option<uncertainty::UncertaintyT>,
 }
 
 #[derive(Deserialize)]
@@ -59,10 +68,20 @@ struct CameraT {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
+struct DatumT {
+    geoid_undulation: Option<f64>,
+    geoid_grid: Option<String>,
+    #[serde(default)]
+    vertical: std::collections::BTreeMap<String, f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct PointT {
     lat: f64,
     lon: f64,
-    h: f64,
+    h: Option<f64>,
+    orthometric: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -94,6 +113,8 @@ enum NormalT {
 struct SurfaceT {
     model: Option<ModelT>,
     height: Option<f64>,
+    level: Option<f64>,
+    datum: Option<String>,
     normal: Option<NormalT>,
     refraction: Option<f64>,
 }
@@ -108,17 +129,24 @@ fn line_of(text: &str, offset: usize) -> usize {
 }
 
 /// Parses camera-file text into a configuration (not yet validated; see
-/// [`load_str`] for both).
+/// [`load_str`] for both). A relative `datum.geoid_grid` is looked for from the
+/// working directory; see [`parse_file`].
 pub fn parse(text: &str) -> Result<CameraConfig, FileError> {
+    parse_file(text, None).map(|p| p.config)
+}
+
+/// Parses camera-file text; a relative `datum.geoid_grid` is looked for in
+/// `base` (the camera file's folder) first.
+pub fn parse_file(text: &str, base: Option<&Path>) -> Result<Parsed, FileError> {
     let de = toml::Deserializer::parse(text).map_err(|e| toml_error(text, &e, ""))?;
     let file: FileT = serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
         toml_error(text, e.inner(), if path == "." { "" } else { &path })
     })?;
-    convert(file)
+    convert(file, base)
 }
 
-fn toml_error(text: &str, e: &toml::de::Error, path: &str) -> FileError {
+pub(crate) fn toml_error(text: &str, e: &toml::de::Error, path: &str) -> FileError {
     let msg = e.message().trim().replace('\n', " ");
     let line = e
         .span()
@@ -131,7 +159,101 @@ fn toml_error(text: &str, e: &toml::de::Error, path: &str) -> FileError {
     }
 }
 
-fn convert(f: FileT) -> Result<CameraConfig, FileError> {
+/// The geoid undulation a camera file used, and where it came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Undulation {
+    /// N, metres: the geoid's height above the ellipsoid at the camera.
+    pub n_m: f64,
+    /// The grid it was interpolated from (`datum.geoid_grid`), or `None` when
+    /// given as `datum.geoid_undulation`.
+    pub grid: Option<PathBuf>,
+}
+
+/// A parsed camera file: the configuration (all heights ellipsoidal) and the
+/// undulation used to get there, if any.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parsed {
+    /// The camera description, heights converted to ellipsoidal.
+    pub config: CameraConfig,
+    /// N, when the file gives one (`[datum]`).
+    pub undulation: Option<Undulation>,
+}
+
+/// The site's vertical references from `[datum]` (conversions:
+/// `shorefix_core::datum`).
+struct Datums {
+    n: Option<Undulation>,
+    vertical: std::collections::BTreeMap<String, f64>,
+}
+
+impl Datums {
+    fn resolve(d: Option<DatumT>, cam: &PointT, base: Option<&Path>) -> Result<Self, FileError> {
+        let Some(d) = d else {
+            return Ok(Self { n: None, vertical: Default::default() });
+        };
+        let n = match (d.geoid_undulation, d.geoid_grid) {
+            (Some(_), Some(_)) => {
+                return Err(err("datum.geoid_grid", "give geoid_undulation or geoid_grid, not both"))
+            }
+            (Some(n), None) => {
+                if !n.is_finite() {
+                    return Err(err("datum.geoid_undulation", "must be a finite number"));
+                }
+                Some(Undulation { n_m: n, grid: None })
+            }
+            (None, Some(name)) => {
+                let grid = shorefix_geoid::Grid::find(&name, base).map_err(|e| err("datum.geoid_grid", e))?;
+                let n = grid.undulation(cam.lat, cam.lon).map_err(|e| err("datum.geoid_grid", e))?;
+                Some(Undulation { n_m: n, grid: Some(grid.path().to_path_buf()) })
+            }
+            (None, None) => None,
+        };
+        if let Some((name, _)) = d.vertical.iter().find(|(_, z)| !z.is_finite()) {
+            return Err(err(&format!("datum.vertical.{name}"), "must be a finite number"));
+        }
+        Ok(Self { n, vertical: d.vertical })
+    }
+
+    fn undulation(&self, field: &str) -> Result<f64, FileError> {
+        self.n.as_ref().map(|u| u.n_m).ok_or_else(|| {
+            err(field, "needs the geoid undulation: set datum.geoid_undulation or datum.geoid_grid")
+        })
+    }
+
+    /// A point's ellipsoidal height from `h` or `orthometric` (exactly one).
+    fn point(&self, p: &PointT, field: &str) -> Result<Geodetic, FileError> {
+        let h = match (p.h, p.orthometric) {
+            (Some(h), None) => h,
+            (None, Some(big_h)) => HeightRef::Orthometric
+                .to_ellipsoidal(big_h, self.undulation(&format!("{field}.orthometric"))?),
+            (Some(_), Some(_)) => {
+                return Err(err(&format!("{field}.h"), "give h (ellipsoidal) or orthometric, not both"))
+            }
+            (None, None) => return Err(err(&format!("{field}.h"), "missing (h ellipsoidal, or orthometric)")),
+        };
+        Ok(Geodetic::new(p.lat, p.lon, h))
+    }
+
+    /// The reference of a named vertical datum: "ellipsoid", "geoid", or a
+    /// name in `datum.vertical`.
+    fn reference(&self, name: &str) -> Result<HeightRef, FileError> {
+        match name {
+            "ellipsoid" => Ok(HeightRef::Ellipsoidal),
+            "geoid" => Ok(HeightRef::Orthometric),
+            _ => match self.vertical.get(name) {
+                Some(&offset_m) => Ok(HeightRef::AboveDatum { offset_m }),
+                None => {
+                    let known: Vec<&str> =
+                        ["ellipsoid", "geoid"].into_iter().chain(self.vertical.keys().map(String::as_str)).collect();
+                    Err(err("surface.datum", format!("unknown datum {name:?} (known: {})", known.join(", "))))
+                }
+            },
+        }
+    }
+}
+
+fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
+    let datums = Datums::resolve(f.datum, &f.pose.camera, base)?;
     let ellipsoid = match f.ellipsoid {
         None => Ellipsoid::WGS84,
         Some(EllipsoidT {
@@ -196,11 +318,11 @@ fn convert(f: FileT) -> Result<CameraConfig, FileError> {
         distortion,
     };
     let p = f.pose;
-    let camera = Geodetic::new(p.camera.lat, p.camera.lon, p.camera.h);
+    let camera = datums.point(&p.camera, "pose.camera")?;
     let roll_deg = p.roll.unwrap_or(0.0);
     let attitude = match (p.target, p.yaw, p.pitch) {
         (Some(t), None, None) => Attitude::TwoPoint {
-            target: Geodetic::new(t.lat, t.lon, t.h),
+            target: datums.point(&t, "pose.target")?,
             roll_deg,
         },
         (None, Some(yaw_deg), Some(pitch_deg)) => Attitude::Explicit {
@@ -230,26 +352,43 @@ fn convert(f: FileT) -> Result<CameraConfig, FileError> {
     let s = f.surface.unwrap_or(SurfaceT {
         model: None,
         height: None,
+        level: None,
+        datum: None,
         normal: None,
         refraction: None,
     });
+    let height_m = match (s.height, s.level, s.datum.as_deref()) {
+        (Some(_), Some(_), _) => {
+            return Err(err("surface.level", "give height (ellipsoidal) or level (above a datum), not both"))
+        }
+        (Some(_), None, Some(_)) => {
+            return Err(err("surface.datum", "a datum goes with level, not with height (ellipsoidal)"))
+        }
+        (h, None, None) => h,
+        (None, None, Some(_)) => {
+            return Err(err("surface.level", "missing: surface.datum names the datum of a level"))
+        }
+        (None, Some(level), datum) => {
+            let reference = datums.reference(datum.unwrap_or("geoid"))?;
+            let n = if reference.needs_undulation() { datums.undulation("surface.level")? } else { 0.0 };
+            Some(reference.to_ellipsoidal(level, n))
+        }
+    };
     let surface = SurfaceConfig {
         model: match s.model {
             Some(ModelT::Plane) => SurfaceModel::Plane,
             _ => SurfaceModel::Ellipsoid,
         },
-        height_m: s.height,
+        height_m,
         normal: match s.normal {
             Some(NormalT::Geocentric) => Normal::Geocentric,
             _ => Normal::Geodetic,
         },
         refraction: s.refraction.unwrap_or(0.0),
     };
-    Ok(CameraConfig {
-        ellipsoid,
-        lens,
-        pose: Pose { camera, attitude },
-        surface,
+    Ok(Parsed {
+        config: CameraConfig { ellipsoid, lens, pose: Pose { camera, attitude }, surface },
+        undulation: datums.n,
     })
 }
 
@@ -262,10 +401,16 @@ pub fn load_str(text: &str) -> Result<Camera, FileError> {
 /// A camera file read from disk: the validated camera and the file's text
 /// (which lookup maps embed, SPEC §4). Errors start with the path.
 pub fn load(path: &Path) -> Result<(Camera, String), FileError> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| FileError(format!("{}: {e}", path.display())))?;
-    let camera = load_str(&text).map_err(|e| FileError(format!("{}: {e}", path.display())))?;
-    Ok((camera, text))
+    load_with_undulation(path).map(|(c, t, _)| (c, t))
+}
+
+/// [`load`], also returning the geoid undulation the file used, if any.
+pub fn load_with_undulation(path: &Path) -> Result<(Camera, String, Option<Undulation>), FileError> {
+    let in_file = |e: FileError| FileError(format!("{}: {e}", path.display()));
+    let text = std::fs::read_to_string(path).map_err(|e| FileError(format!("{}: {e}", path.display())))?;
+    let parsed = parse_file(&text, path.parent()).map_err(in_file)?;
+    let camera = Camera::new(&parsed.config).map_err(|e| in_file(FileError(e.to_string())))?;
+    Ok((camera, text, parsed.undulation))
 }
 
 #[cfg(test)]

@@ -61,6 +61,11 @@ pub struct Fix {
     pub footprint_along_m: f64,
     /// |J_u·c| + |J_v·c|: the pixel's extent across the line of sight, metres.
     pub footprint_cross_m: f64,
+    /// ∂east/∂level: how far the fix moves east per metre the water rises, m/m
+    /// (issue 6 "sensitivity"; see [`Camera::locate`]).
+    pub d_east_d_level: f64,
+    /// ∂north/∂level, m/m.
+    pub d_north_d_level: f64,
 }
 
 /// A projected point: pixel coordinates (u right, v down, top-left centre (0, 0)).
@@ -302,6 +307,9 @@ impl Camera {
     }
 
     /// Pixel (u, v) → position on the water (SPEC §2).
+    ///
+    /// Footprint (SPEC §2 item 5) and water-level sensitivity are analytic:
+    /// the implicit derivative of the crossing h(P(s, d)) = H.
     pub fn locate(&self, u: f64, v: f64) -> Result<Fix, LocateError> {
         let (path, du, dv) = self.ray(u, v)?;
         let hit = self.surface.cross(&self.ellipsoid, &path)?;
@@ -315,6 +323,11 @@ impl Camera {
             fd - tangent * (hit.normal.dot(fd) / n_t)
         };
         let (pu, pv) = (dp(du), dp(dv));
+        // Water-level sensitivity: raising the surface by δH (along its normal N)
+        // moves the crossing along the ray by δs with N·P′ δs = δH, so
+        // ∂P/∂H = P′ / (N·P′). The frame origin rises along its own up, which
+        // leaves east/north unchanged.
+        let dp_dlevel = tangent / n_t;
         let (east, north) = (self.frame.east(), self.frame.north());
         let ju = (pu.dot(east), pu.dot(north));
         let jv = (pv.dot(east), pv.dot(north));
@@ -338,6 +351,8 @@ impl Camera {
             north_m: enu.y,
             footprint_along_m: along,
             footprint_cross_m: cross,
+            d_east_d_level: dp_dlevel.dot(east),
+            d_north_d_level: dp_dlevel.dot(north),
         };
         if !(fix.footprint_along_m.is_finite()
             && fix.footprint_cross_m.is_finite()

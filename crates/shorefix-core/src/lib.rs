@@ -52,6 +52,7 @@
 
 pub mod bibliography;
 pub mod camera;
+pub mod datum;
 pub mod ellipsoid;
 pub mod error;
 pub mod frame;
@@ -61,6 +62,7 @@ pub mod pose;
 pub mod surface;
 
 pub use camera::{Camera, CameraConfig, Fix, Pixel, SurfaceConfig};
+pub use datum::HeightRef;
 pub use ellipsoid::{Ellipsoid, Geodetic};
 pub use error::{ConfigError, ConfigErrorKind, LocateError, ProjectError};
 pub use frame::{Enu, Normal};
