@@ -11,16 +11,27 @@ Regenerate from the repository root:
     python3 tests/data/gen_geoid_vectors.py
 
 Writes tests/data/geoid_egm96.csv with columns lat,lon,n (degrees, metres).
+
+Also a GeoTIFF grid: tests/data/egm96_baltic.tif is a cut of the same grid made
+with GDAL (`gdal_translate -of GTiff -co COMPRESS=DEFLATE -projwin 10 60 30 45
+egm96_15.gtx egm96_baltic.tif`, PixelIsArea, 17 KB; remade when gdal_translate
+is installed), and tests/data/geoid_egm96_baltic.csv holds N from PROJ reading
+that GeoTIFF at sites inside it.
 """
+import math
 import os
 import random
+import shutil
 import subprocess
 
 import pyproj
 from pyproj import Transformer
 
 GRID = "/usr/share/proj/egm96_15.gtx"
-OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "geoid_egm96.csv")
+HERE = os.path.dirname(os.path.abspath(__file__))
+OUT = os.path.join(HERE, "geoid_egm96.csv")
+TIF = os.path.join(HERE, "egm96_baltic.tif")
+OUT_TIF = os.path.join(HERE, "geoid_egm96_baltic.csv")
 
 
 def sites():
@@ -58,6 +69,25 @@ def main():
         for (lat, lon), n in zip(pts, n_py):
             f.write(f"{lat!r},{lon!r},{n!r}\n")
     print(f"{OUT}: {len(pts)} sites; pyproj {pyproj.__version__} (PROJ {pyproj.proj_version_str}) and cct agree to 1e-6 m")
+
+    if shutil.which("gdal_translate"):
+        subprocess.run(["gdal_translate", "-q", "-of", "GTiff", "-co", "COMPRESS=DEFLATE",
+                        "-projwin", "10", "60", "30", "45", GRID, TIF], check=True)
+    rng = random.Random(7)
+    # Node centres span 10.125..29.875 E, 45.125..59.875 N, but PROJ 9.5 gives
+    # inf in the last (eastern, southern) cell of this PixelIsArea GeoTIFF
+    # (east of 29.75, south of 45.25) while it interpolates the same cell of
+    # the GTX; the sites stay where PROJ answers.
+    tif_pts = [(54.533, 18.563), (59.87, 10.13), (45.25, 29.75), (50.0, 20.0), (52.2, 21.0)]
+    tif_pts += [(rng.uniform(45.25, 59.87), rng.uniform(10.13, 29.75)) for _ in range(60)]
+    t = Transformer.from_pipeline(f"+proj=vgridshift +grids={TIF} +multiplier=1")
+    with open(OUT_TIF, "w") as f:
+        f.write("lat,lon,n\n")
+        for lat, lon in tif_pts:
+            n = t.transform(lon, lat, 0.0)[2]
+            assert math.isfinite(n), (lat, lon)
+            f.write(f"{lat!r},{lon!r},{n!r}\n")
+    print(f"{OUT_TIF}: {len(tif_pts)} sites from PROJ reading {os.path.basename(TIF)}")
 
 
 if __name__ == "__main__":

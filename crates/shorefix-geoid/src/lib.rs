@@ -5,14 +5,21 @@
 //! the way PROJ's `vgridshift` does: bilinear between the four surrounding
 //! grid nodes, longitudes wrapped for a global grid.
 //!
-//! Formats: NOAA/PROJ **GTX** (`egm96_15.gtx` from Debian's `proj-data`): a
-//! 40-byte big-endian header — lower-left node latitude, longitude, latitude
-//! step, longitude step (degrees, f64), rows, columns (i32) — then rows × columns
-//! f32 big-endian values, the southern row first. Nodes are grid points
-//! ("pixel is point"). The value −88.8888 marks no data.
+//! Formats:
+//! - NOAA/PROJ **GTX** (`egm96_15.gtx` from Debian's `proj-data`): a 40-byte
+//!   big-endian header — lower-left node latitude, longitude, latitude step,
+//!   longitude step (degrees, f64), rows, columns (i32) — then rows × columns
+//!   f32 big-endian values, the southern row first. Nodes are grid points. The
+//!   value −88.8888 marks no data.
+//! - **GeoTIFF** grids as PROJ reads them: one band of 32-bit floats, north up,
+//!   geographic degrees, `ModelTiepointTag` + `ModelPixelScaleTag`, the
+//!   raster type from the GeoKey directory (`PixelIsArea`, GDAL's default:
+//!   nodes at pixel centres, or `PixelIsPoint`), `GDAL_NODATA` honoured.
+//!   Scale/offset metadata and multi-band grids are not supported (an error).
 //!
 //! Verified against PROJ itself (`cct` / pyproj with `+proj=vgridshift
-//! +multiplier=1`) at sites worldwide, `tests/data/geoid_egm96.csv`, to 1 mm.
+//! +multiplier=1`) at sites worldwide (`tests/data/geoid_egm96.csv`) and on a
+//! GeoTIFF cut of the same grid (`tests/data/geoid_egm96_baltic.csv`), to 1 mm.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -46,16 +53,24 @@ pub struct Grid {
     /// Row-major, southern row first.
     values: Vec<f32>,
     global: bool,
+    nodata: f32,
 }
 
 impl Grid {
-    /// Reads a GTX grid. Errors name the file and what is wrong.
+    /// Reads a GTX (`.gtx`) or GeoTIFF (`.tif`, `.tiff`) grid. Errors name the
+    /// file and what is wrong.
     pub fn open(path: &Path) -> Result<Self, GeoidError> {
         let bad = |what: &str| GeoidError(format!("{}: {what}", path.display()));
         let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-        if ext.as_deref() != Some("gtx") {
-            return Err(bad("only GTX geoid grids (.gtx) are supported"));
+        match ext.as_deref() {
+            Some("gtx") => Self::open_gtx(path),
+            Some("tif" | "tiff") => Self::open_geotiff(path),
+            _ => Err(bad("geoid grids are GTX (.gtx) or GeoTIFF (.tif)")),
         }
+    }
+
+    fn open_gtx(path: &Path) -> Result<Self, GeoidError> {
+        let bad = |what: &str| GeoidError(format!("{}: {what}", path.display()));
         let bytes = std::fs::read(path).map_err(|e| bad(&e.to_string()))?;
         let f64_at = |i: usize| -> Result<f64, GeoidError> {
             let b = bytes.get(i..i + 8).ok_or_else(|| bad("truncated header"))?;
@@ -91,8 +106,66 @@ impl Grid {
         if lat0 < -90.0 - GLOBAL_TOL_DEG {
             lat0 = -90.0;
         }
-        let global = (cols as f64 * dlon - 360.0).abs() < GLOBAL_TOL_DEG || cols as f64 * dlon > 360.0;
-        Ok(Self { path: path.to_path_buf(), lat0, lon0, dlat, dlon, rows, cols, values, global })
+        Ok(Self::from_parts(path, lat0, lon0, dlat, dlon, rows, cols, values, NODATA))
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn from_parts(
+        path: &Path,
+        lat0: f64,
+        lon0: f64,
+        dlat: f64,
+        dlon: f64,
+        rows: usize,
+        cols: usize,
+        values: Vec<f32>,
+        nodata: f32,
+    ) -> Self {
+        let global = cols as f64 * dlon > 360.0 - GLOBAL_TOL_DEG;
+        Self { path: path.to_path_buf(), lat0, lon0, dlat, dlon, rows, cols, values, global, nodata }
+    }
+
+    fn open_geotiff(path: &Path) -> Result<Self, GeoidError> {
+        use tiff::decoder::{Decoder, DecodingResult};
+        use tiff::tags::Tag;
+        let bad = |what: String| GeoidError(format!("{}: {what}", path.display()));
+        let file = std::fs::File::open(path).map_err(|e| bad(e.to_string()))?;
+        let mut dec = Decoder::new(std::io::BufReader::new(file)).map_err(|e| bad(format!("not a TIFF: {e}")))?;
+        let (cols, rows) = dec.dimensions().map_err(|e| bad(e.to_string()))?;
+        let (cols, rows) = (cols as usize, rows as usize);
+        let f64s = |dec: &mut Decoder<_>, tag: u16, name: &str| -> Result<Vec<f64>, GeoidError> {
+            dec.get_tag_f64_vec(Tag::Unknown(tag)).map_err(|_| bad(format!("missing GeoTIFF {name}")))
+        };
+        let scale = f64s(&mut dec, 33550, "ModelPixelScaleTag")?;
+        let tie = f64s(&mut dec, 33922, "ModelTiepointTag")?;
+        let (&[sx, sy, ..], &[ti, tj, _, tx, ty, ..]) = (scale.as_slice(), tie.as_slice()) else {
+            return Err(bad("malformed ModelPixelScaleTag/ModelTiepointTag".into()));
+        };
+        // GeoKey directory: [version, rev, minor, count, (key, loc, n, value)…];
+        // GTRasterTypeGeoKey 1025: 1 = PixelIsArea (default), 2 = PixelIsPoint.
+        let keys = dec.get_tag_u32_vec(Tag::Unknown(34735)).unwrap_or_default();
+        let is_point = keys.chunks_exact(4).skip(1).any(|k| k[0] == 1025 && k[1] == 0 && k[3] == 2);
+        let half = if is_point { 0.0 } else { 0.5 };
+        let nodata = dec
+            .get_tag_ascii_string(Tag::Unknown(42113))
+            .ok()
+            .and_then(|s| s.trim_matches(char::from(0)).trim().parse::<f32>().ok())
+            .unwrap_or(f32::NAN);
+        if dec.get_tag_u32(Tag::SamplesPerPixel).unwrap_or(1) != 1 {
+            return Err(bad("only single-band grids are supported".into()));
+        }
+        let north_up = match dec.read_image().map_err(|e| bad(e.to_string()))? {
+            DecodingResult::F32(v) => v,
+            _ => return Err(bad("only 32-bit float grids are supported".into())),
+        };
+        if !(sx > 0.0 && sy > 0.0 && rows >= 2 && cols >= 2 && north_up.len() == rows * cols) {
+            return Err(bad("invalid grid geometry".into()));
+        }
+        // Southern row first, like GTX.
+        let values: Vec<f32> = north_up.chunks_exact(cols).rev().flatten().copied().collect();
+        let lon0 = tx + (half - ti) * sx;
+        let lat0 = ty - ((rows - 1) as f64 + half - tj) * sy;
+        Ok(Self::from_parts(path, lat0, lon0, sy, sx, rows, cols, values, nodata))
     }
 
     /// Finds a grid by file name the way PROJ does: the name as given (absolute
@@ -132,7 +205,7 @@ impl Grid {
 
     fn node(&self, row: usize, col: usize) -> Option<f64> {
         let v = *self.values.get(row * self.cols + col)?;
-        (v != NODATA && v.is_finite()).then_some(f64::from(v))
+        (v != self.nodata && v.is_finite()).then_some(f64::from(v))
     }
 
     /// N (metres) at geodetic latitude/longitude (degrees), bilinear between the

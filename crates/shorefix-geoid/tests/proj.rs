@@ -41,9 +41,31 @@ fn bad_files_are_named_errors() {
     assert!(Grid::open(&short).expect_err("truncated").0.contains("short.gtx"));
     let wrong = dir.join("grid.tif");
     std::fs::write(&wrong, [0u8; 64]).expect("write");
-    assert!(Grid::open(&wrong).expect_err("tif").0.contains("GTX"));
+    assert!(Grid::open(&wrong).expect_err("tif").0.contains("grid.tif: not a TIFF"));
+    let other = dir.join("grid.nc");
+    std::fs::write(&other, [0u8; 64]).expect("write");
+    assert!(Grid::open(&other).expect_err("nc").0.contains("GeoTIFF"));
     assert!(Grid::find("no_such_grid.gtx", Some(&dir)).expect_err("missing").0.contains("no_such_grid.gtx"));
     std::fs::remove_dir_all(&dir).ok();
     assert!(egm96().undulation(f64::NAN, 0.0).is_err());
     assert!(egm96().undulation(95.0, 0.0).is_err());
+}
+
+#[test]
+fn geotiff_grid_matches_proj() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
+    let grid = Grid::open(&dir.join("egm96_baltic.tif")).unwrap_or_else(|e| panic!("{e}"));
+    let gtx = egm96();
+    let text = std::fs::read_to_string(dir.join("geoid_egm96_baltic.csv")).expect("vectors");
+    let mut n = 0;
+    for line in text.lines().skip(1) {
+        let f: Vec<f64> = line.split(',').map(|x| x.parse().expect("number")).collect();
+        let got = grid.undulation(f[0], f[1]).unwrap_or_else(|e| panic!("{e}"));
+        assert!((got - f[2]).abs() <= N_TOL_M, "({}, {}): {got} vs PROJ {}", f[0], f[1], f[2]);
+        // The same nodes as the GTX it was cut from.
+        assert!((got - gtx.undulation(f[0], f[1]).expect("gtx")).abs() <= 1e-9);
+        n += 1;
+    }
+    assert!(n >= 60);
+    assert!(grid.undulation(44.0, 20.0).is_err(), "outside the cut");
 }
