@@ -67,7 +67,10 @@ mod tests {
     #[test]
     fn signs() {
         // 41.6 m above a geoid that is 31.4 m above the ellipsoid: 73 m ellipsoidal.
-        assert_eq!(HeightRef::Orthometric.to_ellipsoidal(41.6, 31.4), 41.6 + 31.4);
+        assert_eq!(
+            HeightRef::Orthometric.to_ellipsoidal(41.6, 31.4),
+            41.6 + 31.4
+        );
         // 0.8 m above LAT, LAT 0.5 m below the geoid, N = 31.4.
         let lat = HeightRef::AboveDatum { offset_m: -0.5 };
         assert_eq!(lat.to_ellipsoidal(0.8, 31.4), 0.8 - 0.5 + 31.4);

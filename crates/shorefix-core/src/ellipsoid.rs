@@ -211,7 +211,8 @@ impl Ellipsoid {
             }
         }
         let (cl, sl) = if rho > 0.0 {
-            (p.x / rho, p.y / rho)
+            let inv = 1.0 / rho;
+            (p.x * inv, p.y * inv)
         } else {
             (1.0, 0.0)
         };
@@ -292,6 +293,6 @@ pub(crate) struct Reverse {
 /// (s, c) scaled to unit length.
 #[inline]
 fn unit2(s: f64, c: f64) -> (f64, f64) {
-    let n = hypot(s, c);
-    (s / n, c / n)
+    let inv = 1.0 / hypot(s, c);
+    (s * inv, c * inv)
 }

@@ -201,7 +201,11 @@ impl Lens {
         let [k1, k2, _, _, k3, ..] = self.distortion.0;
         let rd2 = xd * xd + yd * yd;
         let q0 = 1.0 + rd2 * (k1 + rd2 * (k2 + rd2 * k3));
-        let (mut x, mut y) = if q0 > 0.5 && q0 < 2.0 { (xd / q0, yd / q0) } else { (xd, yd) };
+        let (mut x, mut y) = if q0 > 0.5 && q0 < 2.0 {
+            (xd / q0, yd / q0)
+        } else {
+            (xd, yd)
+        };
         for _ in 0..UNDISTORT_MAX_ITER {
             let ((fx_, fy_), j, den) = self.distortion.apply(x, y);
             let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
@@ -224,8 +228,9 @@ impl Lens {
                     jacobian: mul2(inv, a),
                 });
             }
-            x -= (j[1][1] * ex - j[0][1] * ey) / det;
-            y -= (-j[1][0] * ex + j[0][0] * ey) / det;
+            let inv_det = 1.0 / det;
+            x -= (j[1][1] * ex - j[0][1] * ey) * inv_det;
+            y -= (-j[1][0] * ex + j[0][0] * ey) * inv_det;
             if !(x.is_finite() && y.is_finite()) {
                 return None;
             }

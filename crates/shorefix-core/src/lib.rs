@@ -51,6 +51,7 @@
 )]
 
 pub mod bibliography;
+pub mod calibrate;
 pub mod camera;
 pub mod datum;
 pub mod ellipsoid;
@@ -60,6 +61,7 @@ pub mod lens;
 pub mod math;
 pub mod pose;
 pub mod surface;
+pub mod uncertainty;
 
 pub use camera::{Camera, CameraConfig, Fix, Pixel, SurfaceConfig};
 pub use datum::HeightRef;
@@ -70,6 +72,7 @@ pub use glam::{DMat3, DVec3};
 pub use lens::{Distortion, Lens};
 pub use pose::{Attitude, Pose};
 pub use surface::{Path, Surface, SurfaceModel};
+pub use uncertainty::{Sigmas, Uncertainty};
 
 /// The crate version, for file headers and `sf_version`.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

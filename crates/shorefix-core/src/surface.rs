@@ -54,6 +54,13 @@ pub struct Path {
     up: DVec3,
 }
 
+/// |κs| below which the arc's sine and versine come from their series.
+const SERIES_MAX_ANGLE: f64 = 0.05;
+/// How far (relative to qb²) the effective-radius discriminant must be from
+/// zero for its verdict to stand; closer rays take the exact closest approach.
+/// The approximation's relative error is ~(κs)², below 1e-5 on earth.
+const EFFECTIVE_RADIUS_MARGIN: f64 = 1e-3;
+
 /// |(up·d) d − up| below which a ray is vertical and does not bend.
 const VERTICAL_TOL: f64 = 1e-12;
 
@@ -94,10 +101,31 @@ impl Path {
             return [s, 0.0, 1.0, 0.0, 0.0, 0.0];
         }
         let k = self.kappa;
-        let (sn, cs) = sin_cos(k * s);
-        let (sh, _) = sin_cos(0.5 * k * s);
-        // 1 − cos κs = 2 sin²(κs/2), without cancellation for small κs.
-        [sn / k, 2.0 * sh * sh / k, cs, sn, -k * sn, k * cs]
+        let t = k * s;
+        let (sn, vers) = if abs(t) < SERIES_MAX_ANGLE {
+            // sin t and 1 − cos t by their series: for |t| < 0.05 (2000 km of
+            // path at k = 0.13) the first omitted terms are below 1e-16 of the
+            // value, and no libm call is made.
+            let t2 = t * t;
+            (
+                t * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0))),
+                0.5 * t2 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0))),
+            )
+        } else {
+            let (sn, _) = sin_cos(t);
+            let (sh, _) = sin_cos(0.5 * t);
+            // 1 − cos t = 2 sin²(t/2), without cancellation.
+            (sn, 2.0 * sh * sh)
+        };
+        let cs = 1.0 - vers;
+        [sn / k, vers / k, cs, sn, -k * sn, k * cs]
+    }
+
+    /// P(s) and P′(s) from one evaluation of the arc's coefficients.
+    #[inline]
+    pub fn at_and_tangent(&self, s: f64) -> (DVec3, DVec3) {
+        let [a, b, a1, b1, ..] = self.coeffs(s);
+        (self.origin + a * self.dir + b * self.bend, a1 * self.dir + b1 * self.bend)
     }
 
     /// P(s), ECEF metres.
@@ -222,6 +250,19 @@ fn cross_height(ell: &Ellipsoid, path: &Path, height: f64) -> Result<Crossing, L
         }
         (s_root_straight, s_min_straight)
     } else {
+        // Effective-radius quadratic: with α ≈ s and the sag β ≈ κs²/2 along n,
+        // G(s) ≈ qc + qb s + (qa + κ<C, n>) s². Its verdict and roots stand when
+        // its discriminant is clearly away from zero (EFFECTIVE_RADIUS_MARGIN);
+        // near grazing the exact closest approach below decides.
+        let qa_eff = qa + path.kappa * form(c, path.bend);
+        let disc_eff = qb * qb - 4.0 * qa_eff * qc;
+        if qa_eff > 0.0 && disc_eff > EFFECTIVE_RADIUS_MARGIN * qb * qb {
+            let start = 2.0 * qc / (-qb + sqrt(disc_eff));
+            return refine_height(ell, path, height, start, -qb / (2.0 * qa_eff));
+        }
+        if qa_eff > 0.0 && disc_eff < -EFFECTIVE_RADIUS_MARGIN * qb * qb {
+            return Err(LocateError::AboveHorizon);
+        }
         // Closest approach along the arc: Newton on G′(s) = 2<P, P′>,
         // G″ = 2(<P′, P′> + <P, P″>) ≈ 2(1 − k)/A² > 0.
         let mut s = s_min_straight;
@@ -282,7 +323,7 @@ fn refine_height(
         reverse: r,
     };
     for _ in 0..REFINE_MAX_ITER {
-        let p = path.at(s);
+        let (p, tangent) = path.at_and_tangent(s);
         let r = ell.reverse(p);
         let g = r.h - height;
         if abs(g) <= HEIGHT_TOL_M {
@@ -294,7 +335,7 @@ fn refine_height(
             hi = s;
             hi_below = true;
         }
-        let gp = r.normal.dot(path.tangent(s));
+        let gp = r.normal.dot(tangent);
         let mut next = s - g / gp;
         if !(gp < 0.0 && next > lo && next < hi) {
             if !hi_below {

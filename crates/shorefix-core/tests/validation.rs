@@ -1,31 +1,13 @@
 //! Every invalid configuration SPEC §2 names is rejected with an error naming
 //! its field; random garbage in any field never panics.
 
+mod support;
+
 use proptest::prelude::*;
 use shorefix_core::*;
 
 fn gdynia() -> CameraConfig {
-    CameraConfig {
-        ellipsoid: Ellipsoid::WGS84,
-        lens: Lens {
-            width: 1920,
-            height: 1080,
-            fx: 2200.0,
-            fy: 2200.0,
-            cx: 959.5,
-            cy: 539.5,
-            skew: 0.0,
-            distortion: Distortion([-0.12, 0.03, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
-        },
-        pose: Pose {
-            camera: Geodetic::new(54.5330, 18.5630, 73.0),
-            attitude: Attitude::TwoPoint {
-                target: Geodetic::new(54.5420, 18.5900, 31.4),
-                roll_deg: 0.0,
-            },
-        },
-        surface: SurfaceConfig::default(),
-    }
+    support::gdynia_config()
 }
 
 fn explicit() -> CameraConfig {

@@ -75,3 +75,54 @@ pub fn ground_distance_m(lat1: f64, lon1: f64, lat2: f64, lon2: f64) -> f64 {
     let dlon = dlon.to_radians() * lat1.to_radians().cos();
     r * (dlat * dlat + dlon * dlon).sqrt()
 }
+
+/// The Gdynia camera of `examples/cameras/gdynia.toml` without its
+/// refraction: two-point pose, k1/k2 lens, the surface at the target's height.
+pub fn gdynia_config() -> shorefix_core::CameraConfig {
+    use shorefix_core::*;
+    CameraConfig {
+        ellipsoid: Ellipsoid::WGS84,
+        lens: Lens {
+            width: 1920,
+            height: 1080,
+            fx: 2200.0,
+            fy: 2200.0,
+            cx: 959.5,
+            cy: 539.5,
+            skew: 0.0,
+            distortion: Distortion([-0.12, 0.03, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+        },
+        pose: Pose {
+            camera: Geodetic::new(54.5330, 18.5630, 73.0),
+            attitude: Attitude::TwoPoint {
+                target: Geodetic::new(54.5420, 18.5900, 31.4),
+                roll_deg: 0.0,
+            },
+        },
+        surface: SurfaceConfig::default(),
+    }
+}
+
+/// SplitMix64 (Steele, Lea & Flood 2014) with Box–Muller normals: a seeded,
+/// dependency-free generator for Monte Carlo and trial tests.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    /// Uniform in (0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        ((self.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    /// Standard normal.
+    pub fn normal(&mut self) -> f64 {
+        let (a, b) = (self.uniform(), self.uniform());
+        (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
+    }
+}
