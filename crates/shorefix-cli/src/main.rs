@@ -26,6 +26,14 @@ enum Command {
     Locate(cmd::locate::Args),
     /// Position → pixel: `shorefix project CAMERA.toml LAT LON [H]`.
     Project(cmd::project::Args),
+    /// Full-frame lookup map (OpenEXR): `shorefix lut CAMERA.toml -o MAP.exr`.
+    Lut(cmd::lut::Args),
+    /// Pose (and optionally height, position, focal length, k1) from control points:
+    /// `shorefix calibrate CAMERA.toml POINTS.csv -o CALIBRATED.toml`.
+    Calibrate(cmd::calibrate::Args),
+    /// PNG with the graticule, range rings, horizon and control points:
+    /// `shorefix preview CAMERA.toml -o OUT.png`.
+    Preview(cmd::preview::Args),
 }
 
 /// A usage or input error: printed as one line, exit status 1.
@@ -66,6 +74,9 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Locate(a) => cmd::locate::run(a),
         Command::Project(a) => cmd::project::run(a),
+        Command::Lut(a) => cmd::lut::run(a),
+        Command::Calibrate(a) => cmd::calibrate::run(a),
+        Command::Preview(a) => cmd::preview::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -3,7 +3,7 @@
 use std::io::Write;
 
 use serde::Serialize;
-use shorefix_core::{Fix, LocateError, Pixel, ProjectError};
+use shorefix_core::{Fix, LocateError, Pixel, ProjectError, Uncertainty};
 
 use crate::CliError;
 
@@ -29,6 +29,12 @@ struct FixJson {
     footprint_cross: f64,
     d_east_d_level: f64,
     d_north_d_level: f64,
+    /// 1σ along/across the line of sight (metres), when the camera file has an
+    /// `[uncertainty]` table: after the SPEC fields.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sigma_along: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sigma_cross: Option<f64>,
 }
 
 impl LocateLine {
@@ -50,6 +56,8 @@ impl LocateLine {
                     footprint_cross: f.footprint_cross_m,
                     d_east_d_level: f.d_east_d_level,
                     d_north_d_level: f.d_north_d_level,
+                    sigma_along: None,
+                    sigma_cross: None,
                 }),
             },
             Err(e) => Self {
@@ -59,6 +67,17 @@ impl LocateLine {
                 fix: None,
             },
         }
+    }
+}
+
+impl LocateLine {
+    /// Adds the fix's 1σ error ellipse (`sigma_along`, `sigma_cross`, metres).
+    pub fn with_uncertainty(mut self, unc: Option<Uncertainty>) -> Self {
+        if let (Some(f), Some(u)) = (self.fix.as_mut(), unc) {
+            f.sigma_along = Some(u.sigma_along_m);
+            f.sigma_cross = Some(u.sigma_cross_m);
+        }
+        self
     }
 }
 
@@ -122,6 +141,15 @@ pub fn print_locate(lines: &[LocateLine], json: bool) -> Result<(), CliError> {
         "{:>10} {:>10}  {:<14} {:>13} {:>14} {:>8} {:>11} {:>11} {:>11} {:>9} {:>9}\n",
         "u", "v", "status", "lat", "lon", "h", "range", "east", "north", "along", "cross"
     );
+    let sigmas = lines
+        .iter()
+        .any(|l| l.fix.as_ref().is_some_and(|f| f.sigma_along.is_some()));
+    if sigmas {
+        s.insert_str(
+            s.len() - 1,
+            &format!(" {:>9} {:>9}", "sig_along", "sig_cross"),
+        );
+    }
     for l in lines {
         s.push_str(&format!("{:>10.3} {:>10.3}  {:<14}", l.u, l.v, l.status));
         if let Some(f) = &l.fix {
@@ -129,6 +157,9 @@ pub fn print_locate(lines: &[LocateLine], json: bool) -> Result<(), CliError> {
                 " {:>13.8} {:>14.8} {:>8.3} {:>11.3} {:>11.3} {:>11.3} {:>9.3} {:>9.3}",
                 f.lat, f.lon, f.h, f.range, f.east, f.north, f.footprint_along, f.footprint_cross
             ));
+            if let (Some(a), Some(c)) = (f.sigma_along, f.sigma_cross) {
+                s.push_str(&format!(" {a:>9.3} {c:>9.3}"));
+            }
         }
         s.push('\n');
     }

@@ -189,11 +189,17 @@ struct Datums {
 impl Datums {
     fn resolve(d: Option<DatumT>, cam: &PointT, base: Option<&Path>) -> Result<Self, FileError> {
         let Some(d) = d else {
-            return Ok(Self { n: None, vertical: Default::default() });
+            return Ok(Self {
+                n: None,
+                vertical: Default::default(),
+            });
         };
         let n = match (d.geoid_undulation, d.geoid_grid) {
             (Some(_), Some(_)) => {
-                return Err(err("datum.geoid_grid", "give geoid_undulation or geoid_grid, not both"))
+                return Err(err(
+                    "datum.geoid_grid",
+                    "give geoid_undulation or geoid_grid, not both",
+                ))
             }
             (Some(n), None) => {
                 if !n.is_finite() {
@@ -202,21 +208,36 @@ impl Datums {
                 Some(Undulation { n_m: n, grid: None })
             }
             (None, Some(name)) => {
-                let grid = shorefix_geoid::Grid::find(&name, base).map_err(|e| err("datum.geoid_grid", e))?;
-                let n = grid.undulation(cam.lat, cam.lon).map_err(|e| err("datum.geoid_grid", e))?;
-                Some(Undulation { n_m: n, grid: Some(grid.path().to_path_buf()) })
+                let grid = shorefix_geoid::Grid::find(&name, base)
+                    .map_err(|e| err("datum.geoid_grid", e))?;
+                let n = grid
+                    .undulation(cam.lat, cam.lon)
+                    .map_err(|e| err("datum.geoid_grid", e))?;
+                Some(Undulation {
+                    n_m: n,
+                    grid: Some(grid.path().to_path_buf()),
+                })
             }
             (None, None) => None,
         };
         if let Some((name, _)) = d.vertical.iter().find(|(_, z)| !z.is_finite()) {
-            return Err(err(&format!("datum.vertical.{name}"), "must be a finite number"));
+            return Err(err(
+                &format!("datum.vertical.{name}"),
+                "must be a finite number",
+            ));
         }
-        Ok(Self { n, vertical: d.vertical })
+        Ok(Self {
+            n,
+            vertical: d.vertical,
+        })
     }
 
     fn undulation(&self, field: &str) -> Result<f64, FileError> {
         self.n.as_ref().map(|u| u.n_m).ok_or_else(|| {
-            err(field, "needs the geoid undulation: set datum.geoid_undulation or datum.geoid_grid")
+            err(
+                field,
+                "needs the geoid undulation: set datum.geoid_undulation or datum.geoid_grid",
+            )
         })
     }
 
@@ -227,9 +248,17 @@ impl Datums {
             (None, Some(big_h)) => HeightRef::Orthometric
                 .to_ellipsoidal(big_h, self.undulation(&format!("{field}.orthometric"))?),
             (Some(_), Some(_)) => {
-                return Err(err(&format!("{field}.h"), "give h (ellipsoidal) or orthometric, not both"))
+                return Err(err(
+                    &format!("{field}.h"),
+                    "give h (ellipsoidal) or orthometric, not both",
+                ))
             }
-            (None, None) => return Err(err(&format!("{field}.h"), "missing (h ellipsoidal, or orthometric)")),
+            (None, None) => {
+                return Err(err(
+                    &format!("{field}.h"),
+                    "missing (h ellipsoidal, or orthometric)",
+                ))
+            }
         };
         Ok(Geodetic::new(p.lat, p.lon, h))
     }
@@ -243,9 +272,14 @@ impl Datums {
             _ => match self.vertical.get(name) {
                 Some(&offset_m) => Ok(HeightRef::AboveDatum { offset_m }),
                 None => {
-                    let known: Vec<&str> =
-                        ["ellipsoid", "geoid"].into_iter().chain(self.vertical.keys().map(String::as_str)).collect();
-                    Err(err("surface.datum", format!("unknown datum {name:?} (known: {})", known.join(", "))))
+                    let known: Vec<&str> = ["ellipsoid", "geoid"]
+                        .into_iter()
+                        .chain(self.vertical.keys().map(String::as_str))
+                        .collect();
+                    Err(err(
+                        "surface.datum",
+                        format!("unknown datum {name:?} (known: {})", known.join(", ")),
+                    ))
                 }
             },
         }
@@ -359,18 +393,31 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
     });
     let height_m = match (s.height, s.level, s.datum.as_deref()) {
         (Some(_), Some(_), _) => {
-            return Err(err("surface.level", "give height (ellipsoidal) or level (above a datum), not both"))
+            return Err(err(
+                "surface.level",
+                "give height (ellipsoidal) or level (above a datum), not both",
+            ))
         }
         (Some(_), None, Some(_)) => {
-            return Err(err("surface.datum", "a datum goes with level, not with height (ellipsoidal)"))
+            return Err(err(
+                "surface.datum",
+                "a datum goes with level, not with height (ellipsoidal)",
+            ))
         }
         (h, None, None) => h,
         (None, None, Some(_)) => {
-            return Err(err("surface.level", "missing: surface.datum names the datum of a level"))
+            return Err(err(
+                "surface.level",
+                "missing: surface.datum names the datum of a level",
+            ))
         }
         (None, Some(level), datum) => {
             let reference = datums.reference(datum.unwrap_or("geoid"))?;
-            let n = if reference.needs_undulation() { datums.undulation("surface.level")? } else { 0.0 };
+            let n = if reference.needs_undulation() {
+                datums.undulation("surface.level")?
+            } else {
+                0.0
+            };
             Some(reference.to_ellipsoidal(level, n))
         }
     };
@@ -387,7 +434,12 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
         refraction: s.refraction.unwrap_or(0.0),
     };
     Ok(Parsed {
-        config: CameraConfig { ellipsoid, lens, pose: Pose { camera, attitude }, surface },
+        config: CameraConfig {
+            ellipsoid,
+            lens,
+            pose: Pose { camera, attitude },
+            surface,
+        },
         undulation: datums.n,
     })
 }
@@ -405,9 +457,12 @@ pub fn load(path: &Path) -> Result<(Camera, String), FileError> {
 }
 
 /// [`load`], also returning the geoid undulation the file used, if any.
-pub fn load_with_undulation(path: &Path) -> Result<(Camera, String, Option<Undulation>), FileError> {
+pub fn load_with_undulation(
+    path: &Path,
+) -> Result<(Camera, String, Option<Undulation>), FileError> {
     let in_file = |e: FileError| FileError(format!("{}: {e}", path.display()));
-    let text = std::fs::read_to_string(path).map_err(|e| FileError(format!("{}: {e}", path.display())))?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| FileError(format!("{}: {e}", path.display())))?;
     let parsed = parse_file(&text, path.parent()).map_err(in_file)?;
     let camera = Camera::new(&parsed.config).map_err(|e| in_file(FileError(e.to_string())))?;
     Ok((camera, text, parsed.undulation))
@@ -445,16 +500,14 @@ target = { lat = 54.5420, lon = 18.5900, h = 31.4 }
 
     #[test]
     fn unknown_keys_are_named() {
-        let e = with("focal = 3").err().expect("rejected").0;
+        let e = with("focal = 3").expect_err("rejected").0;
         assert!(e.contains("focal"), "{e}");
         let e = load_str(&GDYNIA.replace("[pose]", "[pose]\nyawn = 3"))
-            .err()
-            .expect("rejected")
+            .expect_err("rejected")
             .0;
         assert!(e.contains("yawn"), "{e}");
         let e = load_str(&format!("{GDYNIA}\n[surface]\nhieght = 3\n"))
-            .err()
-            .expect("rejected")
+            .expect_err("rejected")
             .0;
         assert!(e.contains("hieght"), "{e}");
     }
@@ -462,13 +515,11 @@ target = { lat = 54.5420, lon = 18.5900, h = 31.4 }
     #[test]
     fn width_must_be_an_integer_and_cx_is_required() {
         let e = load_str(&GDYNIA.replace("width = 1920", "width = 1920.0"))
-            .err()
-            .expect("rejected")
+            .expect_err("rejected")
             .0;
         assert!(e.starts_with("camera.width"), "{e}");
         let e = load_str(&GDYNIA.replace("cx = 959.5\n", ""))
-            .err()
-            .expect("rejected")
+            .expect_err("rejected")
             .0;
         assert!(e.contains("cx"), "{e}");
     }
@@ -482,14 +533,12 @@ target = { lat = 54.5420, lon = 18.5900, h = 31.4 }
         );
         let t = format!("[ellipsoid]\nname = \"WGS84\"\na = 6378137.0\ninv_f = 298.0\n{GDYNIA}");
         assert!(load_str(&t)
-            .err()
-            .expect("rejected")
+            .expect_err("rejected")
             .0
             .starts_with("ellipsoid.name"));
         let t = format!("[ellipsoid]\nname = \"Clarke\"\n{GDYNIA}");
         assert!(load_str(&t)
-            .err()
-            .expect("rejected")
+            .expect_err("rejected")
             .0
             .starts_with("ellipsoid.name"));
         let t = format!("[ellipsoid]\na = 6377397.155\ninv_f = 299.1528128\n{GDYNIA}");
@@ -505,14 +554,12 @@ target = { lat = 54.5420, lon = 18.5900, h = 31.4 }
         assert!(load_str(&explicit).is_ok());
         let both = GDYNIA.replace("[pose]", "[pose]\nyaw = 3.0\npitch = -1.0");
         assert!(load_str(&both)
-            .err()
-            .expect("rejected")
+            .expect_err("rejected")
             .0
             .starts_with("pose.target"));
         let no_pitch = explicit.replace("pitch = -1.2", "");
         assert!(load_str(&no_pitch)
-            .err()
-            .expect("rejected")
+            .expect_err("rejected")
             .0
             .starts_with("pose.pitch"));
     }
@@ -520,26 +567,22 @@ target = { lat = 54.5420, lon = 18.5900, h = 31.4 }
     #[test]
     fn validation_errors_name_the_field() {
         let e = load_str(&GDYNIA.replace("fx = 2200.0", "fx = -1.0"))
-            .err()
-            .expect("rejected")
+            .expect_err("rejected")
             .0;
         assert!(e.starts_with("camera.fx"), "{e}");
         let e = load_str(&format!("{GDYNIA}\n[surface]\nrefraction = 1.2\n"))
-            .err()
-            .expect("rejected")
+            .expect_err("rejected")
             .0;
         assert!(e.starts_with("surface.refraction"), "{e}");
         let e = load_str(&GDYNIA.replace(
             "distortion = [-0.12, 0.03, 0.0, 0.0, 0.0]",
             "distortion = [1,2,3,4,5,6,7,8,9]",
         ))
-        .err()
-        .expect("rejected")
+        .expect_err("rejected")
         .0;
         assert!(e.starts_with("camera.distortion"), "{e}");
         let e = load_str(&format!("{GDYNIA}\n[surface]\nmodel = \"sphere\"\n"))
-            .err()
-            .expect("rejected")
+            .expect_err("rejected")
             .0;
         assert!(e.starts_with("surface.model"), "{e}");
     }
@@ -551,7 +594,7 @@ target = { lat = 54.5420, lon = 18.5900, h = 31.4 }
             "x = ",
             &GDYNIA.replace("width = 1920", "width = \"wide\""),
         ] {
-            let e = load_str(bad).err().expect("rejected").0;
+            let e = load_str(bad).expect_err("rejected").0;
             assert!(!e.contains('\n'), "{e}");
         }
     }

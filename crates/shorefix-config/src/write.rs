@@ -34,7 +34,12 @@ pub fn to_toml(config: &CameraConfig, uncertainty: Option<&Sigmas>, comment: &st
     } else if e == Ellipsoid::GRS80 {
         s.push_str("[ellipsoid]\nname = \"GRS80\"\n\n");
     } else {
-        let _ = writeln!(s, "[ellipsoid]\na = {}\ninv_f = {}\n", num(e.a()), num(e.inv_f()));
+        let _ = writeln!(
+            s,
+            "[ellipsoid]\na = {}\ninv_f = {}\n",
+            num(e.a()),
+            num(e.inv_f())
+        );
     }
     let l = config.lens;
     let _ = writeln!(

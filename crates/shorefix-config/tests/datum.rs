@@ -34,8 +34,15 @@ fn orthometric_and_datum_levels_equal_the_ellipsoidal_result() {
             let level = 0.8;
             let h_water = level + z + n;
             let h_cam = 73.0;
-            let direct = camera("", &format!("h = {h_cam:?}"), &format!("h = {h_water:?}"), &format!("height = {h_water:?}"));
-            let datum = format!("[datum]\ngeoid_undulation = {n:?}\nvertical = {{ LAT = -0.52, CD = 0.31 }}");
+            let direct = camera(
+                "",
+                &format!("h = {h_cam:?}"),
+                &format!("h = {h_water:?}"),
+                &format!("height = {h_water:?}"),
+            );
+            let datum = format!(
+                "[datum]\ngeoid_undulation = {n:?}\nvertical = {{ LAT = -0.52, CD = 0.31 }}"
+            );
             let given = camera(
                 &datum,
                 &format!("orthometric = {:?}", h_cam - n),
@@ -44,10 +51,18 @@ fn orthometric_and_datum_levels_equal_the_ellipsoidal_result() {
             );
             let a = load_str(&direct).expect("direct");
             let b = load_str(&given).unwrap_or_else(|e| panic!("{e}"));
-            assert!((a.surface_height() - b.surface_height()).abs() < 1e-12, "{} vs {}", a.surface_height(), b.surface_height());
+            assert!(
+                (a.surface_height() - b.surface_height()).abs() < 1e-12,
+                "{} vs {}",
+                a.surface_height(),
+                b.surface_height()
+            );
             for &(u, v) in &[(960.0, 700.0), (100.25, 1000.5), (1800.0, 560.0)] {
                 let (fa, fb) = (a.locate(u, v).expect("sea"), b.locate(u, v).expect("sea"));
-                assert!((fa.east_m - fb.east_m).abs() < 1e-6 && (fa.north_m - fb.north_m).abs() < 1e-6, "N {n} {datum_name}: {fa:?} vs {fb:?}");
+                assert!(
+                    (fa.east_m - fb.east_m).abs() < 1e-6 && (fa.north_m - fb.north_m).abs() < 1e-6,
+                    "N {n} {datum_name}: {fa:?} vs {fb:?}"
+                );
                 assert!((fa.h_m - fb.h_m).abs() < 1e-6);
             }
         }
@@ -56,8 +71,14 @@ fn orthometric_and_datum_levels_equal_the_ellipsoidal_result() {
 
 #[test]
 fn geoid_grid_gives_n_at_the_camera() {
-    let text = camera("[datum]\ngeoid_grid = \"egm96_15.gtx\"", "orthometric = 43.92", "h = 31.4", "level = 0.0\ndatum = \"geoid\"");
-    let parsed = parse_file(&text, None).expect("egm96_15.gtx from proj-data (installed by scripts/test)");
+    let text = camera(
+        "[datum]\ngeoid_grid = \"egm96_15.gtx\"",
+        "orthometric = 43.92",
+        "h = 31.4",
+        "level = 0.0\ndatum = \"geoid\"",
+    );
+    let parsed =
+        parse_file(&text, None).expect("egm96_15.gtx from proj-data (installed by scripts/test)");
     let u = parsed.undulation.expect("undulation");
     let grid = shorefix_geoid::Grid::find("egm96_15.gtx", None).expect("grid");
     assert_eq!(u.n_m, grid.undulation(54.5330, 18.5630).expect("N"));
@@ -68,22 +89,70 @@ fn geoid_grid_gives_n_at_the_camera() {
 
 #[track_caller]
 fn fails(text: &str, field: &str) {
-    let e = load_str(text).err().unwrap_or_else(|| panic!("accepted; expected an error naming {field}")).0;
+    let e = load_str(text)
+        .err()
+        .unwrap_or_else(|| panic!("accepted; expected an error naming {field}"))
+        .0;
     assert!(e.starts_with(field), "{e} does not start with {field}");
 }
 
 #[test]
 fn bad_datums_are_named() {
     let n = "[datum]\ngeoid_undulation = 29.0\nvertical = { LAT = -0.5 }";
-    fails(&camera(n, "h = 73.0", "h = 31.4", "level = 0.5\ndatum = \"MLLW\""), "surface.datum");
-    fails(&camera("", "h = 73.0", "h = 31.4", "level = 0.5"), "surface.level");
-    fails(&camera("", "orthometric = 44.0", "h = 31.4", ""), "pose.camera.orthometric");
-    fails(&camera(n, "h = 73.0, orthometric = 44.0", "h = 31.4", ""), "pose.camera.h");
-    fails(&camera(n, "h = 73.0", "h = 31.4", "level = 0.5\nheight = 31.4"), "surface.level");
-    fails(&camera(n, "h = 73.0", "h = 31.4", "datum = \"LAT\""), "surface.level");
-    fails(&camera("[datum]\ngeoid_undulation = 29.0\ngeoid_grid = \"egm96_15.gtx\"", "h = 73.0", "h = 31.4", ""), "datum.geoid_grid");
-    fails(&camera("[datum]\ngeoid_grid = \"nowhere.gtx\"", "h = 73.0", "h = 31.4", ""), "datum.geoid_grid");
-    fails(&camera("[datum]\ngeoid_undulation = 29.0\nwhatever = 1", "h = 73.0", "h = 31.4", ""), "datum");
+    fails(
+        &camera(n, "h = 73.0", "h = 31.4", "level = 0.5\ndatum = \"MLLW\""),
+        "surface.datum",
+    );
+    fails(
+        &camera("", "h = 73.0", "h = 31.4", "level = 0.5"),
+        "surface.level",
+    );
+    fails(
+        &camera("", "orthometric = 44.0", "h = 31.4", ""),
+        "pose.camera.orthometric",
+    );
+    fails(
+        &camera(n, "h = 73.0, orthometric = 44.0", "h = 31.4", ""),
+        "pose.camera.h",
+    );
+    fails(
+        &camera(n, "h = 73.0", "h = 31.4", "level = 0.5\nheight = 31.4"),
+        "surface.level",
+    );
+    fails(
+        &camera(n, "h = 73.0", "h = 31.4", "datum = \"LAT\""),
+        "surface.level",
+    );
+    fails(
+        &camera(
+            "[datum]\ngeoid_undulation = 29.0\ngeoid_grid = \"egm96_15.gtx\"",
+            "h = 73.0",
+            "h = 31.4",
+            "",
+        ),
+        "datum.geoid_grid",
+    );
+    fails(
+        &camera(
+            "[datum]\ngeoid_grid = \"nowhere.gtx\"",
+            "h = 73.0",
+            "h = 31.4",
+            "",
+        ),
+        "datum.geoid_grid",
+    );
+    fails(
+        &camera(
+            "[datum]\ngeoid_undulation = 29.0\nwhatever = 1",
+            "h = 73.0",
+            "h = 31.4",
+            "",
+        ),
+        "datum",
+    );
     // A level at or above the camera: 73 m ellipsoidal camera, water at 45 + 29 = 74 m.
-    fails(&camera(n, "h = 73.0", "h = 31.4", "level = 45.0\ndatum = \"geoid\""), "pose.camera.h");
+    fails(
+        &camera(n, "h = 73.0", "h = 31.4", "level = 45.0\ndatum = \"geoid\""),
+        "pose.camera.h",
+    );
 }

@@ -125,7 +125,10 @@ impl Path {
     #[inline]
     pub fn at_and_tangent(&self, s: f64) -> (DVec3, DVec3) {
         let [a, b, a1, b1, ..] = self.coeffs(s);
-        (self.origin + a * self.dir + b * self.bend, a1 * self.dir + b1 * self.bend)
+        (
+            self.origin + a * self.dir + b * self.bend,
+            a1 * self.dir + b1 * self.bend,
+        )
     }
 
     /// P(s), ECEF metres.

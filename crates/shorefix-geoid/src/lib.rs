@@ -61,7 +61,10 @@ impl Grid {
     /// file and what is wrong.
     pub fn open(path: &Path) -> Result<Self, GeoidError> {
         let bad = |what: &str| GeoidError(format!("{}: {what}", path.display()));
-        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
         match ext.as_deref() {
             Some("gtx") => Self::open_gtx(path),
             Some("tif" | "tiff") => Self::open_geotiff(path),
@@ -86,13 +89,22 @@ impl Grid {
         };
         let (mut lat0, mut lon0, dlat, dlon) = (f64_at(0)?, f64_at(8)?, f64_at(16)?, f64_at(24)?);
         let (rows, cols) = (i32_at(32)?, i32_at(36)?);
-        if !(dlat > 0.0 && dlon > 0.0 && lat0.is_finite() && lon0.is_finite() && rows >= 2 && cols >= 2) {
+        if !(dlat > 0.0
+            && dlon > 0.0
+            && lat0.is_finite()
+            && lon0.is_finite()
+            && rows >= 2
+            && cols >= 2)
+        {
             return Err(bad("invalid GTX header"));
         }
         let (rows, cols) = (rows as usize, cols as usize);
         let expected = 40 + rows * cols * 4;
         if bytes.len() != expected {
-            return Err(bad(&format!("size {} bytes, header says {expected}", bytes.len())));
+            return Err(bad(&format!(
+                "size {} bytes, header says {expected}",
+                bytes.len()
+            )));
         }
         let values: Vec<f32> = bytes
             .get(40..)
@@ -106,7 +118,9 @@ impl Grid {
         if lat0 < -90.0 - GLOBAL_TOL_DEG {
             lat0 = -90.0;
         }
-        Ok(Self::from_parts(path, lat0, lon0, dlat, dlon, rows, cols, values, NODATA))
+        Ok(Self::from_parts(
+            path, lat0, lon0, dlat, dlon, rows, cols, values, NODATA,
+        ))
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -122,7 +136,18 @@ impl Grid {
         nodata: f32,
     ) -> Self {
         let global = cols as f64 * dlon > 360.0 - GLOBAL_TOL_DEG;
-        Self { path: path.to_path_buf(), lat0, lon0, dlat, dlon, rows, cols, values, global, nodata }
+        Self {
+            path: path.to_path_buf(),
+            lat0,
+            lon0,
+            dlat,
+            dlon,
+            rows,
+            cols,
+            values,
+            global,
+            nodata,
+        }
     }
 
     fn open_geotiff(path: &Path) -> Result<Self, GeoidError> {
@@ -130,11 +155,13 @@ impl Grid {
         use tiff::tags::Tag;
         let bad = |what: String| GeoidError(format!("{}: {what}", path.display()));
         let file = std::fs::File::open(path).map_err(|e| bad(e.to_string()))?;
-        let mut dec = Decoder::new(std::io::BufReader::new(file)).map_err(|e| bad(format!("not a TIFF: {e}")))?;
+        let mut dec = Decoder::new(std::io::BufReader::new(file))
+            .map_err(|e| bad(format!("not a TIFF: {e}")))?;
         let (cols, rows) = dec.dimensions().map_err(|e| bad(e.to_string()))?;
         let (cols, rows) = (cols as usize, rows as usize);
         let f64s = |dec: &mut Decoder<_>, tag: u16, name: &str| -> Result<Vec<f64>, GeoidError> {
-            dec.get_tag_f64_vec(Tag::Unknown(tag)).map_err(|_| bad(format!("missing GeoTIFF {name}")))
+            dec.get_tag_f64_vec(Tag::Unknown(tag))
+                .map_err(|_| bad(format!("missing GeoTIFF {name}")))
         };
         let scale = f64s(&mut dec, 33550, "ModelPixelScaleTag")?;
         let tie = f64s(&mut dec, 33922, "ModelTiepointTag")?;
@@ -144,7 +171,10 @@ impl Grid {
         // GeoKey directory: [version, rev, minor, count, (key, loc, n, value)…];
         // GTRasterTypeGeoKey 1025: 1 = PixelIsArea (default), 2 = PixelIsPoint.
         let keys = dec.get_tag_u32_vec(Tag::Unknown(34735)).unwrap_or_default();
-        let is_point = keys.chunks_exact(4).skip(1).any(|k| k[0] == 1025 && k[1] == 0 && k[3] == 2);
+        let is_point = keys
+            .chunks_exact(4)
+            .skip(1)
+            .any(|k| k[0] == 1025 && k[1] == 0 && k[3] == 2);
         let half = if is_point { 0.0 } else { 0.5 };
         let nodata = dec
             .get_tag_ascii_string(Tag::Unknown(42113))
@@ -162,10 +192,17 @@ impl Grid {
             return Err(bad("invalid grid geometry".into()));
         }
         // Southern row first, like GTX.
-        let values: Vec<f32> = north_up.chunks_exact(cols).rev().flatten().copied().collect();
+        let values: Vec<f32> = north_up
+            .chunks_exact(cols)
+            .rev()
+            .flatten()
+            .copied()
+            .collect();
         let lon0 = tx + (half - ti) * sx;
         let lat0 = ty - ((rows - 1) as f64 + half - tj) * sy;
-        Ok(Self::from_parts(path, lat0, lon0, sy, sx, rows, cols, values, nodata))
+        Ok(Self::from_parts(
+            path, lat0, lon0, sy, sx, rows, cols, values, nodata,
+        ))
     }
 
     /// Finds a grid by file name the way PROJ does: the name as given (absolute
@@ -213,7 +250,10 @@ impl Grid {
     /// next to a no-data node.
     pub fn undulation(&self, lat_deg: f64, lon_deg: f64) -> Result<f64, GeoidError> {
         let outside = || {
-            GeoidError(format!("{}: ({lat_deg}, {lon_deg}) is outside the grid or on no-data nodes", self.path.display()))
+            GeoidError(format!(
+                "{}: ({lat_deg}, {lon_deg}) is outside the grid or on no-data nodes",
+                self.path.display()
+            ))
         };
         if !(lat_deg.is_finite() && lon_deg.is_finite()) {
             return Err(outside());
@@ -225,7 +265,11 @@ impl Grid {
         }
         let x = lon / self.dlon;
         let last_row = (self.rows - 1) as f64;
-        let last_col = if self.global { self.cols as f64 } else { (self.cols - 1) as f64 };
+        let last_col = if self.global {
+            self.cols as f64
+        } else {
+            (self.cols - 1) as f64
+        };
         if !(y >= -1e-9 && y <= last_row + 1e-9 && x >= -1e-9 && x <= last_col + 1e-9) {
             return Err(outside());
         }
@@ -233,13 +277,24 @@ impl Grid {
         let x = x.clamp(0.0, last_col);
         // The cell's lower-left node; at the last row/column use the cell below/left.
         let j = (y.floor() as usize).min(self.rows - 2);
-        let i = (x.floor() as usize).min(if self.global { self.cols - 1 } else { self.cols - 2 });
+        let i = (x.floor() as usize).min(if self.global {
+            self.cols - 1
+        } else {
+            self.cols - 2
+        });
         let (fy, fx) = (y - j as f64, x - i as f64);
-        let i1 = if self.global { (i + 1) % self.cols } else { i + 1 };
+        let i1 = if self.global {
+            (i + 1) % self.cols
+        } else {
+            i + 1
+        };
         let v00 = self.node(j, i).ok_or_else(outside)?;
         let v10 = self.node(j, i1).ok_or_else(outside)?;
         let v01 = self.node(j + 1, i).ok_or_else(outside)?;
         let v11 = self.node(j + 1, i1).ok_or_else(outside)?;
-        Ok((1.0 - fx) * (1.0 - fy) * v00 + fx * (1.0 - fy) * v10 + (1.0 - fx) * fy * v01 + fx * fy * v11)
+        Ok((1.0 - fx) * (1.0 - fy) * v00
+            + fx * (1.0 - fy) * v10
+            + (1.0 - fx) * fy * v01
+            + fx * fy * v11)
     }
 }

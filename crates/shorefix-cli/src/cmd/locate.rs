@@ -32,13 +32,16 @@ pub fn run(args: Args) -> Result<(), CliError> {
             "U V: pixel coordinates must be finite numbers, got {bad}"
         )));
     }
-    let (camera, _) = super::load_camera(&args.camera)?;
+    let (camera, text) = super::load_camera(&args.camera)?;
+    let sigmas = shorefix_config::uncertainty(&text)
+        .map_err(|e| CliError(format!("{}: {e}", args.camera.display())))?;
     let lines: Vec<LocateLine> = args
         .pixels
         .chunks_exact(2)
         .map(|p| {
             let (u, v) = (p[0], p[1]);
-            LocateLine::new(u, v, camera.locate(u, v))
+            let unc = sigmas.and_then(|s| camera.locate_with_uncertainty(u, v, &s).ok());
+            LocateLine::new(u, v, camera.locate(u, v)).with_uncertainty(unc.map(|x| x.1))
         })
         .collect();
     output::print_locate(&lines, args.json)

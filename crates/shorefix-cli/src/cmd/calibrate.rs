@@ -1,0 +1,461 @@
+//! `shorefix calibrate CAMERA.toml POINTS.csv [--free height,position,focal,k1] -o CALIBRATED.toml`.
+//!
+//! ## The points file (CSV)
+//!
+//! One point per line, fields separated by commas (spaces around them are
+//! ignored); blank lines and lines starting with `#` are skipped.
+//!
+//! | row | meaning |
+//! |---|---|
+//! | `u,v,lat,lon,h` | a control point: pixel (u right, v down, top-left pixel centre (0, 0)) and its geodetic position (degrees; h ellipsoidal metres) |
+//! | `u,v,lat,lon,h,sigma_px` | the same with the pixel's 1σ (pixels, > 0) |
+//! | `u,v,horizon` | a pixel on the visible sea horizon |
+//! | `u,v,horizon,sigma_px` | the same with its 1σ across the horizon |
+//!
+//! An optional header line `u,v,lat,lon,h` or `u,v,lat,lon,h,sigma_px` may come
+//! first. A point without σ gets 1 px; the parameters' σ are scaled by the
+//! a-posteriori variance factor, so only the ratios of the σ matter. A bad
+//! line is an error naming its line number ("row", 1-based, counting every
+//! line of the file) and the column (1-based, with its name).
+//!
+//! ## The written camera file
+//!
+//! The input camera with the explicit pose (yaw, pitch, roll, and the camera
+//! position if freed), fx/fy and k1 if freed, the surface height written out,
+//! every height ellipsoidal, and an `[uncertainty]` table: `sigma_yaw`,
+//! `sigma_pitch`, `sigma_roll` (and `sigma_camera_h` if the height was freed)
+//! from the calibration; `sigma_px` = s₀ × the RMS of the points' σ (the pixel
+//! σ the residuals show); `sigma_water` and an unfreed `sigma_camera_h` kept
+//! from the input's `[uncertainty]` table, else 0. Written atomically (a
+//! temporary file in the same folder, then renamed).
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+use shorefix_core::calibrate::{calibrate, ControlPoint, Free, HorizonPoint, Options, Residual};
+use shorefix_core::{Geodetic, Sigmas};
+
+use crate::CliError;
+
+/// A parameter `--free` can release.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FreeParam {
+    /// The camera's ellipsoidal height.
+    Height,
+    /// The camera's full position (east, north, height).
+    Position,
+    /// The focal length (fx and fy scaled together).
+    Focal,
+    /// The first radial distortion coefficient.
+    K1,
+}
+
+/// Arguments of `calibrate`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Camera file (TOML, SPEC §3): the start pose and everything held fixed.
+    pub camera: PathBuf,
+    /// Points file (CSV): `u,v,lat,lon,h[,sigma_px]` control points and
+    /// `u,v,horizon[,sigma_px]` horizon points.
+    pub points: PathBuf,
+    /// Parameters to solve besides yaw, pitch and roll (comma-separated).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub free: Vec<FreeParam>,
+    /// Where to write the calibrated camera file.
+    #[arg(short = 'o', long = "output", value_name = "CALIBRATED.toml")]
+    pub output: PathBuf,
+    /// One JSON object per point, then one with the parameters, instead of tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The points of a points file, with the line each came from.
+#[derive(Debug, Default)]
+pub struct Points {
+    /// Control points, in file order.
+    pub control: Vec<ControlPoint>,
+    /// Line numbers (1-based) of the control points.
+    pub control_rows: Vec<usize>,
+    /// Horizon points, in file order.
+    pub horizon: Vec<HorizonPoint>,
+    /// Line numbers (1-based) of the horizon points.
+    pub horizon_rows: Vec<usize>,
+}
+
+const COLUMNS: [&str; 6] = ["u", "v", "lat", "lon", "h", "sigma_px"];
+
+/// Reads a points file (see the module docs); errors name the file, the row
+/// and the column.
+pub fn read_points(path: &Path) -> Result<Points, CliError> {
+    let text =
+        std::fs::read_to_string(path).map_err(|e| CliError(format!("{}: {e}", path.display())))?;
+    parse_points(&text).map_err(|e| CliError(format!("{}: {e}", path.display())))
+}
+
+/// Parses points-file text.
+pub fn parse_points(text: &str) -> Result<Points, String> {
+    let mut pts = Points::default();
+    let mut first = true;
+    for (i, line) in text.lines().enumerate() {
+        let row = i + 1;
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        if first {
+            first = false;
+            if fields.first().is_some_and(|f| f.eq_ignore_ascii_case("u")) {
+                let ok = (fields.len() == 5 || fields.len() == 6)
+                    && fields
+                        .iter()
+                        .zip(COLUMNS)
+                        .all(|(f, c)| f.eq_ignore_ascii_case(c));
+                if !ok {
+                    return Err(format!(
+                        "row {row}: the header must be u,v,lat,lon,h or u,v,lat,lon,h,sigma_px, got {line:?}"
+                    ));
+                }
+                continue;
+            }
+        }
+        let num = |col: usize| -> Result<f64, String> {
+            let name = COLUMNS.get(col).copied().unwrap_or("?");
+            let text = fields.get(col).copied().unwrap_or("");
+            match text.parse::<f64>() {
+                Ok(x) if x.is_finite() => Ok(x),
+                _ => Err(format!(
+                    "row {row}, column {} ({name}): not a finite number: {text:?}",
+                    col + 1
+                )),
+            }
+        };
+        let sigma = |col: usize| -> Result<Option<f64>, String> {
+            if fields.len() <= col {
+                return Ok(None);
+            }
+            let s = num(col)?;
+            if s <= 0.0 {
+                return Err(format!(
+                    "row {row}, column {} (sigma_px): must be greater than 0, got {s}",
+                    col + 1
+                ));
+            }
+            Ok(Some(s))
+        };
+        let is_horizon = fields
+            .get(2)
+            .is_some_and(|f| f.eq_ignore_ascii_case("horizon"));
+        if is_horizon {
+            if !(fields.len() == 3 || fields.len() == 4) {
+                return Err(format!(
+                    "row {row}: a horizon row is u,v,horizon[,sigma_px], got {} columns",
+                    fields.len()
+                ));
+            }
+            pts.horizon.push(HorizonPoint {
+                u: num(0)?,
+                v: num(1)?,
+                sigma_px: sigma(3)?,
+            });
+            pts.horizon_rows.push(row);
+            continue;
+        }
+        if !(fields.len() == 5 || fields.len() == 6) {
+            return Err(format!(
+                "row {row}: expected u,v,lat,lon,h[,sigma_px] or u,v,horizon[,sigma_px], got {} columns",
+                fields.len()
+            ));
+        }
+        let (u, v, lat, lon, h) = (num(0)?, num(1)?, num(2)?, num(3)?, num(4)?);
+        if !(-90.0..=90.0).contains(&lat) {
+            return Err(format!(
+                "row {row}, column 3 (lat): must be in [-90, 90], got {lat}"
+            ));
+        }
+        pts.control.push(ControlPoint {
+            u,
+            v,
+            point: Geodetic::new(lat, lon, h),
+            sigma_px: sigma(5)?,
+        });
+        pts.control_rows.push(row);
+    }
+    Ok(pts)
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file beside it, flushed
+/// to disk, then renamed over `path`.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    let name = path
+        .file_name()
+        .ok_or_else(|| CliError(format!("{}: not a file name", path.display())))?;
+    let tmp = path.with_file_name(format!(
+        ".{}.tmp{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = std::fs::File::create(&tmp)
+        .and_then(|mut f| f.write_all(bytes).and_then(|()| f.sync_all()))
+        .and_then(|()| std::fs::rename(&tmp, path));
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(CliError(format!("{}: {e}", path.display())));
+    }
+    Ok(())
+}
+
+#[derive(Serialize)]
+struct PointJson {
+    row: usize,
+    kind: &'static str,
+    u: f64,
+    v: f64,
+    du: f64,
+    dv: f64,
+    px: f64,
+    metres: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct SummaryJson {
+    yaw: f64,
+    sigma_yaw: f64,
+    pitch: f64,
+    sigma_pitch: f64,
+    roll: f64,
+    sigma_roll: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    lat: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sigma_east: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    lon: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sigma_north: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    camera_h: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sigma_camera_h: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    fx: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sigma_fx: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    k1: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sigma_k1: Option<f64>,
+    rms_px: f64,
+    sigma0: f64,
+    iterations: usize,
+    output: String,
+}
+
+/// Runs `calibrate`.
+pub fn run(args: Args) -> Result<(), CliError> {
+    let (camera, text) = super::load_camera(&args.camera)?;
+    let input_sigmas = shorefix_config::uncertainty(&text)
+        .map_err(|e| CliError(format!("{}: {e}", args.camera.display())))?;
+    let pts = read_points(&args.points)?;
+    let free = Free {
+        height: args.free.contains(&FreeParam::Height),
+        position: args.free.contains(&FreeParam::Position),
+        focal: args.free.contains(&FreeParam::Focal),
+        k1: args.free.contains(&FreeParam::K1),
+    };
+    let options = Options {
+        free,
+        ..Options::default()
+    };
+    let mut residuals = vec![Residual::default(); pts.control.len() + pts.horizon.len()];
+    let rows: Vec<usize> = pts
+        .control_rows
+        .iter()
+        .chain(&pts.horizon_rows)
+        .copied()
+        .collect();
+    let cal = calibrate(
+        camera.config(),
+        &pts.control,
+        &pts.horizon,
+        &options,
+        &mut residuals,
+    )
+    .map_err(|e| {
+        use shorefix_core::calibrate::CalibrateError as E;
+        // Name the file's rows rather than the solver's point indices.
+        let row = |i: usize| rows.get(i).copied().unwrap_or(0);
+        let msg = match e {
+            E::InvalidPoint { index } | E::PointNotVisible { index } => {
+                format!("row {}: {}", row(index), e)
+            }
+            E::CoincidentPoints { first, second } => {
+                format!(
+                    "rows {} and {}: the points coincide",
+                    row(first),
+                    row(second)
+                )
+            }
+            _ => e.to_string(),
+        };
+        CliError(format!("{}: {msg}", args.points.display()))
+    })?;
+
+    // The written file's [uncertainty] table.
+    let sig_rms = {
+        let all: Vec<f64> = pts
+            .control
+            .iter()
+            .map(|p| p.sigma_px)
+            .chain(pts.horizon.iter().map(|p| p.sigma_px))
+            .map(|s| s.unwrap_or(options.default_sigma_px))
+            .collect();
+        (all.iter().map(|s| s * s).sum::<f64>() / all.len() as f64).sqrt()
+    };
+    let kept = input_sigmas.unwrap_or_default();
+    let sigmas = Sigmas {
+        px: cal.sigma0 * sig_rms,
+        yaw_deg: cal.sigma.yaw_deg,
+        pitch_deg: cal.sigma.pitch_deg,
+        roll_deg: cal.sigma.roll_deg,
+        camera_h_m: cal.sigma.camera_h_m.unwrap_or(kept.camera_h_m),
+        water_m: kept.water_m,
+    };
+    let mut freed = vec!["yaw", "pitch", "roll"];
+    for (on, name) in [
+        (free.position, "position"),
+        (free.height && !free.position, "height"),
+        (free.focal, "focal"),
+        (free.k1, "k1"),
+    ] {
+        if on {
+            freed.push(name);
+        }
+    }
+    let comment = format!(
+        "Calibrated by `shorefix calibrate` from {} ({} control points, {} horizon points).\nFree: {}. RMS {:.3} px, s0 {:.3}, {} iterations.",
+        args.points
+            .file_name()
+            .map_or_else(|| args.points.display().to_string(), |n| n.to_string_lossy().into_owned()),
+        pts.control.len(),
+        pts.horizon.len(),
+        freed.join(", "),
+        cal.rms_px,
+        cal.sigma0,
+        cal.iterations
+    );
+    let toml = shorefix_config::to_toml(&cal.config, Some(&sigmas), &comment);
+    // The file must load as what was solved.
+    shorefix_config::load_str(&toml).map_err(|e| CliError(format!("internal: {e}")))?;
+    write_atomic(&args.output, toml.as_bytes())?;
+
+    let kinds = pts
+        .control
+        .iter()
+        .map(|p| ("control", p.u, p.v))
+        .chain(pts.horizon.iter().map(|p| ("horizon", p.u, p.v)));
+    let c = cal.config;
+    let s = cal.sigma;
+    let out = args.output.display().to_string();
+    let mut text = String::new();
+    if args.json {
+        for ((r, (kind, u, v)), row) in residuals.iter().zip(kinds).zip(&rows) {
+            let line = PointJson {
+                row: *row,
+                kind,
+                u,
+                v,
+                du: r.du_px,
+                dv: r.dv_px,
+                px: r.px,
+                metres: r.metres,
+            };
+            text.push_str(&serde_json::to_string(&line)?);
+            text.push('\n');
+        }
+        let pos = free.position;
+        let summary = SummaryJson {
+            yaw: cal.yaw_deg,
+            sigma_yaw: s.yaw_deg,
+            pitch: cal.pitch_deg,
+            sigma_pitch: s.pitch_deg,
+            roll: cal.roll_deg,
+            sigma_roll: s.roll_deg,
+            lat: pos.then_some(c.pose.camera.lat_deg),
+            sigma_east: s.east_m,
+            lon: pos.then_some(c.pose.camera.lon_deg),
+            sigma_north: s.north_m,
+            camera_h: s.camera_h_m.map(|_| c.pose.camera.h_m),
+            sigma_camera_h: s.camera_h_m,
+            fx: s.fx_px.map(|_| c.lens.fx),
+            sigma_fx: s.fx_px,
+            k1: s.k1.map(|_| c.lens.distortion.0[0]),
+            sigma_k1: s.k1,
+            rms_px: cal.rms_px,
+            sigma0: cal.sigma0,
+            iterations: cal.iterations,
+            output: out,
+        };
+        text.push_str(&serde_json::to_string(&summary)?);
+        text.push('\n');
+    } else {
+        text.push_str(&format!(
+            "{:>5}  {:<8} {:>10} {:>10} {:>9} {:>9} {:>8} {:>9}\n",
+            "row", "kind", "u", "v", "du_px", "dv_px", "px", "metres"
+        ));
+        for ((r, (kind, u, v)), row) in residuals.iter().zip(kinds).zip(&rows) {
+            let m = r
+                .metres
+                .map_or_else(|| "-".to_owned(), |m| format!("{m:.3}"));
+            text.push_str(&format!(
+                "{row:>5}  {kind:<8} {u:>10.3} {v:>10.3} {:>9.3} {:>9.3} {:>8.3} {m:>9}\n",
+                r.du_px, r.dv_px, r.px
+            ));
+        }
+        text.push_str(&format!(
+            "\nrms {:.3} px over {} points, s0 {:.3} ({} equations, {} parameters), {} iterations\n\n",
+            cal.rms_px,
+            residuals.len(),
+            cal.sigma0,
+            cal.equations,
+            cal.parameters,
+            cal.iterations
+        ));
+        text.push_str(&format!(
+            "{:<10} {:>16} {:>12}\n",
+            "parameter", "value", "1 sigma"
+        ));
+        let mut row = |name: &str, value: f64, sigma: f64, unit: &str| {
+            text.push_str(&format!("{name:<10} {value:>16.9} {sigma:>12.6} {unit}\n"));
+        };
+        row("yaw", cal.yaw_deg, s.yaw_deg, "deg");
+        row("pitch", cal.pitch_deg, s.pitch_deg, "deg");
+        row("roll", cal.roll_deg, s.roll_deg, "deg");
+        if let (Some(se), Some(sn)) = (s.east_m, s.north_m) {
+            row("lat", c.pose.camera.lat_deg, se, "m (east)");
+            row("lon", c.pose.camera.lon_deg, sn, "m (north)");
+        }
+        if let Some(sh) = s.camera_h_m {
+            row("camera_h", c.pose.camera.h_m, sh, "m");
+        }
+        if let Some(sf) = s.fx_px {
+            row("fx", c.lens.fx, sf, "px");
+            row("fy", c.lens.fy, sf * c.lens.fy / c.lens.fx, "px");
+        }
+        if let Some(sk) = s.k1 {
+            row("k1", c.lens.distortion.0[0], sk, "");
+        }
+        text.push_str(&format!("\nwrote {out}\n"));
+    }
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(CliError(format!("stdout: {e}")))
+        }
+        _ => Ok(()),
+    }
+}

@@ -1,0 +1,370 @@
+//! `shorefix lut CAMERA.toml -o MAP.exr [--backend auto|gpu|cpu] [--compression …]
+//! [--water-levels L1,L2,…]`: the full-frame lookup map of SPEC §4.
+//!
+//! stderr: which backend ran (and why, for `auto`), and a progress bar when
+//! stderr is a terminal. stdout: one summary line (pixels, valid fraction,
+//! range min/max, time); with `--water-levels`, one line per level and then
+//! the summary line.
+//!
+//! ## Maps that follow the tide (issue 6)
+//!
+//! `--water-levels L1,L2,…` writes one multi-part EXR with one part per level
+//! (same seven channels each), each part made with the camera's surface at
+//! that level ([`shorefix_lut::write_exr_levels`]; parts are generated and
+//! written one at a time, so memory stays one level's map). The levels are
+//! in the camera file's own convention for the surface height:
+//!
+//! * the file gives `[surface] level = … datum = "D"` (D defaults to
+//!   `geoid`): the levels are levels above datum D, and level L is the
+//!   ellipsoidal height h = L + Z_D + N (`ellipsoid`: h = L; `geoid`:
+//!   h = L + N; a `[datum] vertical` name with offset Z_D above the geoid:
+//!   h = L + Z_D + N; N is the file's geoid undulation) —
+//!   [`shorefix_core::HeightRef`];
+//! * the file gives `[surface] height` or no surface height: the levels are
+//!   ellipsoidal heights, h = L.
+//!
+//! Each part carries `shorefix.level` (L as given) and `shorefix.level_h`
+//! (h). Levels must be finite, strictly increasing and below the camera.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use shorefix_core::{Camera, HeightRef};
+use shorefix_lut::{
+    generate_cpu, write_exr_levels, write_exr_with_progress, Channels, MapCompression, MapLevel,
+};
+
+use crate::CliError;
+
+/// Which generator fills the map.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Backend {
+    /// The GPU if an adapter exists, else the CPU.
+    Auto,
+    /// The GPU (wgpu compute); an error if there is no adapter.
+    Gpu,
+    /// The CPU: the f64 core on all cores.
+    Cpu,
+}
+
+/// Arguments of `lut`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Camera file (TOML, SPEC §3).
+    pub camera: PathBuf,
+    /// The map to write (OpenEXR, SPEC §4); replaced atomically.
+    #[arg(short = 'o', long = "output", value_name = "MAP.exr")]
+    pub output: PathBuf,
+    /// Generator: auto (GPU if an adapter exists, else CPU), gpu or cpu.
+    #[arg(long, value_enum, default_value_t = Backend::Auto)]
+    pub backend: Backend,
+    /// Lossless compression: zip (default), none, rle, zips or piz.
+    #[arg(long, default_value_t = MapCompression::Zip)]
+    pub compression: MapCompression,
+    /// Water levels, metres, comma-separated and strictly increasing: one
+    /// map layer (EXR part) per level. In the camera file's convention for
+    /// the surface: above its `[surface] datum` when the file gives
+    /// `level` + `datum`, else ellipsoidal heights.
+    #[arg(long, value_name = "L1,L2,…", allow_hyphen_values = true)]
+    pub water_levels: Option<String>,
+}
+
+/// Runs `lut`.
+pub fn run(args: Args) -> Result<(), CliError> {
+    if let Some(levels) = args.water_levels.as_deref() {
+        return run_levels(&args, levels);
+    }
+    let (camera, toml_text) = super::load_camera(&args.camera)?;
+    let mut channels = Channels::for_camera(&camera);
+    let bar = progress_bar(u64::from(channels.height));
+    bar.set_message("computing");
+    let start = Instant::now();
+    let used = compute(&camera, &mut channels, args.backend, &bar)?;
+    let compute_time = start.elapsed();
+
+    let write_start = Instant::now();
+    bar.reset();
+    bar.set_length(1000);
+    bar.set_message("writing");
+    write_exr_with_progress(
+        &args.output,
+        &channels,
+        &toml_text,
+        camera.frame_origin(),
+        args.compression,
+        &mut |f| bar.set_position((f * 1000.0) as u64),
+    )?;
+    bar.finish_and_clear();
+    let write_time = write_start.elapsed();
+
+    let s = channels.stats();
+    println!(
+        "{}: {}x{} = {} pixels, {:.2} % valid, range {} m, {} backend, compute {}, write {} ({}), total {}",
+        args.output.display(),
+        channels.width,
+        channels.height,
+        s.pixels,
+        100.0 * s.valid_fraction(),
+        if s.valid > 0 {
+            format!("{:.1} … {:.1}", s.range_min_m, s.range_max_m)
+        } else {
+            "none".to_owned()
+        },
+        used,
+        secs(compute_time),
+        secs(write_time),
+        args.compression,
+        secs(start.elapsed()),
+    );
+    Ok(())
+}
+
+fn secs(d: Duration) -> String {
+    format!("{:.3} s", d.as_secs_f64())
+}
+
+/// A bar on stderr when it is a terminal; hidden otherwise (logs and pipes
+/// get only the summary).
+fn progress_bar(rows: u64) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(rows), ProgressDrawTarget::stderr());
+    if let Ok(style) =
+        ProgressStyle::with_template("{msg:>9} [{bar:40}] {percent:>3}% {elapsed_precise}")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
+/// A generator chosen once for the whole run.
+enum Generator {
+    Cpu,
+    Gpu(Box<shorefix_gpu::GpuGenerator>),
+}
+
+impl Generator {
+    /// Picks the backend and says on stderr which one runs (and why, for
+    /// `auto`).
+    fn choose(backend: Backend) -> Result<Self, CliError> {
+        let cpu = |why: &str| {
+            eprintln!(
+                "shorefix: backend: cpu ({} threads){why}",
+                rayon::current_num_threads()
+            );
+            Generator::Cpu
+        };
+        let gpu = |g: shorefix_gpu::GpuGenerator| {
+            eprintln!("shorefix: backend: gpu ({})", g.adapter_name());
+            Generator::Gpu(Box::new(g))
+        };
+        match backend {
+            Backend::Cpu => Ok(cpu("")),
+            Backend::Gpu => match shorefix_gpu::GpuGenerator::new() {
+                Ok(g) => Ok(gpu(g)),
+                Err(e) => Err(CliError(format!("--backend gpu: {e}"))),
+            },
+            Backend::Auto => match shorefix_gpu::GpuGenerator::new() {
+                Ok(g) => Ok(gpu(g)),
+                // Only "there is no GPU" falls back; a GPU that exists but
+                // fails is an error, never a silent switch.
+                Err(shorefix_gpu::GpuError::NoAdapter(why)) => {
+                    Ok(cpu(&format!(", no GPU adapter: {why}")))
+                }
+                Err(e) => Err(CliError(format!("--backend auto: {e} (use --backend cpu)"))),
+            },
+        }
+    }
+
+    /// The backend's name for the summary.
+    fn name(&self) -> String {
+        match self {
+            Generator::Cpu => "cpu".to_owned(),
+            Generator::Gpu(g) => format!("gpu ({})", g.adapter_name()),
+        }
+    }
+
+    /// Fills `channels` with the map of `camera`.
+    fn fill(
+        &self,
+        camera: &Camera,
+        channels: &mut Channels,
+        bar: &ProgressBar,
+    ) -> Result<(), CliError> {
+        let progress = &mut |rows: u32| bar.set_position(u64::from(rows));
+        match self {
+            Generator::Cpu => Ok(generate_cpu(camera, channels.as_mut_slices(), progress)?),
+            Generator::Gpu(g) => g
+                .generate(camera, channels.as_mut_slices(), progress)
+                .map_err(|e| CliError(format!("--backend gpu: {e}"))),
+        }
+    }
+}
+
+/// Fills `channels` with the chosen backend; returns the backend's name
+/// for the summary. Says on stderr which backend runs.
+fn compute(
+    camera: &Camera,
+    channels: &mut Channels,
+    backend: Backend,
+    bar: &ProgressBar,
+) -> Result<String, CliError> {
+    let g = bar.suspend(|| Generator::choose(backend))?;
+    g.fill(camera, channels, bar)?;
+    Ok(g.name())
+}
+
+/// The convention of the camera file's surface height: the reference its
+/// `[surface] level` is given in, or ellipsoidal for `height` / no height.
+fn level_reference(text: &str) -> Result<HeightRef, CliError> {
+    let t: toml::Table = text
+        .parse()
+        .map_err(|e| CliError(format!("--water-levels: the camera file: {e}")))?;
+    let surface = t.get("surface").and_then(|s| s.as_table());
+    if surface.and_then(|s| s.get("level")).is_none() {
+        return Ok(HeightRef::Ellipsoidal);
+    }
+    let name = surface
+        .and_then(|s| s.get("datum"))
+        .and_then(|d| d.as_str())
+        .unwrap_or("geoid");
+    match name {
+        "ellipsoid" => Ok(HeightRef::Ellipsoidal),
+        "geoid" => Ok(HeightRef::Orthometric),
+        _ => t
+            .get("datum")
+            .and_then(|d| d.get("vertical"))
+            .and_then(|v| v.get(name))
+            .and_then(|z| z.as_float().or_else(|| z.as_integer().map(|i| i as f64)))
+            .map(|offset_m| HeightRef::AboveDatum { offset_m })
+            .ok_or_else(|| {
+                CliError(format!(
+                    "--water-levels: surface.datum: unknown datum {name:?}"
+                ))
+            }),
+    }
+}
+
+/// Parses `--water-levels` and converts each level to its ellipsoidal height.
+fn parse_levels(
+    list: &str,
+    reference: HeightRef,
+    undulation_m: Option<f64>,
+    camera_h_m: f64,
+) -> Result<Vec<MapLevel>, CliError> {
+    let bad = |m: String| CliError(format!("--water-levels: {m}"));
+    let n = if reference.needs_undulation() {
+        undulation_m.ok_or_else(|| {
+            bad("the camera file's surface datum needs the geoid undulation ([datum] geoid_undulation or geoid_grid)".into())
+        })?
+    } else {
+        0.0
+    };
+    let mut out: Vec<MapLevel> = Vec::new();
+    for tok in list.split(',') {
+        let tok = tok.trim();
+        if tok.is_empty() {
+            return Err(bad(format!(
+                "empty entry in {list:?}: give metres separated by commas, e.g. -0.5,0,0.5"
+            )));
+        }
+        let level: f64 = tok
+            .parse()
+            .map_err(|_| bad(format!("{tok:?} is not a number of metres")))?;
+        if !level.is_finite() {
+            return Err(bad(format!("{tok:?} is not a finite number")));
+        }
+        if let Some(prev) = out.last() {
+            if level <= prev.level {
+                return Err(bad(format!(
+                    "levels must increase strictly: {level} follows {}",
+                    prev.level
+                )));
+            }
+        }
+        let level_h = reference.to_ellipsoidal(level, n);
+        if level_h >= camera_h_m {
+            return Err(bad(format!(
+                "level {level} m ({level_h} m ellipsoidal) is at or above the camera ({camera_h_m} m ellipsoidal)"
+            )));
+        }
+        out.push(MapLevel { level, level_h });
+    }
+    Ok(out)
+}
+
+/// `lut --water-levels`: one part per level.
+fn run_levels(args: &Args, list: &str) -> Result<(), CliError> {
+    let (camera, toml_text, undulation) =
+        shorefix_config::load_with_undulation(&args.camera).map_err(|e| CliError(e.0))?;
+    if let Some(shorefix_config::Undulation {
+        n_m,
+        grid: Some(grid),
+    }) = &undulation
+    {
+        eprintln!(
+            "shorefix: geoid undulation N = {n_m:.4} m at the camera, from {}",
+            grid.display()
+        );
+    }
+    let reference = level_reference(&toml_text)?;
+    let levels = parse_levels(
+        list,
+        reference,
+        undulation.as_ref().map(|u| u.n_m),
+        camera.config().pose.camera.h_m,
+    )?;
+    let bar = progress_bar(u64::from(camera.lens().height));
+    let g = bar.suspend(|| Generator::choose(args.backend))?;
+    let start = Instant::now();
+    let mut lines = Vec::with_capacity(levels.len());
+    let mut pixels = 0;
+    write_exr_levels(
+        &args.output,
+        &camera,
+        &toml_text,
+        &levels,
+        args.compression,
+        &mut |k, cam, channels| {
+            bar.reset();
+            bar.set_message(format!("level {}", levels[k].level));
+            g.fill(cam, channels, &bar)
+                .map_err(|e| shorefix_lut::LutError::Io(e.0))?;
+            let s = channels.stats();
+            pixels = s.pixels;
+            lines.push(format!(
+                "{}: level {} m ({} m ellipsoidal): {:.2} % valid, range {} m",
+                args.output.display(),
+                levels[k].level,
+                levels[k].level_h,
+                100.0 * s.valid_fraction(),
+                if s.valid > 0 {
+                    format!("{:.1} … {:.1}", s.range_min_m, s.range_max_m)
+                } else {
+                    "none".to_owned()
+                },
+            ));
+            Ok(())
+        },
+        &mut |_| {},
+    )?;
+    bar.finish_and_clear();
+    for l in &lines {
+        println!("{l}");
+    }
+    let lens = camera.lens();
+    println!(
+        "{}: {} levels, {}x{} = {pixels} pixels each, {} backend, {}, total {}",
+        args.output.display(),
+        levels.len(),
+        lens.width,
+        lens.height,
+        g.name(),
+        args.compression,
+        secs(start.elapsed()),
+    );
+    Ok(())
+}

@@ -1,0 +1,235 @@
+//! The lookup-map part of the C ABI (`sf_lut_*`, feature `lut`) called as C
+//! calls it, checked against `shorefix_lut::Lut`: the same samples to the
+//! bit, one status per open fault with its message, nothing written on
+//! failure, and no panic on truncated or byte-flipped maps.
+#![cfg(feature = "lut")]
+#![allow(clippy::unwrap_used, clippy::indexing_slicing)]
+
+mod support;
+
+use std::ffi::{c_char, CStr, CString};
+use std::mem::MaybeUninit;
+use std::path::Path;
+
+use shorefix_ffi::*;
+use shorefix_lut::{Lut, LutError};
+use support::fixtures;
+
+fn open(path: &Path) -> (SfStatus, *mut SfLut, String) {
+    let c = CString::new(path.to_str().unwrap()).unwrap();
+    let mut lut: *mut SfLut = std::ptr::null_mut();
+    let mut msg = [0x55 as c_char; 512];
+    // SAFETY: valid path, buffer and out-pointer.
+    let s = unsafe { sf_lut_open(c.as_ptr(), msg.as_mut_ptr(), msg.len(), &mut lut) };
+    // SAFETY: NUL-terminated by sf_lut_open (on every status of this test).
+    let m = unsafe { CStr::from_ptr(msg.as_ptr()) }
+        .to_str()
+        .unwrap()
+        .to_owned();
+    (s, lut, m)
+}
+
+fn status_of(variant: &str) -> SfStatus {
+    match variant {
+        "Io" => SfStatus::LutIo,
+        "Format" => SfStatus::LutFormat,
+        "Channels" => SfStatus::LutChannels,
+        "Size" => SfStatus::LutSize,
+        "Attribute" => SfStatus::LutAttribute,
+        "Compression" => SfStatus::LutCompression,
+        "Camera" => SfStatus::LutCamera,
+        _ => unreachable!(),
+    }
+}
+
+#[test]
+fn samples_are_the_rust_samplers_to_the_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = fixtures::write_all(dir.path()).unwrap();
+    let (s, lut, msg) = open(&good);
+    assert_eq!(s, SfStatus::Ok, "{msg}");
+    assert_eq!(msg, "");
+    let rust = Lut::open(&good).unwrap();
+    let (mut w, mut h) = (0u32, 0u32);
+    // SAFETY: live handle, valid out-pointers.
+    assert_eq!(
+        unsafe { sf_lut_dimensions(lut, &mut w, &mut h) },
+        SfStatus::Ok
+    );
+    assert_eq!((w, h), (192, 108));
+    let mut px = Vec::new();
+    for j in 0..108 {
+        for i in 0..192 {
+            px.push(SfPixel {
+                u: f64::from(i),
+                v: f64::from(j),
+            });
+            px.push(SfPixel {
+                u: f64::from(i) + 0.3125,
+                v: f64::from(j) - 0.4375,
+            });
+        }
+    }
+    px.extend([
+        SfPixel { u: -0.6, v: 0.0 },
+        SfPixel {
+            u: f64::NAN,
+            v: 0.0,
+        },
+    ]);
+    let sentinel = SfLutSample {
+        lat_deg: -7.0,
+        lon_deg: -7.0,
+        h_m: -7.0,
+        east_m: -7.0,
+        north_m: -7.0,
+        range_m: -7.0,
+        footprint_along_m: -7.0,
+        footprint_cross_m: -7.0,
+    };
+    let n = px.len();
+    let (mut out, mut st) = (vec![sentinel; n], vec![SfStatus::InvalidConfig; n]);
+    // SAFETY: valid slices with their lengths.
+    let s = unsafe {
+        sf_lut_sample_batch(lut, px.as_ptr(), n, out.as_mut_ptr(), n, st.as_mut_ptr(), n)
+    };
+    assert_eq!(s, SfStatus::Ok);
+    let (mut ok, mut nan) = (0, 0);
+    for (k, p) in px.iter().enumerate() {
+        let mut one = sentinel;
+        // SAFETY: live handle, valid out-pointer.
+        let s1 = unsafe { sf_lut_sample(lut, p.u, p.v, &mut one) };
+        assert_eq!(s1, st[k]);
+        match rust.sample(p.u, p.v) {
+            Ok(r) => {
+                assert_eq!(s1, SfStatus::Ok);
+                assert_eq!(one, SfLutSample::from(r));
+                assert_eq!(one.lat_deg.to_bits(), r.lat_deg.to_bits());
+                assert_eq!(one.lon_deg.to_bits(), r.lon_deg.to_bits());
+                assert_eq!(out[k], one);
+                ok += 1;
+            }
+            Err(e) => {
+                assert_eq!(s1, sample_status(e));
+                assert_eq!((one, out[k]), (sentinel, sentinel), "written on {s1:?}");
+                nan += usize::from(s1 == SfStatus::NoIntersection);
+            }
+        }
+    }
+    assert!(ok > 5000 && nan > 5000, "ok {ok}, no intersection {nan}");
+    assert_eq!(st[n - 2], SfStatus::OutsideImage);
+    assert_eq!(st[n - 1], SfStatus::InvalidInput);
+
+    // The map's own camera and origin.
+    let mut cam = Box::new(SfCamera {
+        opaque: [0; SF_CAMERA_WORDS],
+    });
+    let mut origin = MaybeUninit::<SfGeodetic>::uninit();
+    // SAFETY: live handle, valid out-pointers.
+    unsafe {
+        assert_eq!(sf_lut_camera(lut, &mut *cam), SfStatus::Ok);
+        assert_eq!(sf_lut_frame_origin(lut, origin.as_mut_ptr()), SfStatus::Ok);
+        let mut o2 = MaybeUninit::<SfGeodetic>::uninit();
+        assert_eq!(sf_camera_frame_origin(&*cam, o2.as_mut_ptr()), SfStatus::Ok);
+        assert_eq!(origin.assume_init(), o2.assume_init());
+        let mut f = MaybeUninit::<SfFix>::uninit();
+        assert_eq!(sf_locate(&*cam, 96.0, 100.0, f.as_mut_ptr()), SfStatus::Ok);
+        let f = f.assume_init();
+        let mut x = MaybeUninit::<SfLutSample>::uninit();
+        assert_eq!(
+            sf_lut_sample(lut, 96.0, 100.0, x.as_mut_ptr()),
+            SfStatus::Ok
+        );
+        let x = x.assume_init();
+        assert!((f.east_m - x.east_m).hypot(f.north_m - x.north_m) < 1e-3);
+        sf_lut_close(lut);
+        sf_lut_close(std::ptr::null_mut());
+    }
+}
+
+#[test]
+fn each_open_fault_has_its_status_and_message() {
+    let dir = tempfile::tempdir().unwrap();
+    fixtures::write_all(dir.path()).unwrap();
+    for (name, variant) in fixtures::BROKEN {
+        let p = dir.path().join(name);
+        let want = status_of(variant);
+        let (s, lut, msg) = open(&p);
+        assert_eq!(s, want, "{name}: {msg}");
+        assert!(lut.is_null(), "{name}: handle written on failure");
+        let e: LutError = Lut::open(&p).unwrap_err();
+        assert_eq!(lut_open_status(&e), want);
+        assert_eq!(msg, e.to_string(), "{name}");
+        assert!(msg.contains(name), "{name}: {msg}");
+    }
+    // The message is cut at a character boundary and NUL-terminated.
+    let c = CString::new(dir.path().join("missing.exr").to_str().unwrap()).unwrap();
+    let mut lut: *mut SfLut = std::ptr::null_mut();
+    let mut small = [0x55 as c_char; 8];
+    // SAFETY: valid pointers and length.
+    let s = unsafe { sf_lut_open(c.as_ptr(), small.as_mut_ptr(), small.len(), &mut lut) };
+    assert_eq!(s, SfStatus::LutIo);
+    assert_eq!(small[7], 0);
+    // SAFETY: NUL-terminated.
+    assert_eq!(
+        unsafe { CStr::from_ptr(small.as_ptr()) }.to_bytes().len(),
+        7
+    );
+    // No message buffer at all is fine.
+    // SAFETY: valid pointers.
+    let s = unsafe { sf_lut_open(c.as_ptr(), std::ptr::null_mut(), 99, &mut lut) };
+    assert_eq!(s, SfStatus::LutIo);
+    // Not UTF-8.
+    let bad = CString::new(vec![b'm', 0xff, b'.', b'e']).unwrap();
+    // SAFETY: valid pointers.
+    let s = unsafe { sf_lut_open(bad.as_ptr(), small.as_mut_ptr(), small.len(), &mut lut) };
+    assert_eq!(s, SfStatus::LutPathNotUtf8);
+    assert!(lut.is_null());
+    // NULL path, NULL out-pointer.
+    // SAFETY: NULL is allowed and refused.
+    unsafe {
+        assert_eq!(
+            sf_lut_open(std::ptr::null(), std::ptr::null_mut(), 0, &mut lut),
+            SfStatus::NullPointer
+        );
+        assert_eq!(
+            sf_lut_open(c.as_ptr(), std::ptr::null_mut(), 0, std::ptr::null_mut()),
+            SfStatus::NullPointer
+        );
+    }
+}
+
+/// Every prefix length on a coarse grid and byte flips across the file: the
+/// reader returns an error (or, for flips in pixel data it cannot detect, a
+/// map) and never panics — `Lut::open` is called outside `catch_unwind` here,
+/// so a panic fails the test.
+#[test]
+fn truncated_and_flipped_maps_are_errors_not_panics() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = fixtures::write_all(dir.path()).unwrap();
+    let bytes = std::fs::read(&good).unwrap();
+    let p = dir.path().join("cut.exr");
+    let n = bytes.len();
+    let mut cuts: Vec<usize> = (0..400).collect();
+    cuts.extend((400..n).step_by((n / 150).max(1)));
+    for k in cuts {
+        std::fs::write(&p, &bytes[..k]).unwrap();
+        let e = Lut::open(&p).unwrap_err();
+        assert!(matches!(e, LutError::Format(_)), "cut at {k}: {e:?}");
+    }
+    let mut flips: Vec<usize> = (0..600).step_by(3).collect();
+    flips.extend((600..n).step_by((n / 150).max(1)));
+    for k in flips {
+        let mut b = bytes.clone();
+        b[k] ^= 0xA5;
+        std::fs::write(&p, &b).unwrap();
+        let _ = Lut::open(&p);
+        let (s, lut, _) = open(&p);
+        // SAFETY: NULL or a live handle.
+        unsafe { sf_lut_close(lut) };
+        assert!(
+            s == SfStatus::Ok || (4300..4400).contains(&(s as u32)),
+            "flip at {k}: {s:?}"
+        );
+    }
+}

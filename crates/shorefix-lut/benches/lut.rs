@@ -1,0 +1,209 @@
+//! Lookup maps: 4K (3840 × 2160) map of the bundled `cliff200` camera —
+//! CPU compute and EXR write timed separately — and sampling throughput.
+//! Results in BENCHMARKS.md ("Lookup maps (issue 4)", "Tide layers
+//! (issue 6)": the `lut_levels` group samples a two-layer map between its
+//! layers).
+#![allow(missing_docs)]
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use shorefix_lut::*;
+
+fn camera_text() -> String {
+    let p = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/cameras/cliff200.toml"
+    );
+    std::fs::read_to_string(p).expect("examples/cameras/cliff200.toml")
+}
+
+fn bench(c: &mut Criterion) {
+    let text = camera_text();
+    let cam = shorefix_config::load_str(&text).expect("camera");
+    let mut ch = Channels::for_camera(&cam);
+    // The map itself, whatever benchmark filter runs (the write and sampling
+    // benchmarks must not see an all-NaN map).
+    generate_cpu(&cam, ch.as_mut_slices(), &mut |_| {}).expect("generates");
+    let px = u64::from(ch.width) * u64::from(ch.height);
+
+    let mut g = c.benchmark_group("lut_4k");
+    g.sample_size(10).measurement_time(Duration::from_secs(20));
+    g.throughput(Throughput::Elements(px));
+    g.bench_function("cpu_compute", |b| {
+        b.iter(|| generate_cpu(&cam, ch.as_mut_slices(), &mut |_| {}).expect("generates"))
+    });
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("map.exr");
+    for comp in [MapCompression::Zip, MapCompression::None] {
+        g.bench_function(format!("exr_write_{comp}"), |b| {
+            b.iter(|| write_exr(&path, &ch, &text, cam.frame_origin(), comp).expect("writes"))
+        });
+    }
+    g.finish();
+
+    write_exr(&path, &ch, &text, cam.frame_origin(), MapCompression::Zip).expect("writes");
+    let mut g = c.benchmark_group("lut_open");
+    g.sample_size(10).measurement_time(Duration::from_secs(10));
+    g.bench_function("open_4k_zip", |b| {
+        b.iter(|| Lut::open(&path).expect("opens"))
+    });
+    g.finish();
+
+    let lut = Lut::open(&path).expect("opens");
+    // Sub-pixel points on the sea (the lower half of the frame): random over
+    // the whole map (cache-cold) and a tracker's track (a few ships moving a
+    // fraction of a pixel per frame: cache-hot).
+    let mut s = 0x9e37_79b9_7f4a_7c15u64;
+    let mut rnd = || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let random: Vec<(f64, f64)> = (0..4096)
+        .map(|_| (rnd() * 3839.0, 1300.0 + rnd() * 859.0))
+        .collect();
+    let track: Vec<(f64, f64)> = (0..4096)
+        .map(|k| {
+            let ship = f64::from(k % 8);
+            let t = f64::from(k / 8);
+            (
+                400.0 + 400.0 * ship + 0.37 * t,
+                1500.0 + 60.0 * ship + 0.11 * t,
+            )
+        })
+        .collect();
+    // Keep only points on the sea, so that the loops time real samples.
+    let on_sea = |pts: Vec<(f64, f64)>| -> Vec<(f64, f64)> {
+        let n = pts.len();
+        let kept: Vec<_> = pts
+            .into_iter()
+            .filter(|&(u, v)| lut.sample(u, v).is_ok())
+            .collect();
+        eprintln!("{} of {n} points on the sea", kept.len());
+        kept
+    };
+    let (random, track) = (on_sea(random), on_sea(track));
+    let mut g = c.benchmark_group("lut_sample");
+    for (name, pts) in [("random", &random), ("track", &track)] {
+        g.throughput(Throughput::Elements(pts.len() as u64));
+        g.bench_function(format!("sample_local_{name}"), |b| {
+            b.iter(|| {
+                let mut acc = 0.0;
+                for &(u, v) in pts.iter() {
+                    if let Ok(x) = lut.sample_local(black_box(u), black_box(v)) {
+                        acc += x.east_m;
+                    }
+                }
+                acc
+            })
+        });
+    }
+    g.throughput(Throughput::Elements(track.len() as u64));
+    g.bench_function("sample_with_f64_latlon_track", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for &(u, v) in track.iter() {
+                if let Ok(x) = lut.sample(black_box(u), black_box(v)) {
+                    acc += x.lat_deg;
+                }
+            }
+            acc
+        })
+    });
+    g.finish();
+
+    // Tide layers (issue 6): the same map and a second layer 0.5 m higher,
+    // sampled between them (two bilinear lookups and a blend per sample).
+    let h0 = cam.surface_height();
+    let cam2 = camera_at_height(&cam, h0 + 0.5).expect("camera at level");
+    let mut ch2 = Channels::for_camera(&cam2);
+    generate_cpu(&cam2, ch2.as_mut_slices(), &mut |_| {}).expect("generates");
+    let header2 = MapHeader {
+        origin: cam2.frame_origin(),
+        camera: cam2,
+        ..lut.header().clone()
+    };
+    let level = |h: f64| MapLevel {
+        level: h,
+        level_h: h,
+    };
+    let layered = Lut::from_layers(vec![
+        MapLayer {
+            channels: ch.clone(),
+            header: lut.header().clone(),
+            level: Some(level(h0)),
+        },
+        MapLayer {
+            channels: ch2,
+            header: header2,
+            level: Some(level(h0 + 0.5)),
+        },
+    ])
+    .expect("layered map");
+    let at = h0 + 0.2;
+    let mut g = c.benchmark_group("lut_levels");
+    for (name, pts) in [("random", &random), ("track", &track)] {
+        g.throughput(Throughput::Elements(pts.len() as u64));
+        g.bench_function(format!("sample_local_at_level_{name}"), |b| {
+            b.iter(|| {
+                let mut acc = 0.0;
+                for &(u, v) in pts.iter() {
+                    if let Ok(x) = layered.sample_local_at_level(black_box(u), black_box(v), at) {
+                        acc += x.east_m;
+                    }
+                }
+                acc
+            })
+        });
+    }
+    g.throughput(Throughput::Elements(track.len() as u64));
+    g.bench_function("sample_at_level_f64_latlon_track", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for &(u, v) in track.iter() {
+                if let Ok(x) = layered.sample_at_level(black_box(u), black_box(v), at) {
+                    acc += x.lat_deg;
+                }
+            }
+            acc
+        })
+    });
+    g.finish();
+    drop(layered);
+
+    // What the map costs per pixel: the f64 core on sea and on sky pixels.
+    let sea: Vec<(f64, f64)> = (0..1024)
+        .map(|k| {
+            (
+                f64::from(k % 64) * 59.0 + 3.0,
+                1400.0 + f64::from(k / 64) * 40.0,
+            )
+        })
+        .collect();
+    let sky: Vec<(f64, f64)> = (0..1024)
+        .map(|k| {
+            (
+                f64::from(k % 64) * 59.0 + 3.0,
+                10.0 + f64::from(k / 64) * 20.0,
+            )
+        })
+        .collect();
+    let mut g = c.benchmark_group("core_locate_cliff200");
+    g.throughput(Throughput::Elements(1024));
+    for (name, pts) in [("sea", &sea), ("sky", &sky)] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                pts.iter()
+                    .filter(|&&(u, v)| cam.locate(black_box(u), black_box(v)).is_ok())
+                    .count()
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

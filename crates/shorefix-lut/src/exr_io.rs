@@ -1,0 +1,968 @@
+//! The map file (SPEC §4): writer and validating reader.
+
+use std::fs::File;
+use std::io::{BufWriter, Seek, Write};
+use std::path::Path;
+
+use exr::meta::attribute::{AttributeValue, ChannelDescription, SampleType, Text};
+use exr::meta::{BlockDescription, MetaData};
+use exr::prelude::{
+    read, Blocks, Encoding, FlatSamples, Image, Layer, LayerAttributes, LineOrder, SmallVec,
+    SpecificChannels, WritableImage,
+};
+use shorefix_core::{Camera, Geodetic};
+
+use crate::channels::{check_slices, pixel_count};
+use crate::{Channel, Channels, LutError, MapCompression};
+
+/// Header attribute: the shorefix version that wrote the map (`string`).
+pub const ATTR_VERSION: &str = "shorefix.version";
+/// Header attribute: the camera file's TOML text (`string`, UTF-8 bytes).
+pub const ATTR_CAMERA: &str = "shorefix.camera";
+/// Header attribute: the ENU frame origin (`v3d`: lat degrees, lon degrees,
+/// h metres, three little-endian f64).
+pub const ATTR_ORIGIN: &str = "shorefix.origin";
+
+/// OpenEXR's type name of `Imath::V3d`, three doubles.
+const V3D: &[u8] = b"v3d";
+
+/// Largest disagreement, in degrees, tolerated between `shorefix.origin` and
+/// the embedded camera's frame origin (1e-9° ≈ 0.1 mm): both are the same f64
+/// numbers when shorefix wrote the file, so any larger difference means the
+/// attributes were edited apart.
+const ORIGIN_TOL_DEG: f64 = 1e-9;
+/// The same for the origin's height, metres.
+const ORIGIN_TOL_M: f64 = 1e-6;
+
+/// A map file's header, validated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapHeader {
+    /// `shorefix.version`: the version that wrote the map.
+    pub version: String,
+    /// `shorefix.camera`: the camera file's TOML text.
+    pub camera_toml: String,
+    /// `shorefix.origin`: the ENU frame origin (degrees, degrees, metres).
+    pub origin: Geodetic,
+    /// The file's (lossless) compression.
+    pub compression: MapCompression,
+    /// The camera rebuilt from `camera_toml` (validated; its image size is the
+    /// map's and its frame origin is `origin`).
+    pub camera: Camera,
+}
+
+/// Writes `channels` as the map file of SPEC §4 at `path`, atomically: the
+/// file is written to a temporary file in the same directory, flushed to
+/// disk, then renamed over `path`, so a failure at any point leaves whatever
+/// was at `path` before untouched (and no temporary file behind).
+///
+/// `camera_toml` is the camera file's text and `origin` its frame origin
+/// ([`Camera::frame_origin`]); they become `shorefix.camera` and
+/// `shorefix.origin`. Pixels stream from the buffers into exr's block
+/// encoder (compressing blocks on all cores): no second copy of the map.
+pub fn write_exr(
+    path: &Path,
+    channels: &Channels,
+    camera_toml: &str,
+    origin: Geodetic,
+    compression: MapCompression,
+) -> Result<(), LutError> {
+    write_exr_with_progress(
+        path,
+        channels,
+        camera_toml,
+        origin,
+        compression,
+        &mut |_| {},
+    )
+}
+
+/// [`write_exr`] with `progress` called with the fraction written, 0 … 1.
+pub fn write_exr_with_progress(
+    path: &Path,
+    channels: &Channels,
+    camera_toml: &str,
+    origin: Geodetic,
+    compression: MapCompression,
+    progress: &mut dyn FnMut(f64),
+) -> Result<(), LutError> {
+    channels.check_sizes()?;
+    if ![origin.lat_deg, origin.lon_deg, origin.h_m]
+        .iter()
+        .all(|x| x.is_finite())
+    {
+        return Err(LutError::Attribute(format!(
+            "{ATTR_ORIGIN}: ({}, {}, {}) is not finite",
+            origin.lat_deg, origin.lon_deg, origin.h_m
+        )));
+    }
+    write_atomic(path, |w| {
+        encode(w, channels, camera_toml, origin, compression, progress)
+            .map_err(|e| LutError::Io(format!("{}: {}", path.display(), exr_message(&e))))
+    })
+}
+
+/// Header attribute of each part of a layered map: the part's water level
+/// (`double`, metres) in the height convention the levels were given in —
+/// above the camera file's `[surface] datum` when the file gives the surface
+/// as `level` + `datum`, ellipsoidal otherwise.
+pub const ATTR_LEVEL: &str = "shorefix.level";
+/// Header attribute of each part of a layered map: the same water level as
+/// an ellipsoidal height (`double`, metres): the surface height the part was
+/// made with.
+pub const ATTR_LEVEL_H: &str = "shorefix.level_h";
+
+/// The water level of one part of a layered map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MapLevel {
+    /// `shorefix.level`: metres, in the convention the levels were given in.
+    pub level: f64,
+    /// `shorefix.level_h`: the ellipsoidal height of the surface, metres.
+    pub level_h: f64,
+}
+
+/// One part of a map file, read and validated ([`read_exr_layers`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapLayer {
+    /// The part's seven channels.
+    pub channels: Channels,
+    /// The part's header; its camera has the surface at the part's level.
+    pub header: MapHeader,
+    /// The part's level; `None` for a single-part map without level
+    /// attributes (the camera file's own surface height).
+    pub level: Option<MapLevel>,
+}
+
+/// `camera` with its water surface at ellipsoidal height `h_m` (everything
+/// else — lens, pose, surface model, refraction — unchanged): the camera of
+/// one layer of a layered map.
+pub fn camera_at_height(camera: &Camera, h_m: f64) -> Result<Camera, LutError> {
+    let mut config = *camera.config();
+    config.surface.height_m = Some(h_m);
+    Camera::new(&config).map_err(|e| LutError::Camera(format!("surface height {h_m} m: {e}")))
+}
+
+/// Writes a layered map: one part per water level in `levels` (strictly
+/// increasing, finite), each part the seven channels of `camera` with its
+/// surface at the level's `level_h` ([`camera_at_height`]), atomically like
+/// [`write_exr`]. Every part carries the usual `shorefix.version`,
+/// `shorefix.camera` (`camera_toml`, the same text in every part) and
+/// `shorefix.origin` (that part's camera's frame origin), plus
+/// `shorefix.level` and `shorefix.level_h`; parts are named `level <level>`.
+///
+/// `fill(k, camera_k, channels)` generates part `k` into `channels` (NaN
+/// filled beforehand) with whatever backend the caller uses. Parts are
+/// generated and written one at a time into the same buffers, so the peak
+/// memory is one part's seven planes (28 bytes per pixel) plus a few
+/// compressed blocks per thread, whatever the number of levels.
+/// `progress(k)` is called after part `k` is written.
+pub fn write_exr_levels(
+    path: &Path,
+    camera: &Camera,
+    camera_toml: &str,
+    levels: &[MapLevel],
+    compression: MapCompression,
+    fill: &mut dyn FnMut(usize, &Camera, &mut Channels) -> Result<(), LutError>,
+    progress: &mut dyn FnMut(usize),
+) -> Result<(), LutError> {
+    if levels.is_empty() {
+        return Err(LutError::Attribute(
+            "a layered map needs at least one level".into(),
+        ));
+    }
+    for (k, l) in levels.iter().enumerate() {
+        if !(l.level.is_finite() && l.level_h.is_finite()) {
+            return Err(LutError::Attribute(format!(
+                "level {k}: ({}, {} m ellipsoidal) is not finite",
+                l.level, l.level_h
+            )));
+        }
+        if k > 0 && !(l.level > levels[k - 1].level && l.level_h > levels[k - 1].level_h) {
+            return Err(LutError::Attribute(format!(
+                "levels must increase strictly: {} follows {}",
+                l.level,
+                levels[k - 1].level
+            )));
+        }
+    }
+    let cameras = levels
+        .iter()
+        .map(|l| camera_at_height(camera, l.level_h))
+        .collect::<Result<Vec<_>, _>>()?;
+    let (width, height) = (camera.lens().width, camera.lens().height);
+    let mut channels = Channels::new(width, height)?;
+    let headers = level_headers(camera_toml, levels, &cameras, width, height, compression);
+    let mut failed: Option<LutError> = None;
+    let r = write_atomic(path, |w| {
+        exr::block::write(w, headers, true, |_meta, chunks| {
+            for (k, cam) in cameras.iter().enumerate() {
+                for plane in &mut channels.data {
+                    plane.fill(f32::NAN);
+                }
+                if let Err(e) = fill(k, cam, &mut channels) {
+                    failed = Some(e);
+                    return Err(exr::error::Error::Aborted);
+                }
+                if let Err(e) = channels.check_sizes() {
+                    failed = Some(e);
+                    return Err(exr::error::Error::Aborted);
+                }
+                let lines = compression.to_exr().scan_lines_per_block();
+                match compression {
+                    MapCompression::Zip | MapCompression::Zips => {
+                        write_blocks(chunks, &channels, k, lines, &zip_block, &mut |_| {})?
+                    }
+                    _ => {
+                        let headers = _meta.headers.clone();
+                        let encode =
+                            move |planes: &[&[f32]], w: usize, rows: std::ops::Range<usize>| {
+                                use exr::block::chunk::CompressedBlock;
+                                use exr::block::{BlockIndex, UncompressedBlock};
+                                let (y, n) = (rows.start, rows.len());
+                                let block = UncompressedBlock {
+                                    index: BlockIndex {
+                                        layer: k,
+                                        pixel_position: exr::math::Vec2(0, y),
+                                        pixel_size: exr::math::Vec2(w, n),
+                                        level: exr::math::Vec2(0, 0),
+                                    },
+                                    data: raw_rows(planes, w, rows, false)?,
+                                };
+                                match block.compress_to_chunk(&headers)?.compressed_block {
+                                    CompressedBlock::ScanLine(b) => Ok(b.compressed_pixels_le),
+                                    _ => Err(exr::error::Error::Invalid(
+                                        "not a scanline block".into(),
+                                    )),
+                                }
+                            };
+                        write_blocks(chunks, &channels, k, lines, &encode, &mut |_| {})?
+                    }
+                }
+                progress(k);
+            }
+            Ok(())
+        })
+        .map_err(|e| LutError::Io(format!("{}: {}", path.display(), exr_message(&e))))
+    });
+    match failed {
+        Some(e) => Err(e),
+        None => r,
+    }
+}
+
+/// The headers of a layered map (exr infers them from an image whose pixel
+/// functions are never called: the blocks are written by hand).
+fn level_headers(
+    camera_toml: &str,
+    levels: &[MapLevel],
+    cameras: &[Camera],
+    width: u32,
+    height: u32,
+    compression: MapCompression,
+) -> exr::meta::Headers {
+    type Px = (f32, f32, f32, f32, f32, f32, f32);
+    let nan: fn(exr::math::Vec2<usize>) -> Px = |_| {
+        (
+            f32::NAN,
+            f32::NAN,
+            f32::NAN,
+            f32::NAN,
+            f32::NAN,
+            f32::NAN,
+            f32::NAN,
+        )
+    };
+    let size = (width as usize, height as usize);
+    let layers: Vec<_> = levels
+        .iter()
+        .zip(cameras)
+        .map(|(l, cam)| {
+            let mut attributes = base_attributes(camera_toml, cam.frame_origin());
+            attributes.layer_name = Some(Text::from(format!("level {}", l.level).as_str()));
+            attributes
+                .other
+                .insert(Text::from(ATTR_LEVEL), AttributeValue::F64(l.level));
+            attributes
+                .other
+                .insert(Text::from(ATTR_LEVEL_H), AttributeValue::F64(l.level_h));
+            let pixels = SpecificChannels::build()
+                .with_channel(Channel::Lat.name())
+                .with_channel(Channel::Lon.name())
+                .with_channel(Channel::East.name())
+                .with_channel(Channel::North.name())
+                .with_channel(Channel::Range.name())
+                .with_channel(Channel::FootprintAlong.name())
+                .with_channel(Channel::FootprintCross.name())
+                .with_pixel_fn(nan);
+            Layer::new(
+                size,
+                attributes,
+                Encoding {
+                    compression: compression.to_exr(),
+                    blocks: Blocks::ScanLines,
+                    line_order: LineOrder::Increasing,
+                },
+                pixels,
+            )
+        })
+        .collect();
+    let image = Image::from_layers(
+        exr::prelude::ImageAttributes::new(exr::meta::attribute::IntegerBounds::from_dimensions(
+            size,
+        )),
+        layers,
+    );
+    image.write().infer_meta_data()
+}
+
+/// `shorefix.version`, `shorefix.camera` and `shorefix.origin`.
+fn base_attributes(camera_toml: &str, origin: Geodetic) -> LayerAttributes {
+    let mut attributes = LayerAttributes::default();
+    attributes.other.insert(
+        Text::from(ATTR_VERSION),
+        AttributeValue::Text(Text::from_slice_unchecked(
+            shorefix_core::VERSION.as_bytes(),
+        )),
+    );
+    // OpenEXR strings are byte strings; the camera text goes in as UTF-8.
+    attributes.other.insert(
+        Text::from(ATTR_CAMERA),
+        AttributeValue::Text(Text::from_slice_unchecked(camera_toml.as_bytes())),
+    );
+    let mut v3d = SmallVec::<[u8; 16]>::new();
+    for x in [origin.lat_deg, origin.lon_deg, origin.h_m] {
+        v3d.extend_from_slice(&x.to_le_bytes());
+    }
+    attributes.other.insert(
+        Text::from(ATTR_ORIGIN),
+        AttributeValue::Custom {
+            kind: Text::from_slice_unchecked(V3D),
+            bytes: v3d,
+        },
+    );
+    attributes
+}
+
+/// Runs `body` on a buffered temporary file beside `path`, then fsyncs and
+/// renames it to `path`. On any error the temporary file is removed (the
+/// `tempfile` guard deletes it on drop) and `path` is not touched.
+pub(crate) fn write_atomic(
+    path: &Path,
+    body: impl FnOnce(&mut BufWriter<&mut File>) -> Result<(), LutError>,
+) -> Result<(), LutError> {
+    let io =
+        |what: &str, e: std::io::Error| LutError::Io(format!("{}: {what}: {e}", path.display()));
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let name = path
+        .file_name()
+        .ok_or_else(|| LutError::Io(format!("{}: not a file path", path.display())))?;
+    let mut tmp = tempfile::Builder::new()
+        .prefix(&format!(".{}.", name.to_string_lossy()))
+        .suffix(".tmp")
+        .tempfile_in(dir)
+        .map_err(|e| io("cannot create a temporary file in its directory", e))?;
+    // tempfile creates 0600; a map is an ordinary file: keep the mode of the
+    // file it replaces, else rw-r--r--.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = std::fs::metadata(path)
+            .map(|m| m.permissions().mode() & 0o7777)
+            .unwrap_or(0o644);
+        tmp.as_file()
+            .set_permissions(std::fs::Permissions::from_mode(mode))
+            .map_err(|e| io("setting permissions", e))?;
+    }
+    {
+        let mut w = BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
+        body(&mut w)?;
+        w.flush().map_err(|e| io("writing", e))?;
+    }
+    tmp.as_file().sync_all().map_err(|e| io("fsync", e))?;
+    tmp.persist(path)
+        .map_err(|e| io("renaming into place", e.error))?;
+    // Make the rename itself durable; not possible everywhere (e.g. Windows
+    // cannot open a directory), and the map is complete either way.
+    if let Ok(d) = File::open(dir) {
+        let _ = d.sync_all();
+    }
+    Ok(())
+}
+
+/// Encodes the map into `w` (any seekable writer).
+fn encode<W: Write + Seek>(
+    w: W,
+    channels: &Channels,
+    camera_toml: &str,
+    origin: Geodetic,
+    compression: MapCompression,
+    progress: &mut dyn FnMut(f64),
+) -> Result<(), exr::error::Error> {
+    let width = channels.width as usize;
+    let [lat, lon, east, north, range, along, cross] = channels.data.each_ref().map(Vec::as_slice);
+    // Sizes were checked: every plane holds width · height values, and exr
+    // asks only for positions inside the data window.
+    let pixels = SpecificChannels::build()
+        .with_channel(Channel::Lat.name())
+        .with_channel(Channel::Lon.name())
+        .with_channel(Channel::East.name())
+        .with_channel(Channel::North.name())
+        .with_channel(Channel::Range.name())
+        .with_channel(Channel::FootprintAlong.name())
+        .with_channel(Channel::FootprintCross.name())
+        .with_pixel_fn(move |p: exr::math::Vec2<usize>| {
+            let k = p.y() * width + p.x();
+            (
+                lat[k], lon[k], east[k], north[k], range[k], along[k], cross[k],
+            )
+        });
+    let attributes = base_attributes(camera_toml, origin);
+    let encoding = Encoding {
+        compression: compression.to_exr(),
+        blocks: Blocks::ScanLines,
+        line_order: LineOrder::Increasing,
+    };
+    let layer = Layer::new(
+        (width, channels.height as usize),
+        attributes,
+        encoding,
+        pixels,
+    );
+    let image = Image::from_layer(layer);
+    let writer = image.write();
+    match compression {
+        MapCompression::Zip | MapCompression::Zips => {
+            // exr's own ZIP encoder deflates at miniz level 4: 5 s for a 4K
+            // map on two cores, three times the whole budget. The blocks are
+            // the same OpenEXR ZIP blocks made here at zlib level 1 (readers
+            // inflate any level); exr still writes the header, the offset
+            // table and the chunks.
+            let headers = writer.infer_meta_data();
+            let lines = if compression == MapCompression::Zip {
+                16
+            } else {
+                1
+            };
+            exr::block::write(w, headers, true, |_meta, chunks| {
+                write_blocks(chunks, channels, 0, lines, &zip_block, progress)
+            })
+        }
+        _ => writer.on_progress(progress).to_buffered(w),
+    }
+}
+
+/// The planes in the file's channel order (OpenEXR sorts names bytewise).
+fn sorted_planes(channels: &Channels) -> Vec<&[f32]> {
+    let mut order = Channel::ALL;
+    order.sort_by_key(|c| c.name());
+    order.iter().map(|c| channels.channel(*c)).collect()
+}
+
+/// zlib level for ZIP blocks: level 1 is ~4× faster than miniz level 4 here
+/// and the map grows by about a tenth.
+const ZIP_LEVEL: u32 = 1;
+
+/// Rows of the planes (in file order, row width) → one chunk's bytes.
+type BlockEncoder =
+    dyn Fn(&[&[f32]], usize, std::ops::Range<usize>) -> Result<Vec<u8>, exr::error::Error> + Sync;
+
+/// Compresses the scanline blocks of `lines` rows of part `layer` on all
+/// cores with `block` (rows → the chunk's compressed bytes), a bounded batch
+/// at a time (at most a few blocks per thread in memory), and hands them to
+/// exr's chunk writer in increasing y.
+fn write_blocks(
+    chunks: &mut impl exr::block::writer::ChunksWriter,
+    channels: &Channels,
+    layer: usize,
+    lines: usize,
+    block: &BlockEncoder,
+    progress: &mut dyn FnMut(f64),
+) -> exr::error::UnitResult {
+    use exr::block::chunk::{Chunk, CompressedBlock, CompressedScanLineBlock};
+    use rayon::prelude::*;
+    let planes = sorted_planes(channels);
+    let (w, h) = (channels.width as usize, channels.height as usize);
+    let blocks = h.div_ceil(lines);
+    let batch = 4 * rayon::current_num_threads().max(1);
+    let mut start = 0;
+    while start < blocks {
+        let end = (start + batch).min(blocks);
+        let compressed: Vec<Vec<u8>> = (start..end)
+            .into_par_iter()
+            .map(|b| block(&planes, w, b * lines..((b + 1) * lines).min(h)))
+            .collect::<Result<_, _>>()?;
+        for (k, bytes) in compressed.into_iter().enumerate() {
+            let b = start + k;
+            let y = i32::try_from(b * lines)
+                .map_err(|_| exr::error::Error::Invalid("image too tall".into()))?;
+            chunks.write_chunk(
+                b,
+                Chunk {
+                    layer_index: layer,
+                    compressed_block: CompressedBlock::ScanLine(CompressedScanLineBlock {
+                        y_coordinate: y,
+                        compressed_pixels_le: bytes,
+                    }),
+                },
+            )?;
+        }
+        start = end;
+        progress(start as f64 / blocks as f64);
+    }
+    Ok(())
+}
+
+/// Rows `rows` of the planes as one block's uncompressed bytes: per row, per
+/// channel in file order, the samples (little-endian when `le`, else native
+/// order — what exr's own compressors take).
+fn raw_rows(
+    planes: &[&[f32]],
+    w: usize,
+    rows: std::ops::Range<usize>,
+    le: bool,
+) -> Result<Vec<u8>, exr::error::Error> {
+    let mut raw = Vec::with_capacity(rows.len() * w * 4 * planes.len());
+    for y in rows {
+        for p in planes {
+            let row = p
+                .get(y * w..(y + 1) * w)
+                .ok_or_else(|| exr::error::Error::Invalid("channel buffer too short".into()))?;
+            for x in row {
+                raw.extend_from_slice(&if le { x.to_le_bytes() } else { x.to_ne_bytes() });
+            }
+        }
+    }
+    Ok(raw)
+}
+
+/// One OpenEXR ZIP block (rows `rows`): per row, per channel in file order,
+/// the little-endian samples; then OpenEXR's predictor (bytes split into
+/// even/odd halves, then byte deltas + 128) and zlib. Stored raw when
+/// compression does not shrink it, as OpenEXR requires.
+fn zip_block(
+    planes: &[&[f32]],
+    w: usize,
+    rows: std::ops::Range<usize>,
+) -> Result<Vec<u8>, exr::error::Error> {
+    let raw = raw_rows(planes, w, rows, true)?;
+    let n = raw.len();
+    let mut t = vec![0u8; n];
+    let half = n.div_ceil(2);
+    {
+        let (even, odd) = t.split_at_mut(half);
+        for (k, b) in raw.iter().enumerate() {
+            if k % 2 == 0 {
+                even[k / 2] = *b;
+            } else {
+                odd[k / 2] = *b;
+            }
+        }
+    }
+    let mut prev = t.first().copied().unwrap_or(0);
+    for b in t.iter_mut().skip(1) {
+        let cur = *b;
+        *b = cur.wrapping_sub(prev).wrapping_add(128);
+        prev = cur;
+    }
+    let mut z = flate2::write::ZlibEncoder::new(
+        Vec::with_capacity(n / 2),
+        flate2::Compression::new(ZIP_LEVEL),
+    );
+    z.write_all(&t)?;
+    let packed = z.finish()?;
+    Ok(if packed.len() < n { packed } else { raw })
+}
+
+fn exr_message(e: &exr::error::Error) -> String {
+    match e {
+        exr::error::Error::Aborted => "aborted".into(),
+        exr::error::Error::NotSupported(m) => format!("not supported: {m}"),
+        exr::error::Error::Invalid(m) => format!("invalid: {m}"),
+        exr::error::Error::Io(e) => e.to_string(),
+    }
+}
+
+/// Reads and validates the single-part map at `path`: all seven channels
+/// (planes moved out of the decoder, not copied) and the header. A layered
+/// map (several parts, [`write_exr_levels`]) is refused here with a message
+/// pointing to [`read_exr_layers`] / [`crate::Lut::open`], which read both.
+///
+/// Errors, each naming what is wrong: not an OpenEXR file, corrupt or
+/// truncated pixel data ([`LutError::Format`]); more than one part, deep or
+/// tiled; a missing, unexpected, non-FLOAT or subsampled channel
+/// ([`LutError::Channels`]); a lossy compression ([`LutError::Compression`]);
+/// a data window not starting at (0, 0) or not the embedded camera's image
+/// size ([`LutError::Size`]); a missing or mistyped `shorefix.*` attribute, or
+/// an origin that is not the camera's frame origin ([`LutError::Attribute`]);
+/// an embedded camera that does not load ([`LutError::Camera`]).
+pub fn read_exr(path: &Path) -> Result<(Channels, MapHeader), LutError> {
+    let mut layers = read_exr_layers(path)?;
+    match layers.len() {
+        1 => {
+            let MapLayer {
+                channels, header, ..
+            } = layers.remove(0);
+            Ok((channels, header))
+        }
+        n => Err(LutError::Format(format!(
+            "{}: has {n} parts (a layered map, one part per water level): read it with read_exr_layers or Lut::open",
+            path.display()
+        ))),
+    }
+}
+
+/// Reads and validates every part of the map at `path`: one for a map of
+/// one surface height, one per water level for a layered map
+/// ([`write_exr_levels`]). Each part passes every check of [`read_exr`]; in
+/// a layered map each part also carries `shorefix.level` and
+/// `shorefix.level_h` (doubles), its `shorefix.camera` is the same text in
+/// every part, its camera is that text's camera with the surface at
+/// `shorefix.level_h` ([`camera_at_height`]) and its origin that camera's
+/// frame origin, and the levels increase strictly from part to part.
+///
+/// Memory: all parts are decoded at once (exr reads every part of a file in
+/// one pass), 28 bytes per pixel per part.
+pub fn read_exr_layers(path: &Path) -> Result<Vec<MapLayer>, LutError> {
+    let p = path.display();
+    let meta = MetaData::read_from_file(path, true).map_err(|e| match e {
+        exr::error::Error::Io(e) if e.kind() != std::io::ErrorKind::UnexpectedEof => {
+            LutError::Io(format!("{p}: {e}"))
+        }
+        e => LutError::Format(format!(
+            "{p}: not a readable OpenEXR file ({})",
+            exr_message(&e)
+        )),
+    })?;
+    let parts = meta.headers.len();
+    let mut out: Vec<(MapHeader, Option<MapLevel>)> = Vec::with_capacity(parts);
+    for (k, header) in meta.headers.iter().enumerate() {
+        let part = if parts > 1 {
+            format!("{p}: part {k}")
+        } else {
+            p.to_string()
+        };
+        let (h, level) = check_header(&part, header, parts > 1)?;
+        if let Some((first, _)) = out.first() {
+            if h.camera_toml != first.camera_toml {
+                return Err(LutError::Attribute(format!(
+                    "{part}: attribute {ATTR_CAMERA} differs from part 0's: the parts of a layered map share one camera file"
+                )));
+            }
+        }
+        if let (Some(Some(prev)), Some(this)) = (out.last().map(|(_, l)| *l), level) {
+            if !(this.level > prev.level && this.level_h > prev.level_h) {
+                return Err(LutError::Attribute(format!(
+                    "{part}: {ATTR_LEVEL} {} does not increase from the previous part's {}",
+                    this.level, prev.level
+                )));
+            }
+        }
+        out.push((h, level));
+    }
+
+    use exr::prelude::{ReadChannels, ReadLayers};
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .all_layers()
+        .all_attributes()
+        .pedantic()
+        .from_file(path)
+        .map_err(|e| {
+            LutError::Format(format!(
+                "{p}: pixel data unreadable, the file is corrupt or truncated ({})",
+                exr_message(&e)
+            ))
+        })?;
+    if image.layer_data.len() != out.len() {
+        return Err(LutError::Format(format!(
+            "{p}: {} parts in the header, {} decoded",
+            out.len(),
+            image.layer_data.len()
+        )));
+    }
+    let mut layers = Vec::with_capacity(out.len());
+    for (layer, (header, level)) in image.layer_data.into_iter().zip(out) {
+        let (cw, ch) = (header.camera.lens().width, header.camera.lens().height);
+        let n = pixel_count(cw, ch)?;
+        let mut data: [Vec<f32>; 7] = Default::default();
+        for c in layer.channel_data.list {
+            let name = String::from_utf8_lossy(c.name.as_slice()).into_owned();
+            let chan = Channel::from_name(&name)
+                .ok_or_else(|| LutError::Channels(format!("{p}: unexpected channel {name}")))?;
+            match c.sample_data {
+                FlatSamples::F32(v) => data[chan.index()] = v,
+                _ => {
+                    return Err(LutError::Channels(format!(
+                        "{p}: channel {name} is not FLOAT"
+                    )))
+                }
+            }
+        }
+        check_slices(&data.each_ref().map(Vec::as_slice), n)
+            .map_err(|e| LutError::Size(format!("{p}: {e}")))?;
+        layers.push(MapLayer {
+            channels: Channels {
+                width: cw,
+                height: ch,
+                data,
+            },
+            header,
+            level,
+        });
+    }
+    Ok(layers)
+}
+
+/// Validates one part's header; `layered`: the file has several parts, so
+/// the level attributes are required.
+fn check_header(
+    p: &str,
+    header: &exr::meta::header::Header,
+    layered: bool,
+) -> Result<(MapHeader, Option<MapLevel>), LutError> {
+    if header.deep {
+        return Err(LutError::Format(format!(
+            "{p}: deep data, a lookup map is a flat scanline file"
+        )));
+    }
+    if !matches!(header.blocks, BlockDescription::ScanLines) {
+        return Err(LutError::Format(format!(
+            "{p}: tiled, a lookup map is a scanline file"
+        )));
+    }
+    check_channel_list(&header.channels.list)
+        .map_err(|m| LutError::Channels(format!("{p}: {m}")))?;
+    let compression = MapCompression::from_exr(header.compression)
+        .map_err(|e| LutError::Compression(format!("{p}: {e}")))?;
+    let pos = header.own_attributes.layer_position;
+    if (pos.x(), pos.y()) != (0, 0) {
+        return Err(LutError::Size(format!(
+            "{p}: data window starts at ({}, {}), a lookup map's at (0, 0)",
+            pos.x(),
+            pos.y()
+        )));
+    }
+    let (w, h) = (header.layer_size.width(), header.layer_size.height());
+    let find = |name: &str| {
+        header
+            .own_attributes
+            .other
+            .get(&Text::from(name))
+            .or_else(|| header.shared_attributes.other.get(&Text::from(name)))
+    };
+    let attr = |name: &str| {
+        find(name).ok_or_else(|| LutError::Attribute(format!("{p}: attribute {name} is missing")))
+    };
+    let text = |name: &str| -> Result<String, LutError> {
+        match attr(name)? {
+            AttributeValue::Text(t) => String::from_utf8(t.as_slice().to_vec()).map_err(|_| {
+                LutError::Attribute(format!("{p}: attribute {name} is not UTF-8 text"))
+            }),
+            other => Err(LutError::Attribute(format!(
+                "{p}: attribute {name} has type {}, expected string",
+                String::from_utf8_lossy(other.kind_name())
+            ))),
+        }
+    };
+    let double = |name: &str| -> Result<f64, LutError> {
+        match attr(name)? {
+            AttributeValue::F64(x) if x.is_finite() => Ok(*x),
+            AttributeValue::F64(x) => Err(LutError::Attribute(format!(
+                "{p}: attribute {name} is {x}, not a finite number"
+            ))),
+            other => Err(LutError::Attribute(format!(
+                "{p}: attribute {name} has type {}, expected double",
+                String::from_utf8_lossy(other.kind_name())
+            ))),
+        }
+    };
+    let version = text(ATTR_VERSION)?;
+    let camera_toml = text(ATTR_CAMERA)?;
+    let origin = match attr(ATTR_ORIGIN)? {
+        AttributeValue::Custom { kind, bytes } if kind.as_slice() == V3D && bytes.len() == 24 => {
+            let mut x = [0.0; 3];
+            for (x, b) in x.iter_mut().zip(bytes.chunks_exact(8)) {
+                let mut a = [0u8; 8];
+                a.copy_from_slice(b);
+                *x = f64::from_le_bytes(a);
+            }
+            Geodetic::new(x[0], x[1], x[2])
+        }
+        other => {
+            return Err(LutError::Attribute(format!(
+                "{p}: attribute {ATTR_ORIGIN} has type {} ({} bytes), expected v3d (three doubles: lat, lon, h)",
+                String::from_utf8_lossy(other.kind_name()),
+                other.byte_size()
+            )))
+        }
+    };
+    let level = if layered || find(ATTR_LEVEL).is_some() || find(ATTR_LEVEL_H).is_some() {
+        Some(MapLevel {
+            level: double(ATTR_LEVEL)?,
+            level_h: double(ATTR_LEVEL_H)?,
+        })
+    } else {
+        None
+    };
+    let camera = shorefix_config::load_str(&camera_toml)
+        .map_err(|e| LutError::Camera(format!("{p}: attribute {ATTR_CAMERA}: {e}")))?;
+    let camera = match level {
+        Some(l) => camera_at_height(&camera, l.level_h)
+            .map_err(|e| LutError::Camera(format!("{p}: {ATTR_LEVEL_H} {}: {e}", l.level_h)))?,
+        None => camera,
+    };
+    let (cw, ch) = (camera.lens().width, camera.lens().height);
+    if (w, h) != (cw as usize, ch as usize) {
+        return Err(LutError::Size(format!(
+            "{p}: map is {w}x{h} pixels, the camera in {ATTR_CAMERA} is {cw}x{ch}"
+        )));
+    }
+    let fo = camera.frame_origin();
+    if !((origin.lat_deg - fo.lat_deg).abs() <= ORIGIN_TOL_DEG
+        && (origin.lon_deg - fo.lon_deg).abs() <= ORIGIN_TOL_DEG
+        && (origin.h_m - fo.h_m).abs() <= ORIGIN_TOL_M)
+    {
+        return Err(LutError::Attribute(format!(
+            "{p}: attribute {ATTR_ORIGIN} ({}, {}, {}) is not the frame origin of the camera in {ATTR_CAMERA} ({}, {}, {})",
+            origin.lat_deg, origin.lon_deg, origin.h_m, fo.lat_deg, fo.lon_deg, fo.h_m
+        )));
+    }
+    Ok((
+        MapHeader {
+            version,
+            camera_toml,
+            origin,
+            compression,
+            camera,
+        },
+        level,
+    ))
+}
+
+/// Exactly SPEC §4's channels, each FLOAT and not subsampled.
+fn check_channel_list(list: &[ChannelDescription]) -> Result<(), String> {
+    let mut seen = [false; 7];
+    for c in list {
+        let name = String::from_utf8_lossy(c.name.as_slice());
+        let Some(ch) = Channel::from_name(&name) else {
+            return Err(format!(
+                "unexpected channel {name:?} (a lookup map has exactly lat, lon, east, north, range, footprint_along, footprint_cross)"
+            ));
+        };
+        if c.sample_type != SampleType::F32 {
+            let t = match c.sample_type {
+                SampleType::F16 => "HALF",
+                SampleType::U32 => "UINT",
+                SampleType::F32 => "FLOAT",
+            };
+            return Err(format!("channel {name} is {t}, expected FLOAT"));
+        }
+        if (c.sampling.x(), c.sampling.y()) != (1, 1) {
+            return Err(format!(
+                "channel {name} is subsampled {}x{}, expected 1x1",
+                c.sampling.x(),
+                c.sampling.y()
+            ));
+        }
+        seen[ch.index()] = true;
+    }
+    let missing: Vec<&str> = Channel::ALL
+        .iter()
+        .zip(seen)
+        .filter(|(_, s)| !s)
+        .map(|(c, _)| c.name())
+        .collect();
+    if !missing.is_empty() {
+        return Err(format!("missing channel(s) {}", missing.join(", ")));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+#[allow(clippy::expect_used, clippy::unwrap_used, clippy::panic)]
+mod tests {
+    use super::*;
+    use std::io::SeekFrom;
+
+    /// A writer that fails once `left` bytes have gone through: a disk that
+    /// fills up in the middle of the pixel data.
+    struct FailAfter<W> {
+        inner: W,
+        left: usize,
+    }
+    impl<W: Write> Write for FailAfter<W> {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            if buf.len() > self.left {
+                return Err(std::io::Error::other("no space left (simulated)"));
+            }
+            self.left -= buf.len();
+            self.inner.write(buf)
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            self.inner.flush()
+        }
+    }
+    impl<W: Seek> Seek for FailAfter<W> {
+        fn seek(&mut self, pos: SeekFrom) -> std::io::Result<u64> {
+            self.inner.seek(pos)
+        }
+    }
+
+    const TOML: &str = "[camera]\nwidth = 40\nheight = 30\nfx = 50.0\nfy = 50.0\ncx = 19.5\ncy = 14.5\n\
+        [pose]\ncamera = { lat = 54.533, lon = 18.563, h = 73.0 }\ntarget = { lat = 54.542, lon = 18.590, h = 31.4 }\n";
+
+    #[test]
+    fn a_write_failing_mid_file_leaves_the_old_map_and_no_temporary() {
+        let camera = shorefix_config::load_str(TOML).expect("camera");
+        let mut ch = Channels::for_camera(&camera);
+        crate::generate_cpu(&camera, ch.as_mut_slices(), &mut |_| {}).expect("generates");
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("map.exr");
+        write_exr(
+            &path,
+            &ch,
+            TOML,
+            camera.frame_origin(),
+            MapCompression::None,
+        )
+        .expect("good map");
+        let good = std::fs::read(&path).expect("read");
+        for compression in [
+            MapCompression::None,
+            MapCompression::Zip,
+            MapCompression::Piz,
+        ] {
+            let mut wrote = 0;
+            let r = write_atomic(&path, |w| {
+                let fail = FailAfter {
+                    inner: w,
+                    left: good.len() / 2,
+                };
+                wrote = 1;
+                encode(
+                    fail,
+                    &ch,
+                    TOML,
+                    camera.frame_origin(),
+                    compression,
+                    &mut |_| {},
+                )
+                .map_err(|e| LutError::Io(exr_message(&e)))
+            });
+            assert_eq!(wrote, 1);
+            let e = r.expect_err("the write must fail");
+            assert!(e.to_string().contains("simulated"), "{compression}: {e}");
+            assert_eq!(
+                std::fs::read(&path).expect("read"),
+                good,
+                "{compression}: map changed"
+            );
+            let n = std::fs::read_dir(dir.path()).expect("dir").count();
+            assert_eq!(n, 1, "{compression}: temporary file left behind");
+        }
+    }
+}

@@ -1,0 +1,98 @@
+//! The CPU generator: the f64 core at every pixel centre, on all cores.
+
+use rayon::prelude::*;
+use shorefix_core::Camera;
+
+use crate::channels::{check_slices, pixel_count};
+use crate::LutError;
+
+/// Rows per progress report. Rows inside a band are spread over the rayon
+/// pool one row at a time, so a band of sky (all NaN, cheap) next to a band of
+/// sea balances; a band boundary is a barrier, and 32 rows of a 4K frame
+/// (≈ 120 k pixels, ≈ 10 ms on two cores) keep that idle tail small.
+const BAND_ROWS: usize = 32;
+
+/// The seven SPEC §4 values of pixel centre (u, v) = (i, j), in
+/// [`crate::Channel::ALL`] order; NaN in all seven when the ray reaches no
+/// water or the distortion inverse does not converge.
+pub fn locate_pixel(camera: &Camera, i: u32, j: u32) -> [f32; 7] {
+    match camera.locate(f64::from(i), f64::from(j)) {
+        Ok(f) => [
+            f.lat_deg as f32,
+            f.lon_deg as f32,
+            f.east_m as f32,
+            f.north_m as f32,
+            f.range_m as f32,
+            f.footprint_along_m as f32,
+            f.footprint_cross_m as f32,
+        ],
+        Err(_) => [f32::NAN; 7],
+    }
+}
+
+/// Fills `out` (the seven planes, [`crate::Channel::ALL`] order, each
+/// width · height of the camera's image, row-major) with the map of `camera`,
+/// using every thread of the current rayon pool. `progress` is called on the
+/// calling thread with the number of rows finished so far, after every band
+/// of rows and once at the end with the image height.
+///
+/// Errors (nothing written) when a buffer is not width · height long.
+pub fn generate_cpu(
+    camera: &Camera,
+    out: [&mut [f32]; 7],
+    progress: &mut dyn FnMut(u32),
+) -> Result<(), LutError> {
+    let (width, height) = (camera.lens().width, camera.lens().height);
+    let n = pixel_count(width, height)?;
+    check_slices(&out.each_ref().map(|s| &**s), n)?;
+    let w = width as usize;
+    // One entry per row: the seven row slices. 4320 rows × 7 slices is a
+    // few hundred kilobytes of pointers, not a copy of the map.
+    let mut planes = out.map(|s| s.chunks_exact_mut(w));
+    let mut rows: Vec<[&mut [f32]; 7]> = Vec::with_capacity(height as usize);
+    loop {
+        let [a, b, c, d, e, f, g] = &mut planes;
+        match (
+            a.next(),
+            b.next(),
+            c.next(),
+            d.next(),
+            e.next(),
+            f.next(),
+            g.next(),
+        ) {
+            (Some(a), Some(b), Some(c), Some(d), Some(e), Some(f), Some(g)) => {
+                rows.push([a, b, c, d, e, f, g]);
+            }
+            _ => break,
+        }
+    }
+    let mut done = 0u32;
+    for (band_index, band) in rows.chunks_mut(BAND_ROWS).enumerate() {
+        let j0 = band_index * BAND_ROWS;
+        band.par_iter_mut().enumerate().for_each(|(k, row)| {
+            // j0 + k < height ≤ u32::MAX.
+            fill_row(camera, (j0 + k) as u32, row);
+        });
+        done += band.len() as u32;
+        progress(done);
+    }
+    Ok(())
+}
+
+fn fill_row(camera: &Camera, j: u32, row: &mut [&mut [f32]; 7]) {
+    let [lat, lon, east, north, range, along, cross] = row;
+    let cols = lat
+        .iter_mut()
+        .zip(lon.iter_mut())
+        .zip(east.iter_mut())
+        .zip(north.iter_mut())
+        .zip(range.iter_mut())
+        .zip(along.iter_mut())
+        .zip(cross.iter_mut());
+    for (i, ((((((lat, lon), east), north), range), along), cross)) in cols.enumerate() {
+        // i < width ≤ u32::MAX.
+        let [a, b, c, d, e, f, g] = locate_pixel(camera, i as u32, j);
+        (*lat, *lon, *east, *north, *range, *along, *cross) = (a, b, c, d, e, f, g);
+    }
+}

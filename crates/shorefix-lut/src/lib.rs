@@ -1,0 +1,134 @@
+//! # shorefix-lut
+//!
+//! Full-frame lookup maps (SPEC §4): every pixel centre of a camera located
+//! once, written as OpenEXR, read back and sampled by trackers at frame rate.
+//!
+//! * [`Channels`] — the seven f32 planes of a map, in SPEC order
+//!   ([`Channel::ALL`]): `lat`, `lon`, `east`, `north`, `range`,
+//!   `footprint_along`, `footprint_cross`; row-major, LUT pixel (i, j) at index
+//!   `j · width + i` holds the value for pixel centre (u, v) = (i, j). A pixel
+//!   whose ray reaches no water (or whose distortion inverse does not
+//!   converge) holds NaN in every channel.
+//! * [`generate_cpu`] — the CPU generator: [`shorefix_core::Camera::locate`] at
+//!   every pixel centre, rows spread over all cores with rayon. It is also the
+//!   reference the GPU generator is tested against; any backend fills the
+//!   same buffers through [`Channels::as_mut_slices`].
+//! * [`write_exr`] — one scanline OpenEXR file, FLOAT channels, exactly
+//!   width × height, lossless compression only ([`MapCompression`]), written
+//!   atomically (temporary file in the same directory, fsync, rename): a
+//!   failed write never leaves a truncated map where a good one was. Pixels
+//!   are streamed from the channel buffers into exr's per-block encoder, so no
+//!   second full copy of the map is made. ZIP/ZIPS blocks are OpenEXR's
+//!   standard ZIP blocks deflated here at zlib level 1 (exr's own encoder
+//!   uses level 4 and is ~4× slower); exr writes the header, offset table and
+//!   chunks, and any OpenEXR reader inflates them.
+//! * [`read_exr`] / [`Lut::open`] — validate and load a map; [`Lut::sample`]
+//!   interpolates it at any sub-pixel (u, v).
+//!
+//! ## Layered maps: one layer per water level (issue 6)
+//!
+//! [`write_exr_levels`] writes one multi-part OpenEXR file, one part per
+//! water level ([`MapLevel`]), each part the seven channels of the camera
+//! with its surface at that level ([`camera_at_height`]). Parts are
+//! generated and written one at a time into one set of buffers, so the peak
+//! memory while writing is one level's map (28 bytes per pixel) whatever the
+//! number of levels; the write is atomic like [`write_exr`]. Each part
+//! carries the attributes below plus `shorefix.level` and `shorefix.level_h`.
+//! [`read_exr_layers`] reads single- and multi-part maps ([`read_exr`] only
+//! single-part ones); [`Lut::open`] takes both, and
+//! [`Lut::sample_at_level`] / [`Lut::sample_local_at_level`] take the current
+//! water level (in the convention of `shorefix.level`) and interpolate
+//! bilinearly in the two layers around it, then linearly in the level. A
+//! level outside the layers is [`LevelSampleError::LevelOutOfRange`] (status
+//! `level_out_of_range`; never clamped), and a pixel with water in only one
+//! of the two layers is [`SampleError::NoIntersection`].
+//!
+//! Between the two layers the sample follows the pixel's ray (a per-pixel
+//! quadratic fit of the ray's height against its range through the two
+//! layers; see [`Lut::sample_local_at_level`]): plain linear interpolation in
+//! the level missed by up to 1.08 % of the footprint next to the horizon.
+//! Measured over every valid pixel of the bundled cameras at full size
+//! (Gdynia 1920 × 1080, the 200 m cliff 3840 × 2160), layers 0.5 m apart
+//! sampled at ¼, ½ and ¾ of the way against maps made directly at those
+//! levels (`SHOREFIX_TIDE_SCALE=1 cargo test --release -p shorefix-lut
+//! --test levels`): worst horizontal error 3.3 mm (Gdynia) and 27.8 mm
+//! (cliff), 0.0056 % and 0.0087 % of the pixel's along-line-of-sight
+//! footprint, 0.033 % and 0.11 % of its smaller footprint.
+//!
+//! ## Header attributes
+//!
+//! | attribute | OpenEXR type | content |
+//! |---|---|---|
+//! | `shorefix.version` | `string` | the shorefix version that wrote the map ([`shorefix_core::VERSION`]) |
+//! | `shorefix.camera` | `string` | the camera file's TOML text (UTF-8 bytes), so the map is reproducible |
+//! | `shorefix.origin` | `v3d` (three little-endian f64) | the ENU frame origin: latitude (degrees), longitude (degrees), ellipsoidal height (metres) — the camera's nadir on the water surface, [`shorefix_core::Camera::frame_origin`] |
+//! | `shorefix.level` | `double` | layered maps only: the part's water level (metres) in the convention the levels were given in |
+//! | `shorefix.level_h` | `double` | layered maps only: the same level as an ellipsoidal height (metres), the surface height the part was made with |
+//!
+//! OpenEXR's `v3d` (`Imath::V3d`) holds exactly three doubles; `exrheader`
+//! prints it as `(lat lon h)` and the Python `OpenEXR` package returns it as a
+//! 3-vector. The exr crate has no named variant for it, so it is written as
+//! an attribute of type name `v3d` with its 24 bytes.
+//!
+//! ## Precision
+//!
+//! `lat`/`lon` in f32 are a convenience (an f32 longitude quantises to
+//! ≤ 1.7 m). The precise channels are `east`/`north`: an f32 holds them to
+//! half an ulp, ≤ 0.49 mm per axis below 16 384 m from the origin, ≤ 0.98 mm
+//! below 32 768 m, ≤ 1.95 mm below 65 536 m. [`Lut::sample`] rebuilds f64
+//! latitude/longitude from them through the camera embedded in the header
+//! ([`shorefix_core::Camera::surface_point`]), so at a pixel centre the
+//! sampled position is the stored east/north's exact surface point: within
+//! 1 mm of [`shorefix_core::Camera::locate`] out to 16 km, and within the f32
+//! quantisation above beyond.
+//!
+//! ## Example
+//!
+//! ```
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! use shorefix_lut::{generate_cpu, write_exr, Channels, Lut, MapCompression};
+//! let toml = r#"
+//! [camera]
+//! width = 64
+//! height = 48
+//! fx = 60.0
+//! fy = 60.0
+//! cx = 31.5
+//! cy = 23.5
+//! [pose]
+//! camera = { lat = 54.5330, lon = 18.5630, h = 73.0 }
+//! target = { lat = 54.5420, lon = 18.5900, h = 31.4 }
+//! "#;
+//! let camera = shorefix_config::load_str(toml)?;
+//! let mut channels = Channels::for_camera(&camera);
+//! generate_cpu(&camera, channels.as_mut_slices(), &mut |_rows_done| {})?;
+//! let dir = tempfile::tempdir()?;
+//! let path = dir.path().join("map.exr");
+//! write_exr(&path, &channels, toml, camera.frame_origin(), MapCompression::Zip)?;
+//! let lut = Lut::open(&path)?;
+//! let s = lut.sample(31.5, 40.25)?; // between pixel centres
+//! let fix = camera.locate(31.5, 40.25)?;
+//! // Bilinear between centres: a small fraction of the pixel's own footprint.
+//! let err = (s.east_m - fix.east_m).hypot(s.north_m - fix.north_m);
+//! assert!(err < 0.05 * fix.footprint_along_m, "{err} m");
+//! # Ok(()) }
+//! ```
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod channels;
+mod compression;
+mod error;
+mod exr_io;
+mod generate;
+mod sampler;
+
+pub use channels::{Channel, Channels, MapStats};
+pub use compression::MapCompression;
+pub use error::LutError;
+pub use exr_io::{
+    camera_at_height, read_exr, read_exr_layers, write_exr, write_exr_levels,
+    write_exr_with_progress, MapHeader, MapLayer, MapLevel, ATTR_CAMERA, ATTR_LEVEL, ATTR_LEVEL_H,
+    ATTR_ORIGIN, ATTR_VERSION,
+};
+pub use generate::{generate_cpu, locate_pixel};
+pub use sampler::{LevelSampleError, LocalSample, Lut, Sample, SampleError};

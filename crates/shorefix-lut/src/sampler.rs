@@ -1,0 +1,618 @@
+//! The sampler: a map loaded once, interpolated at any sub-pixel.
+
+use std::fmt;
+use std::path::Path;
+
+use rayon::prelude::*;
+use shorefix_core::Camera;
+
+use crate::{
+    read_exr_layers, Channel, Channels, LutError, MapCompression, MapHeader, MapLayer, MapLevel,
+};
+
+/// The five channels a sample interpolates, interleaved per pixel so that
+/// the four neighbours of a sample are two short runs of memory:
+/// east, north, range, footprint_along, footprint_cross.
+type Cell = [f32; 5];
+
+/// A map ready to sample: the precise channels of every pixel and the camera
+/// that made it — one layer for a map of one surface height, one layer per
+/// water level for a layered map (issue 6). Owns everything (no borrowed
+/// lifetimes), is `Send + Sync`, and is cheap to share between tracker
+/// threads behind an `Arc`.
+///
+/// [`Lut::sample`] and [`Lut::sample_local`] sample the first (lowest)
+/// layer — the only one of a single-part map; [`Lut::sample_at_level`]
+/// interpolates between the two layers around a water level.
+#[derive(Clone, Debug)]
+pub struct Lut {
+    width: u32,
+    height: u32,
+    layers: Vec<LayerGrid>,
+}
+
+/// One layer: its interleaved cells, header (camera at the layer's level)
+/// and level.
+#[derive(Clone, Debug)]
+struct LayerGrid {
+    grid: Vec<Cell>,
+    header: MapHeader,
+    level: MapLevel,
+}
+
+/// Why [`Lut::sample_at_level`] has no sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LevelSampleError {
+    /// The level is NaN or infinite.
+    LevelNotFinite,
+    /// The level is outside [lowest, highest] layer level: a layered map is
+    /// never extrapolated (nor clamped: a tracker must know that its tide is
+    /// outside the map).
+    LevelOutOfRange {
+        /// The level asked for.
+        level: f64,
+        /// The lowest layer's level.
+        lowest: f64,
+        /// The highest layer's level.
+        highest: f64,
+    },
+    /// The sub-pixel has no sample in a layer that carries weight (see
+    /// [`SampleError`]); a pixel valid in one bracketing layer and not in
+    /// the other is [`SampleError::NoIntersection`].
+    Sample(SampleError),
+}
+
+impl LevelSampleError {
+    /// A short status word, in the style of SPEC §5's statuses:
+    /// `not_finite` (the level), `level_out_of_range`, else the sample's
+    /// status ([`SampleError::status`]).
+    pub const fn status(self) -> &'static str {
+        match self {
+            LevelSampleError::LevelNotFinite => "not_finite",
+            LevelSampleError::LevelOutOfRange { .. } => "level_out_of_range",
+            LevelSampleError::Sample(e) => e.status(),
+        }
+    }
+}
+
+impl fmt::Display for LevelSampleError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LevelSampleError::LevelNotFinite => {
+                f.write_str("the water level is not a finite number")
+            }
+            LevelSampleError::LevelOutOfRange {
+                level,
+                lowest,
+                highest,
+            } => write!(
+                f,
+                "water level {level} m is outside the map's layers ({lowest} … {highest} m)"
+            ),
+            LevelSampleError::Sample(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for LevelSampleError {}
+
+impl From<SampleError> for LevelSampleError {
+    fn from(e: SampleError) -> Self {
+        LevelSampleError::Sample(e)
+    }
+}
+
+/// An interpolated sample at a sub-pixel (u, v) with the f64 position
+/// rebuilt on the surface (SPEC §4: "Readers get f64 lat/lon back from
+/// east/north + origin").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Geodetic latitude, degrees (f64, from east/north).
+    pub lat_deg: f64,
+    /// Longitude, degrees in (−180, 180] (f64, from east/north).
+    pub lon_deg: f64,
+    /// Ellipsoidal height of the surface point, metres.
+    pub h_m: f64,
+    /// East of the frame origin, metres (interpolated).
+    pub east_m: f64,
+    /// North of the frame origin, metres (interpolated).
+    pub north_m: f64,
+    /// Slant range from the camera, metres (interpolated).
+    pub range_m: f64,
+    /// Ground extent of one pixel along the line of sight, metres (interpolated).
+    pub footprint_along_m: f64,
+    /// Ground extent of one pixel across the line of sight, metres (interpolated).
+    pub footprint_cross_m: f64,
+}
+
+/// [`Sample`] without the geodetic position: the interpolation alone, for
+/// callers that work in the map's ENU frame (the fast path).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LocalSample {
+    /// East of the frame origin, metres.
+    pub east_m: f64,
+    /// North of the frame origin, metres.
+    pub north_m: f64,
+    /// Slant range from the camera, metres.
+    pub range_m: f64,
+    /// Ground extent of one pixel along the line of sight, metres.
+    pub footprint_along_m: f64,
+    /// Ground extent of one pixel across the line of sight, metres.
+    pub footprint_cross_m: f64,
+}
+
+/// Why a sub-pixel has no sample.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SampleError {
+    /// u or v is NaN or infinite.
+    NotFinite,
+    /// (u, v) is outside the image: u outside [−0.5, width − 0.5] or v
+    /// outside [−0.5, height − 0.5].
+    OutsideImage,
+    /// A map pixel that carries weight in the interpolation has no
+    /// intersection: the sub-pixel is at or above the horizon, or within one
+    /// pixel of it.
+    NoIntersection,
+    /// The interpolated east/north has no surface point (cannot happen for a
+    /// map made by shorefix; guards against hand-edited files).
+    NoSurfacePoint,
+}
+
+impl SampleError {
+    /// A short status word, in the style of SPEC §5's statuses.
+    pub const fn status(self) -> &'static str {
+        match self {
+            SampleError::NotFinite => "not_finite",
+            SampleError::OutsideImage => "outside_image",
+            SampleError::NoIntersection => "no_intersection",
+            SampleError::NoSurfacePoint => "no_convergence",
+        }
+    }
+}
+
+impl fmt::Display for SampleError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            SampleError::NotFinite => "u or v is not a finite number",
+            SampleError::OutsideImage => "(u, v) is outside the image",
+            SampleError::NoIntersection => {
+                "no intersection: a neighbouring map pixel is at or above the horizon"
+            }
+            SampleError::NoSurfacePoint => "the interpolated east/north has no surface point",
+        })
+    }
+}
+
+impl std::error::Error for SampleError {}
+
+impl Lut {
+    /// Opens and validates a map file, single-part or layered (see
+    /// [`crate::read_exr`] and [`read_exr_layers`] for every check).
+    pub fn open(path: impl AsRef<Path>) -> Result<Self, LutError> {
+        Self::from_layers(read_exr_layers(path.as_ref())?)
+    }
+
+    /// A sampler over maps held in memory: `camera_toml` is the camera file
+    /// the map was made from (validated here; its size must be the map's).
+    pub fn new(channels: Channels, camera_toml: &str) -> Result<Self, LutError> {
+        let camera = shorefix_config::load_str(camera_toml)
+            .map_err(|e| LutError::Camera(format!("camera: {e}")))?;
+        let header = MapHeader {
+            version: shorefix_core::VERSION.to_owned(),
+            camera_toml: camera_toml.to_owned(),
+            origin: camera.frame_origin(),
+            compression: MapCompression::default(),
+            camera,
+        };
+        Self::from_layers(vec![MapLayer {
+            channels,
+            header,
+            level: None,
+        }])
+    }
+
+    /// A sampler over the layers of a map (as [`read_exr_layers`] returns
+    /// them): one or more, all of one size, levels strictly increasing.
+    pub fn from_layers(layers: Vec<MapLayer>) -> Result<Self, LutError> {
+        let Some(first) = layers.first() else {
+            return Err(LutError::Size("a map needs at least one layer".into()));
+        };
+        let (width, height) = (first.channels.width, first.channels.height);
+        let mut out: Vec<LayerGrid> = Vec::with_capacity(layers.len());
+        for MapLayer {
+            channels,
+            header,
+            level,
+        } in layers
+        {
+            let level = level.unwrap_or(MapLevel {
+                level: header.camera.surface_height(),
+                level_h: header.camera.surface_height(),
+            });
+            if (channels.width, channels.height) != (width, height) {
+                return Err(LutError::Size(format!(
+                    "layer {} is {}x{} pixels, layer 0 is {width}x{height}",
+                    out.len(),
+                    channels.width,
+                    channels.height
+                )));
+            }
+            if let Some(prev) = out.last() {
+                if !(level.level > prev.level.level) {
+                    return Err(LutError::Attribute(format!(
+                        "layer {}: level {} does not increase from {}",
+                        out.len(),
+                        level.level,
+                        prev.level.level
+                    )));
+                }
+            }
+            let grid = interleave(channels, &header)?;
+            out.push(LayerGrid {
+                grid,
+                header,
+                level,
+            });
+        }
+        Ok(Self {
+            width,
+            height,
+            layers: out,
+        })
+    }
+
+    /// Columns, pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+    /// Rows, pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+    /// The validated header of the first (lowest) layer: version, camera
+    /// text, origin, compression.
+    pub fn header(&self) -> &MapHeader {
+        &self.layers[0].header
+    }
+    /// The camera of the first layer (rebuilt from `shorefix.camera`, with
+    /// the surface at the layer's level for a layered map).
+    pub fn camera(&self) -> &Camera {
+        &self.layers[0].header.camera
+    }
+    /// The layers' levels, increasing. A single-part map without level
+    /// attributes has one: its camera's ellipsoidal surface height (as both
+    /// `level` and `level_h`).
+    pub fn levels(&self) -> Vec<MapLevel> {
+        self.layers.iter().map(|l| l.level).collect()
+    }
+    /// The header of layer `k` (levels increasing), if there is one.
+    pub fn layer_header(&self, k: usize) -> Option<&MapHeader> {
+        self.layers.get(k).map(|l| &l.header)
+    }
+
+    /// The stored value of one channel at LUT pixel (i, j) (pixel centre
+    /// (u, v) = (i, j)), for the five channels the sampler keeps; `None`
+    /// outside the map or for `lat`/`lon` (rebuild those with [`Lut::sample`]).
+    pub fn stored(&self, c: Channel, i: u32, j: u32) -> Option<f32> {
+        if i >= self.width || j >= self.height {
+            return None;
+        }
+        let cell = self.layers[0]
+            .grid
+            .get(j as usize * self.width as usize + i as usize)?;
+        match c {
+            Channel::Lat | Channel::Lon => None,
+            other => cell.get(other.index() - 2).copied(),
+        }
+    }
+
+    /// Bilinear interpolation of east, north, range and the footprints at
+    /// sub-pixel (u, v) (u right, v down, pixel centres at integers).
+    ///
+    /// The cell is the pair of columns ⌊u⌋, ⌊u⌋ + 1 clamped to the image (and
+    /// the same for rows), so in the outer half-pixel border the nearest cell
+    /// is extrapolated linearly. A sample is valid when every map pixel that
+    /// carries weight is valid; if any of them is NaN the answer is
+    /// [`SampleError::NoIntersection`]. Within a pixel of the horizon the
+    /// range grows without bound from row to row, so averaging over the
+    /// valid neighbours only would return a point up to kilometres short of
+    /// the truth dressed as a good fix: a tracker is better told "at the
+    /// horizon". At a pixel centre only that pixel carries weight, so every
+    /// valid map pixel samples to its stored values exactly.
+    #[inline]
+    pub fn sample_local(&self, u: f64, v: f64) -> Result<LocalSample, SampleError> {
+        self.sample_layer(0, u, v)
+    }
+
+    /// [`Lut::sample_local`] in layer `layer` (< the layer count).
+    #[inline]
+    fn sample_layer(&self, layer: usize, u: f64, v: f64) -> Result<LocalSample, SampleError> {
+        let Some(grid) = self.layers.get(layer).map(|l| &l.grid) else {
+            return Err(SampleError::OutsideImage);
+        };
+        let (i0, i1, tu) = axis(u, self.width)?;
+        let (j0, j1, tv) = axis(v, self.height)?;
+        let w = self.width as usize;
+        let (k00, k01, k10, k11) = (j0 * w + i0, j0 * w + i1, j1 * w + i0, j1 * w + i1);
+        let (Some(c00), Some(c01), Some(c10), Some(c11)) =
+            (grid.get(k00), grid.get(k01), grid.get(k10), grid.get(k11))
+        else {
+            return Err(SampleError::OutsideImage);
+        };
+        let weights = [
+            (1.0 - tu) * (1.0 - tv),
+            tu * (1.0 - tv),
+            (1.0 - tu) * tv,
+            tu * tv,
+        ];
+        let cells = [c00, c01, c10, c11];
+        // The generator writes NaN into every channel together; east stands
+        // for all five. Fast path: all four neighbours valid.
+        if cells.iter().any(|c| c[0].is_nan()) {
+            // Only a NaN that carries weight matters (a pixel centre, or the
+            // edge of a cell, ignores the zero-weight neighbours).
+            if cells
+                .iter()
+                .zip(weights)
+                .any(|(c, wt)| wt != 0.0 && c[0].is_nan())
+            {
+                return Err(SampleError::NoIntersection);
+            }
+        }
+        let mut acc = [0.0f64; 5];
+        for (c, wt) in cells.into_iter().zip(weights) {
+            if wt != 0.0 {
+                for (a, &x) in acc.iter_mut().zip(c) {
+                    *a += wt * f64::from(x);
+                }
+            }
+        }
+        Ok(LocalSample {
+            east_m: acc[0],
+            north_m: acc[1],
+            range_m: acc[2],
+            footprint_along_m: acc[3],
+            footprint_cross_m: acc[4],
+        })
+    }
+
+    /// [`Lut::sample_local`] plus the f64 geodetic position of the
+    /// interpolated east/north on the camera's water surface
+    /// ([`Camera::surface_point`]): exact for the stored f32 east/north, so
+    /// at a pixel centre within the f32 quantisation of east/north of
+    /// [`Camera::locate`] (≤ 0.7 mm horizontally out to 16 km; see the crate
+    /// docs).
+    pub fn sample(&self, u: f64, v: f64) -> Result<Sample, SampleError> {
+        let l = self.sample_local(u, v)?;
+        let g = self
+            .camera()
+            .surface_point(l.east_m, l.north_m)
+            .ok_or(SampleError::NoSurfacePoint)?;
+        Ok(Sample {
+            lat_deg: g.lat_deg,
+            lon_deg: g.lon_deg,
+            h_m: g.h_m,
+            east_m: l.east_m,
+            north_m: l.north_m,
+            range_m: l.range_m,
+            footprint_along_m: l.footprint_along_m,
+            footprint_cross_m: l.footprint_cross_m,
+        })
+    }
+
+    /// The layers around `level` (in the convention of `shorefix.level`) and
+    /// the weight of the upper one: (k, k, 0) at a layer's own level.
+    #[inline]
+    fn bracket(&self, level: f64) -> Result<(usize, usize, f64), LevelSampleError> {
+        if !level.is_finite() {
+            return Err(LevelSampleError::LevelNotFinite);
+        }
+        let (Some(lo), Some(hi)) = (self.layers.first(), self.layers.last()) else {
+            return Err(LevelSampleError::Sample(SampleError::OutsideImage));
+        };
+        let (lowest, highest) = (lo.level.level, hi.level.level);
+        if !(lowest..=highest).contains(&level) {
+            return Err(LevelSampleError::LevelOutOfRange {
+                level,
+                lowest,
+                highest,
+            });
+        }
+        // The first layer at or above the level: k < n since level ≤ highest.
+        let k = self.layers.partition_point(|l| l.level.level < level);
+        let b = &self.layers[k].level;
+        if b.level == level || k == 0 {
+            return Ok((k, k, 0.0));
+        }
+        let a = &self.layers[k - 1].level;
+        Ok((k - 1, k, (level - a.level) / (b.level - a.level)))
+    }
+
+    /// East, north, range and footprints at sub-pixel (u, v) and water level
+    /// `level` (metres, in the convention of the map's `shorefix.level`: the
+    /// one `shorefix lut --water-levels` was given): bilinear in each of the
+    /// two layers around the level ([`Lut::sample_local`]), then between
+    /// them along the pixel's ray. Two bilinear lookups and a square root
+    /// (one lookup at a layer's own level).
+    ///
+    /// Between the layers: plain linear interpolation in the level is not
+    /// enough next to the horizon, where a grazing ray's crossing runs away
+    /// from the camera as the water rises or falls (at full size, linear
+    /// misses the bundled Gdynia camera's last rows below the horizon by
+    /// 1.08 % of the footprint for layers 0.5 m apart). So the interpolation
+    /// follows the ray: the height of the ray above the ellipsoid at slant
+    /// range s is, to second order, z(s) = H − a s + b s² (H the camera's
+    /// height; a the sine of the ray's depression; b the curvature of the
+    /// earth less refraction along the ray). The two layers' (range, level)
+    /// pairs fix a and b for this pixel; the range at the asked level is the
+    /// nearer root of z(s) = h, and east, north and the footprints are
+    /// interpolated linearly in that range (a ray's east/north are linear in
+    /// the distance along it). Where the fit is degenerate (equal ranges, no
+    /// real root) it falls back to linear in the level. Measured against maps
+    /// made directly at the level: see `tests/levels.rs` and BENCHMARKS.md
+    /// ("Tide layers (issue 6)").
+    ///
+    /// A level outside the layers is [`LevelSampleError::LevelOutOfRange`]
+    /// (never clamped); a pixel that has no intersection in a layer carrying
+    /// weight is [`SampleError::NoIntersection`].
+    #[inline]
+    pub fn sample_local_at_level(
+        &self,
+        u: f64,
+        v: f64,
+        level: f64,
+    ) -> Result<LocalSample, LevelSampleError> {
+        self.interpolate(u, v, level).map(|(l, ..)| l)
+    }
+
+    /// The interpolated sample, the two layers, the weight of the upper one
+    /// along the ray and its weight in the level.
+    #[inline]
+    fn interpolate(
+        &self,
+        u: f64,
+        v: f64,
+        level: f64,
+    ) -> Result<(LocalSample, usize, usize, f64, f64), LevelSampleError> {
+        let (a, b, t) = self.bracket(level)?;
+        let sa = self.sample_layer(a, u, v)?;
+        if t == 0.0 {
+            return Ok((sa, a, b, 0.0, 0.0));
+        }
+        let sb = self.sample_layer(b, u, v)?;
+        let (ha, hb) = (self.layers[a].level.level_h, self.layers[b].level.level_h);
+        let h = ha + t * (hb - ha);
+        let w = along_ray(
+            self.camera().config().pose.camera.h_m,
+            (sa.range_m, ha),
+            (sb.range_m, hb),
+            h,
+        )
+        .unwrap_or(t);
+        let mix = |x: f64, y: f64| x + w * (y - x);
+        Ok((
+            LocalSample {
+                east_m: mix(sa.east_m, sb.east_m),
+                north_m: mix(sa.north_m, sb.north_m),
+                range_m: mix(sa.range_m, sb.range_m),
+                footprint_along_m: mix(sa.footprint_along_m, sb.footprint_along_m),
+                footprint_cross_m: mix(sa.footprint_cross_m, sb.footprint_cross_m),
+            },
+            a,
+            b,
+            w,
+            t,
+        ))
+    }
+
+    /// [`Lut::sample_local_at_level`] plus the f64 geodetic position: the
+    /// interpolated east/north's surface point in each of the two layers'
+    /// cameras ([`Camera::surface_point`]; all layers share the frame's
+    /// east/north axes, their origins differ only in height), latitude and
+    /// longitude blended with the same weight as east/north, `h_m` the
+    /// level's ellipsoidal height.
+    pub fn sample_at_level(&self, u: f64, v: f64, level: f64) -> Result<Sample, LevelSampleError> {
+        let (l, a, b, w, t) = self.interpolate(u, v, level)?;
+        let point = |k: usize| {
+            self.layers[k]
+                .header
+                .camera
+                .surface_point(l.east_m, l.north_m)
+                .ok_or(LevelSampleError::Sample(SampleError::NoSurfacePoint))
+        };
+        let mut g = point(a)?;
+        if t != 0.0 {
+            let gb = point(b)?;
+            // Longitude difference wrapped into (−180, 180].
+            let mut dlon = gb.lon_deg - g.lon_deg;
+            if dlon > 180.0 {
+                dlon -= 360.0;
+            } else if dlon <= -180.0 {
+                dlon += 360.0;
+            }
+            g.lat_deg += w * (gb.lat_deg - g.lat_deg);
+            g.lon_deg += w * dlon;
+            g.h_m += t * (gb.h_m - g.h_m);
+        }
+        Ok(Sample {
+            lat_deg: g.lat_deg,
+            lon_deg: g.lon_deg,
+            h_m: g.h_m,
+            east_m: l.east_m,
+            north_m: l.north_m,
+            range_m: l.range_m,
+            footprint_along_m: l.footprint_along_m,
+            footprint_cross_m: l.footprint_cross_m,
+        })
+    }
+}
+
+/// The weight of the upper layer at ellipsoidal level `h` along a ray from a
+/// camera at height `cam_h`, given the ray's slant range at the two layers,
+/// `(s0, h0)` and `(s1, h1)`: fits z(s) = H − a s + b s² through both and
+/// takes the nearer root of z(s) = h (see [`Lut::sample_local_at_level`]).
+/// `None` where the fit is degenerate.
+#[inline]
+fn along_ray(cam_h: f64, (s0, h0): (f64, f64), (s1, h1): (f64, f64), h: f64) -> Option<f64> {
+    let (d0, d1, d) = (cam_h - h0, cam_h - h1, cam_h - h);
+    // a s − b s² = H − z, at both layers.
+    let det = s0 * s1 * (s1 - s0);
+    if !(det.abs() > 0.0) {
+        return None;
+    }
+    let a = (d0 * s1 * s1 - d1 * s0 * s0) / det;
+    let b = (d0 * s1 - d1 * s0) / det;
+    let disc = a * a - 4.0 * b * d;
+    if !(disc >= 0.0) {
+        return None;
+    }
+    // b s² − a s + d = 0, nearer root in the cancellation-free form.
+    let s = 2.0 * d / (a + disc.sqrt());
+    let w = (s - s0) / (s1 - s0);
+    (w.is_finite() && (0.0..=1.0).contains(&w)).then_some(w)
+}
+
+/// The two grid indices around coordinate `x` on an axis of `n` pixels and
+/// the weight of the second; errors outside [−0.5, n − 0.5].
+#[inline]
+fn axis(x: f64, n: u32) -> Result<(usize, usize, f64), SampleError> {
+    if !x.is_finite() {
+        return Err(SampleError::NotFinite);
+    }
+    let last = f64::from(n) - 1.0;
+    if !(-0.5..=last + 0.5).contains(&x) {
+        return Err(SampleError::OutsideImage);
+    }
+    if n == 1 {
+        return Ok((0, 0, 0.0));
+    }
+    // x ≥ −0.5, so floor(x) ≥ −1; clamp to the last full cell [n−2, n−1].
+    let i0 = x.floor().clamp(0.0, last - 1.0);
+    Ok((i0 as usize, i0 as usize + 1, x - i0))
+}
+
+/// The five sampled channels of a layer, interleaved per pixel (checked
+/// against the layer's camera size).
+fn interleave(channels: Channels, header: &MapHeader) -> Result<Vec<Cell>, LutError> {
+    channels.check_sizes()?;
+    let lens = header.camera.lens();
+    if (channels.width, channels.height) != (lens.width, lens.height) {
+        return Err(LutError::Size(format!(
+            "map is {}x{} pixels, its camera is {}x{}",
+            channels.width, channels.height, lens.width, lens.height
+        )));
+    }
+    let [_lat, _lon, east, north, range, along, cross] = channels.data;
+    drop((_lat, _lon));
+    let mut grid: Vec<Cell> = vec![[f32::NAN; 5]; east.len()];
+    grid.par_chunks_mut(1 << 14)
+        .enumerate()
+        .for_each(|(k, chunk)| {
+            let o = k << 14;
+            for (n, cell) in chunk.iter_mut().enumerate() {
+                let i = o + n;
+                *cell = [east[i], north[i], range[i], along[i], cross[i]];
+            }
+        });
+    Ok(grid)
+}

@@ -1,0 +1,86 @@
+//! OpenEXR's own `exrheader` (Debian's `openexr`) reads our maps: channels,
+//! FLOAT types, compression and the shorefix attributes.
+//!
+//! Without `exrheader` on PATH the test says so and passes, unless
+//! `SHOREFIX_REQUIRE_EXRHEADER=1` (set by `scripts/test-lut.sh`, which
+//! installs it) makes its absence a failure.
+
+use std::process::Command;
+
+use shorefix_lut::*;
+
+const TOML: &str = "# Gdynia — shrunk (the em dash checks UTF-8 camera text)\n\
+[camera]\nwidth = 64\nheight = 36\nfx = 73.4\nfy = 73.1\ncx = 31.7\ncy = 17.6\n\
+[pose]\ncamera = { lat = 54.5330, lon = 18.5630, h = 73.0 }\ntarget = { lat = 54.5420, lon = 18.5900, h = 31.4 }\n";
+
+#[test]
+fn exrheader_reads_channels_types_compression_and_attributes() {
+    let probe = Command::new("exrheader").arg("--help").output();
+    if probe.is_err() {
+        assert!(
+            std::env::var_os("SHOREFIX_REQUIRE_EXRHEADER").is_none(),
+            "exrheader not found (apt-get install openexr)"
+        );
+        eprintln!("exrheader not installed: skipped (scripts/test-lut.sh installs it)");
+        return;
+    }
+    let camera = shorefix_config::load_str(TOML).expect("camera");
+    let mut ch = Channels::for_camera(&camera);
+    generate_cpu(&camera, ch.as_mut_slices(), &mut |_| {}).expect("generates");
+    let dir = tempfile::tempdir().expect("tempdir");
+    for (c, shown) in [
+        (MapCompression::Zip, "zip, multi-scanline blocks"),
+        (MapCompression::Zips, "zip, individual scanlines"),
+        (MapCompression::Piz, "piz"),
+        (MapCompression::Rle, "run-length encoding"),
+        (MapCompression::None, "none"),
+    ] {
+        let path = dir.path().join(format!("{c}.exr"));
+        write_exr(&path, &ch, TOML, camera.frame_origin(), c).expect("writes");
+        let out = Command::new("exrheader").arg(&path).output().expect("runs");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8_lossy(&out.stdout);
+        for name in [
+            "east",
+            "footprint_along",
+            "footprint_cross",
+            "lat",
+            "lon",
+            "north",
+            "range",
+        ] {
+            let line = format!("    {name}, 32-bit floating-point, sampling 1 1");
+            assert!(
+                text.contains(&line),
+                "{c}: no FLOAT channel {name}:\n{text}"
+            );
+        }
+        assert_eq!(text.matches("32-bit floating-point").count(), 7, "{text}");
+        assert!(
+            text.contains(&format!("compression (type compression): {shown}")),
+            "{c}:\n{text}"
+        );
+        assert!(
+            text.contains("dataWindow (type box2i): (0 0) - (63 35)"),
+            "{text}"
+        );
+        assert!(
+            text.contains("shorefix.version (type string): \"0.1.0\""),
+            "{text}"
+        );
+        assert!(
+            text.contains("shorefix.camera (type string): \"# Gdynia — shrunk"),
+            "{text}"
+        );
+        assert!(text.contains("fx = 73.4"), "{text}");
+        assert!(text.contains("shorefix.origin (type v3d)"), "{text}");
+        assert!(
+            text.contains("type (type string): \"scanlineimage\""),
+            "{text}"
+        );
+    }
+}

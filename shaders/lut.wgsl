@@ -1,0 +1,518 @@
+// shorefix lookup-map kernel: the whole SPEC §2 pipeline for one pixel per
+// invocation, written as the seven SPEC §4 channels.
+//
+// Everything is f32, in a LOCAL frame: the camera's result frame (ENU at the
+// camera's nadir on the water, `Camera::frame`), metres. In it every quantity
+// a pixel needs is small (the camera sits a few hundred metres above the
+// origin, points are kilometres away), so f32 keeps millimetres where ECEF
+// f32 would keep half-metres. The host (crates/shorefix-gpu/src/uniform.rs)
+// builds the uniform in f64 from the core's validated `Camera` and never asks
+// the shader to re-derive what the core computed (rotation, centre, up, κ,
+// frame).
+//
+// Pipeline per pixel (u, v) = (column, row):
+//  1. distortion inverse: Newton on OpenCV's forward model (SPEC §1), at most
+//     `dims.w` steps, from the same start as the core's `Lens::undistort`;
+//  2. ray d = unit(R (x', y', 1)), R: camera → frame (columns x, y, z);
+//  3. surface crossing:
+//     - ellipsoid: the quadric with semi-axes (a + H, b + H) written in the
+//       local frame and scaled to metres,
+//         f(p) = q₀ + ĝ·p + pᵀ S p            (f ≈ height above the surface),
+//       so that along the ray every coefficient is a well-conditioned local
+//       number. Straight ray: f(c + s d) = γ + B s + A s², solved with the
+//       stable root. Refracted ray: the arc P(s) = c + α d + β n,
+//       α = sin(κs)/κ, β = (1 − cos κs)/κ (SPEC §2 item 3), started from the
+//       effective-radius quadratic γ + B s + (A + κ Bₙ/2) s² and finished by
+//       Newton on the exact f(P(s));
+//     - plane: s = −H / (d·n) (paper eqs. 8–10);
+//  4. geodetic latitude by Newton on the distance of the point from the
+//     normal line at φ₀ + δ, in the meridian plane, expanded about the origin
+//     so nothing large cancels; longitude λ₀ + atan2 in the origin's meridian
+//     frame; both with arithmetic-only sin/cos/atan (WGSL's built-in
+//     transcendentals allow 2⁻¹¹ absolute / 4096 ULP error);
+//  5. range |P − C|, east/north = the point's frame coordinates, footprint
+//     from the implicit derivative of the crossing (as `Camera::locate`).
+//
+// A pixel with no crossing or no convergence is NaN in all seven channels.
+
+// ---------------------------------------------------------------------------
+// Must be kept in sync with crates/shorefix-gpu/src/uniform.rs (CameraUniform):
+// same fields, same order, every one a vec4 (no vec3 across the boundary).
+struct Camera {
+    // fx, fy (pixels), cx_hi, cy_hi: the principal point split hi + lo.
+    intrinsics: vec4<f32>,
+    // skew (pixels), cx_lo, cy_lo, undistortion tolerance (pixels).
+    intrinsics2: vec4<f32>,
+    // OpenCV k1, k2, p1, p2.
+    dist_a: vec4<f32>,
+    // OpenCV k3, k4, k5, k6.
+    dist_b: vec4<f32>,
+    // Camera → frame rotation, columns: camera x, y, z in frame ENU (w unused).
+    rot_x: vec4<f32>,
+    rot_y: vec4<f32>,
+    rot_z: vec4<f32>,
+    // Projection centre C in frame ENU, metres; w: κ = k/R, 1/metres.
+    centre: vec4<f32>,
+    // Geodetic up at the camera in frame ENU (the refraction plane's
+    // reference); w unused.
+    up: vec4<f32>,
+    // Ellipsoid: xyz = ∇f(C) = ĝ + 2 S C, w = γ = f(C) (metres).
+    // Plane: xyz = plane normal n in frame ENU, w = (C − P_H)·n (metres).
+    surf: vec4<f32>,
+    // S (1/metres), symmetric: diagonal xx, yy, zz (w unused) …
+    s_diag: vec4<f32>,
+    // … and off-diagonal xy, xz, yz (w unused).
+    s_off: vec4<f32>,
+    // Frame ENU → the origin's meridian frame (ECEF turned by −λ₀ about Z),
+    // rows (w unused): Δx′ toward the axis-normal, Δy′ east, Δz′ along Z.
+    mer_x: vec4<f32>,
+    mer_y: vec4<f32>,
+    mer_z: vec4<f32>,
+    // sin φ₀, cos φ₀, N₀ + h₀ (m), M₀ + h₀ (m) at the frame origin.
+    geo_a: vec4<f32>,
+    // a (m), e², ρ₀ = distance of the origin from the Z axis (m), W₀.
+    geo_b: vec4<f32>,
+    // Frame origin latitude and longitude in degrees, each split hi + lo.
+    origin_deg: vec4<f32>,
+    // width, height (pixels), surface model (0 ellipsoid, 1 plane),
+    // undistortion Newton step limit.
+    dims: vec4<u32>,
+    // 1 when the lens has distortion, else 0; yzw unused.
+    flags: vec4<u32>,
+}
+
+// Must be kept in sync with crates/shorefix-gpu/src/uniform.rs (TileUniform).
+struct Tile {
+    // col0, row0 (pixels): the tile's top-left pixel; cols, rows: its size.
+    origin: vec4<u32>,
+}
+
+@group(0) @binding(0) var<uniform> cam: Camera;
+@group(0) @binding(1) var<uniform> tile: Tile;
+// Channel-planar: out[ch · cols · rows + r · cols + c], ch in SPEC §4 order
+// lat, lon, east, north, range, footprint_along, footprint_cross. Written as
+// the f32 bit patterns, so a NaN is exactly the quiet NaN the host expects.
+@group(0) @binding(2) var<storage, read_write> out: array<u32>;
+
+const PI: f32 = 3.14159265358979;
+const DEG: f32 = 57.2957795130823;
+// The refracted crossing: Newton steps on the exact arc after the
+// effective-radius quadratic, whose root is already within millimetres (the
+// terms it leaves out are O(κ²s³) and O(κ s² · s/R)); Newton is quadratic.
+const ARC_NEWTON_STEPS: i32 = 3;
+// The latitude: Newton steps with the fixed slope M₀ + h₀ (see geodetic()):
+// each multiplies the error by |1 − (M + h)/(M₀ + h₀)| ≲ 1e-4, so from δ = 0
+// three steps leave < 1e-12 of δ.
+const LAT_NEWTON_STEPS: i32 = 3;
+// |(up·d) d − up| below which a ray is taken as vertical and straight: there
+// the bending plane is undefined, and over a camera height the arc's sag
+// κ s²/2 is below 0.1 mm anyway.
+const VERTICAL_TOL: f32 = 1e-4;
+
+// ---------------------------------------------------------------------------
+// Arithmetic-only transcendentals, accurate to a few f32 ULP (relative) for
+// the small angles that matter here: WGSL only promises an absolute 2⁻¹¹ for
+// sin/cos and 4096 ULP for atan, far too coarse for a 1e-3 rad angle.
+
+// (sin x, 1 − cos x); the versine avoids 1 − cos cancellation for small x.
+// Taylor series at |x| ≤ 0.5 (next term < 3e-11 relative), larger arguments
+// are halved and rebuilt with sin 2y = 2 sin y cos y, vers 2y = 2 sin² y.
+fn sin_vers(x: f32) -> vec2<f32> {
+    var y = x;
+    var k = 0;
+    while (abs(y) > 0.5 && k < 8) {
+        y = 0.5 * y;
+        k = k + 1;
+    }
+    let y2 = y * y;
+    var s = y * (1.0 - y2 / 6.0 * (1.0 - y2 / 20.0 * (1.0 - y2 / 42.0 * (1.0 - y2 / 72.0))));
+    var v = 0.5 * y2 * (1.0 - y2 / 12.0 * (1.0 - y2 / 30.0 * (1.0 - y2 / 56.0 * (1.0 - y2 / 90.0))));
+    for (var i = 0; i < k; i = i + 1) {
+        let s2 = 2.0 * s * (1.0 - v);
+        v = 2.0 * s * s;
+        s = s2;
+    }
+    return vec2<f32>(s, v);
+}
+
+// atan z for |z| ≤ 1: two half-angle reductions z → z/(1 + √(1 + z²)) bring
+// |z| ≤ tan(π/16) ≈ 0.199, where eight series terms leave < 1e-13.
+fn atan_unit(z: f32) -> f32 {
+    let z1 = z / (1.0 + sqrt(1.0 + z * z));
+    let t = z1 / (1.0 + sqrt(1.0 + z1 * z1));
+    let t2 = t * t;
+    var p = 1.0 / 15.0;
+    p = 1.0 / 13.0 - t2 * p;
+    p = 1.0 / 11.0 - t2 * p;
+    p = 1.0 / 9.0 - t2 * p;
+    p = 1.0 / 7.0 - t2 * p;
+    p = 1.0 / 5.0 - t2 * p;
+    p = 1.0 / 3.0 - t2 * p;
+    p = 1.0 - t2 * p;
+    return 4.0 * t * p;
+}
+
+// atan2(y, x) in (−π, π] from tan(θ/2) = y/(r + x) = (r − x)/y, r = |(x, y)|,
+// choosing the form that does not cancel.
+fn atan2_precise(y: f32, x: f32) -> f32 {
+    let r = sqrt(x * x + y * y);
+    if (r == 0.0) {
+        return 0.0;
+    }
+    if (x >= 0.0) {
+        return 2.0 * atan_unit(y / (r + x));
+    }
+    let sgn = select(1.0, -1.0, y < 0.0);
+    return sgn * PI - 2.0 * atan_unit(y / (r - x));
+}
+
+// ---------------------------------------------------------------------------
+// SPEC §1 distortion (OpenCV projectPoints) with its Jacobian, as the core's
+// `Distortion::apply`: returns (x_d, y_d, den) and J = ∂(x_d, y_d)/∂(x, y)
+// (row-major in a vec4: ∂x_d/∂x, ∂x_d/∂y, ∂y_d/∂x, ∂y_d/∂y).
+struct Distorted {
+    pd: vec3<f32>,
+    j: vec4<f32>,
+}
+
+fn distort(x: f32, y: f32) -> Distorted {
+    let k1 = cam.dist_a.x;
+    let k2 = cam.dist_a.y;
+    let p1 = cam.dist_a.z;
+    let p2 = cam.dist_a.w;
+    let k3 = cam.dist_b.x;
+    let k4 = cam.dist_b.y;
+    let k5 = cam.dist_b.z;
+    let k6 = cam.dist_b.w;
+    let r2 = x * x + y * y;
+    let num = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    let den = 1.0 + r2 * (k4 + r2 * (k5 + r2 * k6));
+    let q = num / den;
+    let dnum = k1 + r2 * (2.0 * k2 + 3.0 * r2 * k3);
+    let dden = k4 + r2 * (2.0 * k5 + 3.0 * r2 * k6);
+    let dq = (dnum * den - num * dden) / (den * den);
+    let xd = x * q + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
+    let yd = y * q + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
+    let jxy = 2.0 * x * y * dq + 2.0 * p1 * x + 2.0 * p2 * y;
+    let j = vec4<f32>(
+        q + 2.0 * x * x * dq + 2.0 * p1 * y + 6.0 * p2 * x,
+        jxy,
+        jxy,
+        q + 2.0 * y * y * dq + 6.0 * p1 * y + 2.0 * p2 * x,
+    );
+    return Distorted(vec3<f32>(xd, yd, den), j);
+}
+
+// Undistorted normalised (x, y) and ∂(x, y)/∂(u, v) (row-major vec4), or
+// ok = false (no convergence, the rational model's pole, a fold of the lens).
+struct Undistorted {
+    xy: vec2<f32>,
+    jac: vec4<f32>,
+    ok: bool,
+}
+
+fn undistort(u: f32, v: f32) -> Undistorted {
+    let fx = cam.intrinsics.x;
+    let fy = cam.intrinsics.y;
+    let skew = cam.intrinsics2.x;
+    let yd = ((v - cam.intrinsics.w) - cam.intrinsics2.z) / fy;
+    let xd = ((u - cam.intrinsics.z) - cam.intrinsics2.y - skew * yd) / fx;
+    // ∂(x_d, y_d)/∂(u, v) of the affine part of K⁻¹.
+    let a = vec4<f32>(1.0 / fx, -skew / (fx * fy), 0.0, 1.0 / fy);
+    if (cam.flags.x == 0u) {
+        return Undistorted(vec2<f32>(xd, yd), a, true);
+    }
+    let tol = cam.intrinsics2.w;
+    // The core's start (`Lens::undistort`), so both converge from the same
+    // point: one fixed-point step of the radial polynomial,
+    // x ≈ x_d / (1 + k1 r_d² + k2 r_d⁴ + k3 r_d⁶), when that factor is tame.
+    let rd2 = xd * xd + yd * yd;
+    let q0 = 1.0 + rd2 * (cam.dist_a.x + rd2 * (cam.dist_a.y + rd2 * cam.dist_b.x));
+    var x = xd;
+    var y = yd;
+    if (q0 > 0.5 && q0 < 2.0) {
+        x = xd / q0;
+        y = yd / q0;
+    }
+    for (var i = 0u; i < cam.dims.w; i = i + 1u) {
+        let f = distort(x, y);
+        let j = f.j;
+        let det = j.x * j.w - j.y * j.z;
+        if (f.pd.z <= 0.0 || !(det > 0.0)) {
+            break;
+        }
+        let ex = f.pd.x - xd;
+        let ey = f.pd.y - yd;
+        let eu = fx * ex + skew * ey;
+        let ev = fy * ey;
+        let dx = (j.w * ex - j.y * ey) / det;
+        let dy = (-j.z * ex + j.x * ey) / det;
+        if (abs(eu) < tol && abs(ev) < tol) {
+            // Converged to within `tol`: one more Newton step takes the
+            // iterate down to f32 rounding; J changes negligibly over it.
+            let inv = vec4<f32>(j.w / det, -j.y / det, -j.z / det, j.x / det);
+            let jac = vec4<f32>(
+                inv.x * a.x + inv.y * a.z,
+                inv.x * a.y + inv.y * a.w,
+                inv.z * a.x + inv.w * a.z,
+                inv.z * a.y + inv.w * a.w,
+            );
+            return Undistorted(vec2<f32>(x - dx, y - dy), jac, true);
+        }
+        x = x - dx;
+        y = y - dy;
+    }
+    return Undistorted(vec2<f32>(0.0, 0.0), a, false);
+}
+
+// ---------------------------------------------------------------------------
+// The quadric f(p) = q₀ + ĝ·p + pᵀ S p of the ellipsoid model (frame ENU, m).
+
+fn s_mul(p: vec3<f32>) -> vec3<f32> {
+    let d = cam.s_diag;
+    let o = cam.s_off;
+    return vec3<f32>(
+        d.x * p.x + o.x * p.y + o.y * p.z,
+        o.x * p.x + d.y * p.y + o.z * p.z,
+        o.y * p.x + o.z * p.y + d.z * p.z,
+    );
+}
+
+// ---------------------------------------------------------------------------
+// Geodetic latitude/longitude (degrees) of the frame point p.
+//
+// In the origin's meridian frame (ρ, z) = (ρ₀ + Δρ, z₀ + Δz) with
+// Δρ = Δx′ + Δy′²/(r + X) (no cancellation), the point lies on the normal at
+// latitude φ = φ₀ + δ when
+//   G(δ) = ρ sin φ − z cos φ − e² N sin φ cos φ = 0,
+// and with ρ₀ = (N₀ + h₀) cos φ₀, z₀ = (N₀(1 − e²) + h₀) sin φ₀ this expands to
+//   G = (N₀ + h₀) sin δ + Δρ sin φ − Δz cos φ − e² cos φ (N sin φ − N₀ sin φ₀),
+//   N sin φ − N₀ sin φ₀ = N Δs + sin φ₀ (N − N₀),  Δs = sin φ − sin φ₀,
+//   N − N₀ = a (W₀ − W)/(W W₀),  W₀ − W = e² Δs (sin φ + sin φ₀)/(W₀ + W),
+// every term small or exactly scaled. G′ = M + h (the normal turns about the
+// centre of meridian curvature), so Newton with the origin's M₀ + h₀
+// contracts by ~|Δh|/M per step.
+fn geodetic(p: vec3<f32>) -> vec2<f32> {
+    let dx = dot(cam.mer_x.xyz, p);
+    let dy = dot(cam.mer_y.xyz, p);
+    let dz = dot(cam.mer_z.xyz, p);
+    let xx = cam.geo_b.z + dx;
+    let r = sqrt(xx * xx + dy * dy);
+    var drho = dx + dy * dy / (r + xx);
+    if (xx < 0.0) {
+        // More than 90° of longitude away: the form above cancels.
+        drho = r - cam.geo_b.z;
+    }
+    let s0 = cam.geo_a.x;
+    let c0 = cam.geo_a.y;
+    let nh0 = cam.geo_a.z;
+    let mh0 = cam.geo_a.w;
+    let a = cam.geo_b.x;
+    let e2 = cam.geo_b.y;
+    let w0 = cam.geo_b.w;
+    var delta = 0.0;
+    for (var i = 0; i < LAT_NEWTON_STEPS; i = i + 1) {
+        let sv = sin_vers(delta);
+        let ds = c0 * sv.x - s0 * sv.y;
+        let sp = s0 + ds;
+        let cp = c0 * (1.0 - sv.y) - s0 * sv.x;
+        let w = sqrt(1.0 - e2 * sp * sp);
+        let n = a / w;
+        let dw = e2 * ds * (sp + s0) / (w0 + w);
+        let dn = a * dw / (w * w0);
+        let dterm = n * ds + s0 * dn;
+        let g = nh0 * sv.x + drho * sp - dz * cp - e2 * cp * dterm;
+        delta = delta - g / mh0;
+    }
+    let dlon = atan2_precise(dy, xx);
+    let o = cam.origin_deg;
+    let lat = o.x + (o.y + delta * DEG);
+    var lon_hi = o.z;
+    let lon_lo = o.w + dlon * DEG;
+    // Longitudes in (−180, 180] (SPEC §1): wrap on the hi part first, which
+    // is exact, then add the small part.
+    let lon0 = lon_hi + lon_lo;
+    if (lon0 > 180.0) {
+        lon_hi = lon_hi - 360.0;
+    } else if (lon0 <= -180.0) {
+        lon_hi = lon_hi + 360.0;
+    }
+    return vec2<f32>(lat, lon_hi + lon_lo);
+}
+
+// ---------------------------------------------------------------------------
+
+// The canonical quiet NaN, f32 bits (WGSL has no NaN literal).
+const NAN_BITS: u32 = 0x7fc00000u;
+
+fn write_nan(base: u32, stride: u32) {
+    for (var ch = 0u; ch < 7u; ch = ch + 1u) {
+        out[base + ch * stride] = NAN_BITS;
+    }
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let cols = tile.origin.z;
+    let rows = tile.origin.w;
+    if (gid.x >= cols || gid.y >= rows) {
+        return;
+    }
+    let stride = cols * rows;
+    let base = gid.y * cols + gid.x;
+    let u = f32(tile.origin.x + gid.x);
+    let v = f32(tile.origin.y + gid.y);
+
+    // 1. distortion inverse.
+    let und = undistort(u, v);
+    if (!und.ok) {
+        write_nan(base, stride);
+        return;
+    }
+    // 2. the ray, and ∂d/∂u, ∂d/∂v of its unit direction:
+    //    ∂unit(w) = (δw − d (d·δw)) / |w|.
+    let rx = cam.rot_x.xyz;
+    let ry = cam.rot_y.xyz;
+    let rz = cam.rot_z.xyz;
+    let w = rx * und.xy.x + ry * und.xy.y + rz;
+    let len = length(w);
+    let d = w / len;
+    let wu = rx * und.jac.x + ry * und.jac.z;
+    let wv = rx * und.jac.y + ry * und.jac.w;
+    let du = (wu - d * dot(d, wu)) / len;
+    let dv = (wv - d * dot(d, wv)) / len;
+
+    let c = cam.centre.xyz;
+    var kappa = cam.centre.w;
+    let up = cam.up.xyz;
+    // Bending direction n = unit((up·d) d − up) (SPEC §2 item 3).
+    let qv = dot(up, d) * d - up;
+    let qlen = length(qv);
+    if (qlen < VERTICAL_TOL) {
+        kappa = 0.0;
+    }
+    var bend = vec3<f32>(0.0, 0.0, 0.0);
+    if (kappa > 0.0) {
+        bend = qv / qlen;
+    }
+
+    // 3. the crossing: arc length s, α(s), β(s), tangent, surface normal.
+    var s = 0.0;
+    var alpha = 0.0;
+    var beta = 0.0;
+    var tangent = d;
+    var normal = vec3<f32>(0.0, 0.0, 1.0);
+    if (cam.dims.z == 1u) {
+        // Plane (paper eqs. 8–10): H = (C − P_H)·n, s = −H / (d·n).
+        let nrm = cam.surf.xyz;
+        let hd = dot(d, nrm);
+        if (!(hd < 0.0)) {
+            write_nan(base, stride);
+            return;
+        }
+        s = -cam.surf.w / hd;
+        alpha = s;
+        normal = nrm;
+    } else {
+        let gamma = cam.surf.w;
+        let bc = cam.surf.xyz;
+        let sd = s_mul(d);
+        let bd = dot(bc, d);
+        let sdd = dot(d, sd);
+        if (bd >= 0.0) {
+            // Moving away from the surface from the start (the core's qb ≥ 0).
+            write_nan(base, stride);
+            return;
+        }
+        let bn = dot(bc, bend);
+        // Straight: exact; refracted: the effective-radius quadratic.
+        let a2 = sdd + 0.5 * kappa * bn;
+        let disc = bd * bd - 4.0 * a2 * gamma;
+        if (disc < 0.0 || !(a2 > 0.0)) {
+            write_nan(base, stride);
+            return;
+        }
+        // Stable near root of a2 s² + bd s + γ = 0 (bd < 0, γ > 0).
+        s = 2.0 * gamma / (-bd + sqrt(disc));
+        alpha = s;
+        if (kappa > 0.0) {
+            let sn = s_mul(bend);
+            let sdn = dot(d, sn);
+            let snn = dot(bend, sn);
+            var f = 0.0;
+            for (var i = 0; i < ARC_NEWTON_STEPS; i = i + 1) {
+                let sv = sin_vers(kappa * s);
+                let al = sv.x / kappa;
+                let be = sv.y / kappa;
+                let a1 = 1.0 - sv.y;
+                let b1 = sv.x;
+                f = gamma + al * bd + be * bn + al * al * sdd + 2.0 * al * be * sdn + be * be * snn;
+                let fp = a1 * bd + b1 * bn + 2.0 * al * a1 * sdd
+                    + 2.0 * (a1 * be + al * b1) * sdn + 2.0 * be * b1 * snn;
+                if (!(fp < 0.0)) {
+                    break;
+                }
+                s = s - f / fp;
+            }
+            let sv = sin_vers(kappa * s);
+            alpha = sv.x / kappa;
+            beta = sv.y / kappa;
+            f = gamma + alpha * bd + beta * bn + alpha * alpha * sdd
+                + 2.0 * alpha * beta * sdn + beta * beta * snn;
+            // Newton left the root: a ray that grazes the surface.
+            if (!(s > 0.0) || !(abs(f) <= 1e-5 * gamma + 1e-4)) {
+                write_nan(base, stride);
+                return;
+            }
+            tangent = (1.0 - sv.y) * d + sv.x * bend;
+        }
+        // ∇f at P = ∇f(C) + 2 S (P − C).
+        normal = bc + 2.0 * s_mul(alpha * d + beta * bend);
+    }
+    let rel = alpha * d + beta * bend;
+    let p = c + rel;
+
+    // 5. footprint: dP = F_d δd − P′ (N·F_d δd)/(N·P′) (implicit derivative of
+    //    the crossing); F_d δd = α δd + β δn, δn = (δq − n (n·δq))/|q|,
+    //    δq = (up·δd) d + (up·d) δd.
+    let n_t = dot(normal, tangent);
+    var fdu = alpha * du;
+    var fdv = alpha * dv;
+    if (kappa > 0.0) {
+        let dqu = dot(up, du) * d + dot(up, d) * du;
+        let dqv = dot(up, dv) * d + dot(up, d) * dv;
+        let dnu = (dqu - bend * dot(bend, dqu)) / qlen;
+        let dnv = (dqv - bend * dot(bend, dqv)) / qlen;
+        fdu = fdu + beta * dnu;
+        fdv = fdv + beta * dnv;
+    }
+    let pu = fdu - tangent * (dot(normal, fdu) / n_t);
+    let pv = fdv - tangent * (dot(normal, fdv) / n_t);
+    let dist = length(p.xy);
+    var ae = 0.0;
+    var an = 1.0;
+    if (dist > 0.0) {
+        ae = p.x / dist;
+        an = p.y / dist;
+    }
+    let along = abs(pu.x * ae + pu.y * an) + abs(pv.x * ae + pv.y * an);
+    let cross = abs(-pu.x * an + pu.y * ae) + abs(-pv.x * an + pv.y * ae);
+
+    // 4. geodetic result.
+    let ll = geodetic(p);
+    var range = s;
+    if (kappa > 0.0) {
+        range = length(rel);
+    }
+    var vals = array<f32, 7>(ll.x, ll.y, p.x, p.y, range, along, cross);
+    for (var ch = 0u; ch < 7u; ch = ch + 1u) {
+        // Not finite (NaN fails every comparison): the core's no_convergence.
+        if (!(abs(vals[ch]) <= 3.4e38)) {
+            write_nan(base, stride);
+            return;
+        }
+    }
+    for (var ch = 0u; ch < 7u; ch = ch + 1u) {
+        out[base + ch * stride] = bitcast<u32>(vals[ch]);
+    }
+}
