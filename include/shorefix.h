@@ -152,6 +152,12 @@ enum SfStatus
    */
   SF_STATUS_NO_INTERSECTION = 4006,
   /**
+   * `sf_lut_sample_at_level`: the water level is outside the layered map's
+   * levels [lowest, highest] (`sf_lut_levels`); a map is never
+   * extrapolated nor clamped. Text: `level_out_of_range`.
+   */
+  SF_STATUS_LEVEL_OUT_OF_RANGE = 4007,
+  /**
    * A required pointer argument is NULL.
    */
   SF_STATUS_NULL_POINTER = 4100,
@@ -386,7 +392,7 @@ enum SfStatus
   SF_STATUS_LUT_IO = 4300,
   /**
    * `sf_lut_open`: not a readable OpenEXR lookup map: not EXR, corrupt or
-   * truncated, more than one part, deep or tiled.
+   * truncated, deep or tiled.
    */
   SF_STATUS_LUT_FORMAT = 4301,
   /**
@@ -1113,7 +1119,9 @@ SfStatus sf_ecef_to_geodetic_bowring_1976(const struct SfEllipsoid *ellipsoid,
  * Opens and validates the lookup map at `path` (SPEC §4: one scanline
  * OpenEXR file, the seven FLOAT channels, the `shorefix.*` attributes, a
  * lossless compression, the embedded camera's size) and loads it for
- * sampling.
+ * sampling. A layered map (one part per water level, `shorefix lut
+ * --water-levels`) is read whole: every layer is checked and loaded
+ * (`sf_lut_level_count`, `sf_lut_levels`, `sf_lut_sample_at_level`).
  *
  * `path` is a NUL-terminated UTF-8 file path. On `SF_STATUS_OK`, `*lut`
  * receives a new handle, to be freed with `sf_lut_close`; on any other
@@ -1130,8 +1138,7 @@ SfStatus sf_ecef_to_geodetic_bowring_1976(const struct SfEllipsoid *ellipsoid,
  * call error (NULL, misaligned, bad length) it is untouched.
  *
  * Returns `SF_STATUS_OK`; `SF_STATUS_LUT_IO` (missing or unreadable file),
- * `SF_STATUS_LUT_FORMAT` (not EXR, corrupt, truncated, several parts, deep,
- * tiled), `SF_STATUS_LUT_CHANNELS`, `SF_STATUS_LUT_SIZE`,
+ * `SF_STATUS_LUT_FORMAT` (not EXR, corrupt, truncated, deep, tiled), `SF_STATUS_LUT_CHANNELS`, `SF_STATUS_LUT_SIZE`,
  * `SF_STATUS_LUT_ATTRIBUTE`, `SF_STATUS_LUT_COMPRESSION` (lossy),
  * `SF_STATUS_LUT_CAMERA` (the embedded camera file does not load),
  * `SF_STATUS_LUT_PATH_NOT_UTF8`; `SF_STATUS_NULL_POINTER` (`path` or `lut`),
@@ -1144,7 +1151,10 @@ SfStatus sf_ecef_to_geodetic_bowring_1976(const struct SfEllipsoid *ellipsoid,
  * point to `message_len` writable bytes; `lut` must be NULL or point to a
  * writable `SfLut *`. Anything else is undefined behaviour.
  */
-SfStatus sf_lut_open(const char *path, char *message, size_t message_len, struct SfLut **lut);
+SfStatus sf_lut_open(const char *path,
+                     char *message,
+                     size_t message_len,
+                     struct SfLut **lut);
 
 /**
  * Frees a map opened by `sf_lut_open`. NULL is allowed and does nothing.
@@ -1165,7 +1175,8 @@ void sf_lut_close(struct SfLut *lut);
  * half-pixel border the nearest cell is extrapolated. At a pixel centre
  * only that pixel carries weight, so the sample is exactly its stored
  * east/north/range/footprints, and lat/lon are their f64 surface point
- * (within 1 mm of `sf_locate` out to 16 km).
+ * (within 1 mm of `sf_locate` out to 16 km). On a layered map this samples
+ * the first (lowest) layer; `sf_lut_sample_at_level` takes the water level.
  *
  * Returns `SF_STATUS_OK`; `SF_STATUS_NO_INTERSECTION` (a map pixel with
  * weight is NaN: at or above the horizon, or within a pixel of it);
@@ -1254,13 +1265,102 @@ SfStatus sf_lut_frame_origin(const struct SfLut *lut, struct SfGeodetic *origin)
 SfStatus sf_lut_camera(const struct SfLut *lut, struct SfCamera *camera);
 
 /**
+ * The number of layers of the map: one per water level of a layered map
+ * (`shorefix lut --water-levels`), 1 for a map of one surface height.
+ *
+ * Returns `SF_STATUS_OK`, `SF_STATUS_NULL_POINTER` or `SF_STATUS_MISALIGNED`;
+ * `*n` is written only on `SF_STATUS_OK`.
+ *
+ * # Safety
+ *
+ * `lut` as for `sf_lut_sample`; `n` must be NULL or point to a writable
+ * `size_t`. Anything else is undefined behaviour.
+ */
+SfStatus sf_lut_level_count(const struct SfLut *lut, size_t *n);
+
+/**
+ * The layers' water levels, increasing, in metres in the map's own
+ * convention (its `shorefix.level`: the height convention the levels were
+ * given to `shorefix lut --water-levels` in, that of the camera file's
+ * surface height), into `levels[0 .. n)` with n from `sf_lut_level_count`.
+ * A map of one surface height has one level: its camera's ellipsoidal
+ * surface height. These are the levels `sf_lut_sample_at_level` takes.
+ *
+ * Returns `SF_STATUS_OK` (then `levels[0 .. n)` is written, the rest of the
+ * buffer untouched); `SF_STATUS_BAD_LENGTH` (`levels_len` < n, or larger
+ * than `PTRDIFF_MAX` bytes), `SF_STATUS_NULL_POINTER`,
+ * `SF_STATUS_MISALIGNED`, with nothing written.
+ *
+ * # Safety
+ *
+ * `lut` as for `sf_lut_sample`; `levels` must be NULL or point to
+ * `levels_len` writable `double`s. Anything else is undefined behaviour.
+ */
+SfStatus sf_lut_levels(const struct SfLut *lut, double *levels, size_t levels_len);
+
+/**
+ * Samples a layered map at sub-pixel (u, v) and water level `level`
+ * (metres, in the map's convention: see `sf_lut_levels`): bilinear in each
+ * of the two layers around the level, then between them along the pixel's
+ * ray (`shorefix_lut::Lut::sample_at_level`, exactly). At a layer's own
+ * level only that layer is read, and the sample is what `sf_lut_sample`
+ * would give on a map of that layer alone. `h_m` is the level's
+ * ellipsoidal height; `east_m`/`north_m` are in the frame of
+ * `sf_lut_frame_origin` (the layers share its east/north axes).
+ *
+ * Returns `SF_STATUS_OK`; `SF_STATUS_LEVEL_OUT_OF_RANGE` (`level` outside
+ * [lowest, highest] of `sf_lut_levels`: never extrapolated nor clamped);
+ * `SF_STATUS_INVALID_INPUT` (u, v or `level` NaN/infinite);
+ * `SF_STATUS_NO_INTERSECTION` (a map pixel with weight is NaN in a layer
+ * with weight: at or above the horizon at that level, or within a pixel of
+ * it); `SF_STATUS_OUTSIDE_IMAGE`, `SF_STATUS_NO_CONVERGENCE`,
+ * `SF_STATUS_NULL_POINTER`, `SF_STATUS_MISALIGNED` as for `sf_lut_sample`.
+ * The level is checked before the pixel. `*sample` is written only on
+ * `SF_STATUS_OK`.
+ *
+ * # Safety
+ *
+ * As for `sf_lut_sample`.
+ */
+SfStatus sf_lut_sample_at_level(const struct SfLut *lut,
+                                double u,
+                                double v,
+                                double level,
+                                struct SfLutSample *sample);
+
+/**
+ * `sf_lut_sample_at_level` for `pixels_len` sub-pixels at one water level
+ * (a frame's): `samples[i]`, `statuses[i]` for `pixels[i]`, exactly as the
+ * single call would give them (a level out of range or not finite gives
+ * every pixel that status).
+ *
+ * Returns as `sf_lut_sample_batch`: `SF_STATUS_OK` when the call is well
+ * formed — then every `statuses[i]` (i < `pixels_len`) is written, and
+ * `samples[i]` exactly where `statuses[i] == SF_STATUS_OK`; otherwise
+ * nothing is written and the return is `SF_STATUS_NULL_POINTER`,
+ * `SF_STATUS_MISALIGNED` or `SF_STATUS_BAD_LENGTH`.
+ *
+ * # Safety
+ *
+ * As for `sf_lut_sample_batch`.
+ */
+SfStatus sf_lut_sample_at_level_batch(const struct SfLut *lut,
+                                      const struct SfPixel *pixels,
+                                      size_t pixels_len,
+                                      double level,
+                                      struct SfLutSample *samples,
+                                      size_t samples_len,
+                                      SfStatus *statuses,
+                                      size_t statuses_len);
+
+/**
  * The text of a status: a static NUL-terminated string, never NULL, that the
  * caller must not free.
  *
  * For a pixel or point status it is SPEC §5's status word (`"ok"`,
  * `"above_horizon"`, `"behind_camera"`, `"outside_image"`,
  * `"no_convergence"`, `"invalid_input"`, and the lookup map's
- * `"no_intersection"`); for an invalid camera description or σ it is
+ * `"no_intersection"` and `"level_out_of_range"`); for an invalid camera description or σ it is
  * `"<field>: <what is wrong>"`, e.g. `"camera.fx: must be greater than 0"`;
  * for a lookup-map open error `"lut_<kind>: <what it means>"` (the message of
  * the particular failure comes from `sf_lut_open`); for a code that is no

@@ -13,16 +13,20 @@
 #   c-build         examples/c with make, -Wall -Wextra -Werror, static and shared
 #   c-output-*      the C example's numbers equal the Rust core's (to 1e-9),
 #                   fixes with their water-level sensitivity and uncertainty
-#   lut-fixtures    good and broken lookup maps (examples/lut_fixtures.rs)
+#   lut-fixtures    good, layered (3 water levels) and broken lookup maps
+#                   (examples/lut_fixtures.rs)
 #   lut-cli-map     a map of examples/cameras/gdynia.toml by `shorefix lut`
 #                   (--backend cpu); if the CLI does not build, SKIP and the
 #                   comparison uses the fixture map alone
 #   lut-output-*    examples/c/lut_example.c's samples equal the Rust sampler's
-#                   (to 1e-9) on the CLI map and on the fixture map
+#                   (to 1e-9) on the CLI map and on the fixture maps, also
+#                   at, between and outside water levels (sf_lut_sample_at_level;
+#                   levels.exr is layered)
 #   c-status-*      examples/c/status_test.c: every status provoked from C
 #                   (the lookup-map ones with the fixtures)
 #   valgrind-*      the example, the status test and the lookup-map example
-#                   (open/sample/close) clean under valgrind, no leaks
+#                   (open/sample/close, on good.exr and the layered levels.exr)
+#                   clean under valgrind, no leaks
 #   cmake           examples/c with CMake, and its ctest
 #   thumb-lib       the no_std static library for thumbv7em-none-eabihf (default
 #                   features: the `lut` part must vanish there by itself)
@@ -126,7 +130,7 @@ check c-build make -C examples/c LIBDIR="$HOST_LIB" BUILD=build
 LUT_DIR="$LOG/lut"
 rm -rf "$LUT_DIR"
 check lut-fixtures "$EX/lut_fixtures" "$LUT_DIR"
-LUT_MAPS=("$LUT_DIR/good.exr")
+LUT_MAPS=("$LUT_DIR/good.exr" "$LUT_DIR/levels.exr")
 cli_map() {
     # The workspace's own target folder and profile (the CLI is not part of
     # what this script ships).
@@ -156,10 +160,13 @@ for kind in static shared; do
             "$LOG/lut-$name-$kind.txt" 1e-9
     done
     check "c-status-$kind" "examples/c/build/status_test-$kind" "$LUT_DIR"
-    for prog in example "status_test $LUT_DIR" "lut_example $LUT_DIR/good.exr"; do
+    for prog in example "status_test $LUT_DIR" "lut_example $LUT_DIR/good.exr" \
+        "lut_example $LUT_DIR/levels.exr"; do
         read -r exe args <<<"$prog"
         # shellcheck disable=SC2086 # args is one word or none
-        check "valgrind-$exe-$kind" valgrind -q --error-exitcode=1 --leak-check=full \
+        vname=$exe
+        [[ $args == */levels.exr ]] && vname=$exe-levels
+        check "valgrind-$vname-$kind" valgrind -q --error-exitcode=1 --leak-check=full \
             --errors-for-leak-kinds=definite,indirect "examples/c/build/$exe-$kind" $args
     done
 done

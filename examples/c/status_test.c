@@ -6,8 +6,9 @@
  *
  * FIXTURES is a folder written by `cargo run -p shorefix-ffi --example
  * lut_fixtures -- FIXTURES` (good.exr and one broken map per sf_lut_open
- * fault); without it the lookup-map statuses are not provoked and reported
- * as skipped (the CMake ctest runs it so).
+ * fault, and levels.exr, a layered map at three water levels); without it
+ * the lookup-map statuses are not provoked and reported as skipped (the
+ * CMake ctest runs it so).
  *
  * Every SF_STATUS_* constant of include/shorefix.h must be provoked at least
  * once, except SF_STATUS_INVALID_CONFIG (documented as not returned by this
@@ -207,7 +208,7 @@ static const SfStatus ALL[] = {
     SF_STATUS_INVALID_CONFIG,
     SF_STATUS_LUT_IO, SF_STATUS_LUT_FORMAT, SF_STATUS_LUT_CHANNELS, SF_STATUS_LUT_SIZE,
     SF_STATUS_LUT_ATTRIBUTE, SF_STATUS_LUT_COMPRESSION, SF_STATUS_LUT_CAMERA,
-    SF_STATUS_LUT_PATH_NOT_UTF8,
+    SF_STATUS_LUT_PATH_NOT_UTF8, SF_STATUS_LEVEL_OUT_OF_RANGE,
 };
 
 static int untouched(const void *p, size_t n, unsigned char byte)
@@ -221,7 +222,8 @@ static int untouched(const void *p, size_t n, unsigned char byte)
 
 static int is_lut_status(SfStatus s)
 {
-    return s == SF_STATUS_NO_INTERSECTION || (s >= 4300 && s < 4400);
+    return s == SF_STATUS_NO_INTERSECTION || s == SF_STATUS_LEVEL_OUT_OF_RANGE ||
+           (s >= 4300 && s < 4400);
 }
 
 /* sigma faults: the field of SfSigmas, the status, the field name. */
@@ -350,6 +352,110 @@ static void uncertainty_tests(const SfCamera *cam, const SfCamera *zero)
           "uncertainty batch equals the single call");
 }
 
+/* Layered maps (issue 6): levels.exr holds levels -0.5, 0, 0.5 m (a datum
+ * 31.4 m below the ellipsoid: level_h 30.9, 31.4, 31.9). */
+static void level_tests(const char *dir)
+{
+    char path[4096], message[512];
+    SfLut *lut = NULL;
+    snprintf(path, sizeof path, "%s/levels.exr", dir);
+    expect(sf_lut_open(path, message, sizeof message, &lut), SF_STATUS_OK, "open layered map");
+    if (lut == NULL)
+        return;
+    size_t n = 99;
+    expect(sf_lut_level_count(lut, &n), SF_STATUS_OK, "level count");
+    check(n == 3, "three levels");
+    expect(sf_lut_level_count(NULL, &n), SF_STATUS_NULL_POINTER, "level count NULL map");
+    expect(sf_lut_level_count(lut, NULL), SF_STATUS_NULL_POINTER, "level count NULL out");
+    double lv[5];
+    memset(lv, 0xCD, sizeof lv);
+    expect(sf_lut_levels(lut, lv, 2), SF_STATUS_BAD_LENGTH, "levels, buffer too short");
+    expect(sf_lut_levels(lut, NULL, 3), SF_STATUS_NULL_POINTER, "levels NULL");
+    expect(sf_lut_levels(NULL, lv, 3), SF_STATUS_NULL_POINTER, "levels NULL map");
+    {
+        union {
+            double d[4];
+            unsigned char bytes[4 * sizeof(double)];
+        } mis;
+        expect(sf_lut_levels(lut, (double *)(void *)(mis.bytes + 1), 3), SF_STATUS_MISALIGNED,
+               "levels misaligned");
+    }
+    check(untouched(lv, sizeof lv, 0xCD), "levels untouched on failure");
+    expect(sf_lut_levels(lut, lv, 5), SF_STATUS_OK, "levels");
+    check(lv[0] == -0.5 && lv[1] == 0.0 && lv[2] == 0.5, "levels in the file's convention");
+    check(untouched(&lv[3], 2 * sizeof lv[0], 0xCD), "levels writes only n");
+
+    SfLutSample x, lo, hi;
+    memset(&x, 0xCD, sizeof x);
+    expect(sf_lut_sample_at_level(lut, 96, 100, 0.5000001, &x), SF_STATUS_LEVEL_OUT_OF_RANGE,
+           "level above the layers");
+    expect(sf_lut_sample_at_level(lut, 96, 100, -0.75, &x), SF_STATUS_LEVEL_OUT_OF_RANGE,
+           "level below the layers");
+    expect(sf_lut_sample_at_level(lut, 96, 100, 31.4, &x), SF_STATUS_LEVEL_OUT_OF_RANGE,
+           "an ellipsoidal height is not a level of this map");
+    expect(sf_lut_sample_at_level(lut, 96, 100, NAN, &x), SF_STATUS_INVALID_INPUT, "level NaN");
+    expect(sf_lut_sample_at_level(lut, 96, 100, -INFINITY, &x), SF_STATUS_INVALID_INPUT,
+           "level -inf");
+    expect(sf_lut_sample_at_level(lut, NAN, 100, 0.25, &x), SF_STATUS_INVALID_INPUT,
+           "level sample NaN pixel");
+    expect(sf_lut_sample_at_level(lut, 96, 2, 0.25, &x), SF_STATUS_NO_INTERSECTION,
+           "level sample the sky");
+    expect(sf_lut_sample_at_level(lut, 96, 107.6, 0.25, &x), SF_STATUS_OUTSIDE_IMAGE,
+           "level sample below the map");
+    expect(sf_lut_sample_at_level(NULL, 96, 100, 0.25, &x), SF_STATUS_NULL_POINTER,
+           "level sample NULL map");
+    expect(sf_lut_sample_at_level(lut, 96, 100, 0.25, NULL), SF_STATUS_NULL_POINTER,
+           "level sample NULL out");
+    {
+        union {
+            SfLutSample s;
+            unsigned char bytes[sizeof(SfLutSample) + 8];
+        } mis;
+        expect(sf_lut_sample_at_level(lut, 96, 100, 0.25, (SfLutSample *)(void *)(mis.bytes + 4)),
+               SF_STATUS_MISALIGNED, "level sample misaligned out");
+    }
+    check(untouched(&x, sizeof x, 0xCD), "level sample untouched on failure");
+    expect(sf_lut_sample_at_level(lut, 96, 100, -0.5, &lo), SF_STATUS_OK, "sample lowest layer");
+    expect(sf_lut_sample_at_level(lut, 96, 100, 0.5, &hi), SF_STATUS_OK, "sample highest layer");
+    expect(sf_lut_sample_at_level(lut, 96, 100, 0.25, &x), SF_STATUS_OK, "sample between layers");
+    check(fabs(lo.h_m - 30.9) < 1e-6 && fabs(hi.h_m - 31.9) < 1e-6 &&
+              fabs(x.h_m - 31.65) < 1e-6,
+          "h_m is the level's ellipsoidal height (to the surface point's 1e-9 m)");
+    check(hi.range_m < x.range_m && x.range_m < lo.range_m,
+          "a rising sea brings the fix toward the camera");
+
+    SfPixel pix[3] = {{96, 100}, {96, 2}, {500, 0}};
+    SfLutSample xs[3];
+    SfStatus st[3];
+    memset(xs, 0xCD, sizeof xs);
+    memset(st, 0xCD, sizeof st);
+    expect(sf_lut_sample_at_level_batch(lut, pix, 0, 0.25, xs, 3, st, 3), SF_STATUS_BAD_LENGTH,
+           "level batch n = 0");
+    expect(sf_lut_sample_at_level_batch(lut, pix, 3, 0.25, xs, 3, st, 2), SF_STATUS_BAD_LENGTH,
+           "level batch short statuses");
+    expect(sf_lut_sample_at_level_batch(lut, NULL, 3, 0.25, xs, 3, st, 3), SF_STATUS_NULL_POINTER,
+           "level batch NULL pixels");
+    check(untouched(xs, sizeof xs, 0xCD) && untouched(st, sizeof st, 0xCD),
+          "nothing written by a refused level batch");
+    expect(sf_lut_sample_at_level_batch(lut, pix, 3, 0.25, xs, 3, st, 3), SF_STATUS_OK,
+           "level batch");
+    expect(st[0], SF_STATUS_OK, "lbatch [0]");
+    expect(st[1], SF_STATUS_NO_INTERSECTION, "lbatch [1]");
+    expect(st[2], SF_STATUS_OUTSIDE_IMAGE, "lbatch [2]");
+    check(memcmp(&xs[0], &x, sizeof x) == 0 && untouched(&xs[1], 2 * sizeof xs[0], 0xCD),
+          "level batch writes only where ok, the single call's sample");
+    memset(xs, 0xCD, sizeof xs);
+    expect(sf_lut_sample_at_level_batch(lut, pix, 3, 9.0, xs, 3, st, 3), SF_STATUS_OK,
+           "level batch, level out of range");
+    check(st[0] == SF_STATUS_LEVEL_OUT_OF_RANGE && st[1] == SF_STATUS_LEVEL_OUT_OF_RANGE &&
+              st[2] == SF_STATUS_LEVEL_OUT_OF_RANGE && untouched(xs, sizeof xs, 0xCD),
+          "a level out of range is every pixel's status");
+    check(strcmp(sf_status_str(SF_STATUS_LEVEL_OUT_OF_RANGE), "level_out_of_range") == 0 &&
+              sf_status_field(SF_STATUS_LEVEL_OUT_OF_RANGE) == NULL,
+          "level_out_of_range text");
+    sf_lut_close(lut);
+}
+
 /* The lookup-map calls: every open fault, the message, handles, samples. */
 static void lut_tests(const char *dir)
 {
@@ -467,8 +573,23 @@ static void lut_tests(const char *dir)
     expect(sf_locate(&mc, 96, 100, &f), SF_STATUS_OK, "locate on the map's camera");
     check(fabs(f.east_m - x.east_m) < 1e-3 && fabs(f.north_m - x.north_m) < 1e-3,
           "the map's camera locates what the map holds");
+
+    /* A map of one surface height has one level, its surface height, and
+     * sampling at it is sf_lut_sample. */
+    size_t nl = 99;
+    double lv[4];
+    expect(sf_lut_level_count(lut, &nl), SF_STATUS_OK, "level count, one-height map");
+    check(nl == 1, "one level");
+    expect(sf_lut_levels(lut, lv, 1), SF_STATUS_OK, "levels, one-height map");
+    check(lv[0] > 31.39 && lv[0] < 31.41, "the level is the surface height");
+    SfLutSample y;
+    expect(sf_lut_sample_at_level(lut, 96, 100, lv[0], &y), SF_STATUS_OK, "sample at its level");
+    check(memcmp(&x, &y, sizeof x) == 0, "at its one level, sf_lut_sample's sample");
+    expect(sf_lut_sample_at_level(lut, 96, 100, lv[0] + 0.01, &y), SF_STATUS_LEVEL_OUT_OF_RANGE,
+           "one-height map, another level");
     sf_lut_close(lut);
     sf_lut_close(NULL);
+    level_tests(dir);
 }
 
 int main(int argc, char **argv)

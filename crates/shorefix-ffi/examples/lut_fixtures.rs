@@ -1,5 +1,6 @@
-//! Writes the lookup-map fixtures of `examples/c/lut_test.c` into a folder:
-//! `good.exr` (a 192 × 108 map made by shorefix-lut) and one broken file per
+//! Writes the lookup-map fixtures of `examples/c/status_test.c` and
+//! `examples/c/lut_example.c` into a folder: `good.exr` (a 192 × 108 map made by shorefix-lut), `levels.exr` (the same
+//! camera at three water levels, a layered map) and one broken file per
 //! `sf_lut_open` fault (`tests/support/fixtures.rs`).
 //!
 //! `cargo run -p shorefix-ffi --example lut_fixtures -- DIR`
@@ -20,8 +21,10 @@ fn main() {
     }
     match fixtures::write_all(&dir) {
         Ok(good) => println!(
-            "lut_fixtures: {} and {} broken files",
+            "lut_fixtures: {}, {} ({} levels) and {} broken files",
             good.display(),
+            dir.join(fixtures::LAYERED).display(),
+            fixtures::LEVELS.len(),
             fixtures::BROKEN.len() - 1
         ),
         Err(e) => {

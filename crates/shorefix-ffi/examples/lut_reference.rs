@@ -6,12 +6,22 @@
 //! `cargo run -p shorefix-ffi --example lut_reference -- MAP.exr`
 #![allow(clippy::print_stdout)]
 
-use shorefix_lut::{Lut, SampleError};
+use shorefix_lut::{LevelSampleError, Lut, Sample, SampleError};
 
-fn line(lut: &Lut, u: f64, v: f64) {
-    match lut.sample(u, v) {
+/// The C ABI's status words (sf_status_str).
+fn word(e: SampleError) -> &'static str {
+    match e {
+        SampleError::NotFinite => "invalid_input",
+        SampleError::OutsideImage => "outside_image",
+        SampleError::NoIntersection => "no_intersection",
+        SampleError::NoSurfacePoint => "no_convergence",
+    }
+}
+
+fn print(prefix: &str, u: f64, v: f64, r: Result<Sample, &str>) {
+    match r {
         Ok(s) => println!(
-            "sample {u:?} {v:?} ok {:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?}",
+            "{prefix}sample {u:?} {v:?} ok {:?} {:?} {:?} {:?} {:?} {:?} {:?} {:?}",
             s.lat_deg,
             s.lon_deg,
             s.h_m,
@@ -21,17 +31,21 @@ fn line(lut: &Lut, u: f64, v: f64) {
             s.footprint_along_m,
             s.footprint_cross_m
         ),
-        // The C ABI's status words (sf_status_str).
-        Err(e) => println!(
-            "sample {u:?} {v:?} {}",
-            match e {
-                SampleError::NotFinite => "invalid_input",
-                SampleError::OutsideImage => "outside_image",
-                SampleError::NoIntersection => "no_intersection",
-                SampleError::NoSurfacePoint => "no_convergence",
-            }
-        ),
+        Err(w) => println!("{prefix}sample {u:?} {v:?} {w}"),
     }
+}
+
+fn line(lut: &Lut, u: f64, v: f64) {
+    print("", u, v, lut.sample(u, v).map_err(word));
+}
+
+fn level_line(lut: &Lut, u: f64, v: f64, level: f64) {
+    let r = lut.sample_at_level(u, v, level).map_err(|e| match e {
+        LevelSampleError::LevelNotFinite => "invalid_input",
+        LevelSampleError::LevelOutOfRange { .. } => "level_out_of_range",
+        LevelSampleError::Sample(e) => word(e),
+    });
+    print(&format!("level {level:?} "), u, v, r);
 }
 
 fn main() {
@@ -72,4 +86,49 @@ fn main() {
         .filter(|a| lut.sample(f64::from((a * (w - 1)) / 15), row).is_ok())
         .count();
     println!("batch sample 16 ok {ok}");
+
+    // Water levels (issue 6): each layer's own level, a quarter and half way
+    // between neighbours, and just outside the layers; on every third pixel
+    // of the grid above (a map of one height has one level).
+    let levels: Vec<f64> = lut.levels().iter().map(|l| l.level).collect();
+    println!(
+        "levels {} {}",
+        levels.len(),
+        levels
+            .iter()
+            .map(|l| format!("{l:?}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
+    let mut at = levels.clone();
+    for p in levels.windows(2) {
+        if let [a, b] = p {
+            at.push(a + 0.25 * (b - a));
+            at.push(a + 0.5 * (b - a));
+        }
+    }
+    if let (Some(lo), Some(hi)) = (levels.first(), levels.last()) {
+        at.push(lo - 0.25);
+        at.push(hi + 0.25);
+    }
+    for &level in &at {
+        for b in 0..12u32 {
+            for a in (0..16u32).filter(|a| (a + b) % 3 == 0) {
+                let u = f64::from((a * (w - 1)) / 15);
+                let v = f64::from((b * (h - 1)) / 11);
+                level_line(&lut, u, v, level);
+                level_line(&lut, u + 0.375, v + 0.625, level);
+            }
+        }
+    }
+    if let [a, b, ..] = levels[..] {
+        let mid = a + 0.5 * (b - a);
+        let ok = (0..16u32)
+            .filter(|a| {
+                lut.sample_at_level(f64::from((a * (w - 1)) / 15), row, mid)
+                    .is_ok()
+            })
+            .count();
+        println!("batch level sample 16 ok {ok}");
+    }
 }

@@ -1,5 +1,7 @@
 //! Lookup maps (SPEC §4, issue 4): open a map made by `shorefix lut`, sample
-//! it at any sub-pixel, close it. The std-enabled part of the ABI: built with
+//! it at any sub-pixel, close it. A layered map (`shorefix lut
+//! --water-levels`, issue 6: one layer per water level) is sampled at the
+//! current water level with `sf_lut_sample_at_level`. The std-enabled part of the ABI: built with
 //! the `lut` feature (on by default) on hosts, never on bare metal
 //! (`target_os = "none"`), where these functions do not exist.
 //!
@@ -12,7 +14,7 @@ use core::mem::MaybeUninit;
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use shorefix_lut::{Lut, LutError, Sample, SampleError};
+use shorefix_lut::{LevelSampleError, Lut, LutError, Sample, SampleError};
 
 use crate::camera::{store_camera, SfCamera};
 use crate::ptr::{check, check_mut, check_slice, tri};
@@ -88,6 +90,17 @@ pub const fn sample_status(e: SampleError) -> SfStatus {
     }
 }
 
+/// The status of a sub-pixel and level with no sample: a NaN or infinite
+/// level is `SF_STATUS_INVALID_INPUT` (as a NaN pixel is), a level outside
+/// the layers `SF_STATUS_LEVEL_OUT_OF_RANGE`, else as [`sample_status`].
+pub const fn level_sample_status(e: LevelSampleError) -> SfStatus {
+    match e {
+        LevelSampleError::LevelNotFinite => SfStatus::InvalidInput,
+        LevelSampleError::LevelOutOfRange { .. } => SfStatus::LevelOutOfRange,
+        LevelSampleError::Sample(e) => sample_status(e),
+    }
+}
+
 /// Copies `text` into the caller's `message` buffer: at most
 /// `message_len − 1` bytes, cut at a UTF-8 character boundary, then a NUL.
 ///
@@ -114,7 +127,9 @@ unsafe fn write_message(message: *mut c_char, message_len: usize, text: &str) {
 /// Opens and validates the lookup map at `path` (SPEC §4: one scanline
 /// OpenEXR file, the seven FLOAT channels, the `shorefix.*` attributes, a
 /// lossless compression, the embedded camera's size) and loads it for
-/// sampling.
+/// sampling. A layered map (one part per water level, `shorefix lut
+/// --water-levels`) is read whole: every layer is checked and loaded
+/// (`sf_lut_level_count`, `sf_lut_levels`, `sf_lut_sample_at_level`).
 ///
 /// `path` is a NUL-terminated UTF-8 file path. On `SF_STATUS_OK`, `*lut`
 /// receives a new handle, to be freed with `sf_lut_close`; on any other
@@ -131,8 +146,7 @@ unsafe fn write_message(message: *mut c_char, message_len: usize, text: &str) {
 /// call error (NULL, misaligned, bad length) it is untouched.
 ///
 /// Returns `SF_STATUS_OK`; `SF_STATUS_LUT_IO` (missing or unreadable file),
-/// `SF_STATUS_LUT_FORMAT` (not EXR, corrupt, truncated, several parts, deep,
-/// tiled), `SF_STATUS_LUT_CHANNELS`, `SF_STATUS_LUT_SIZE`,
+/// `SF_STATUS_LUT_FORMAT` (not EXR, corrupt, truncated, deep, tiled), `SF_STATUS_LUT_CHANNELS`, `SF_STATUS_LUT_SIZE`,
 /// `SF_STATUS_LUT_ATTRIBUTE`, `SF_STATUS_LUT_COMPRESSION` (lossy),
 /// `SF_STATUS_LUT_CAMERA` (the embedded camera file does not load),
 /// `SF_STATUS_LUT_PATH_NOT_UTF8`; `SF_STATUS_NULL_POINTER` (`path` or `lut`),
@@ -227,7 +241,8 @@ unsafe fn lut_ref<'a>(lut: *const SfLut) -> Result<&'a Lut, SfStatus> {
 /// half-pixel border the nearest cell is extrapolated. At a pixel centre
 /// only that pixel carries weight, so the sample is exactly its stored
 /// east/north/range/footprints, and lat/lon are their f64 surface point
-/// (within 1 mm of `sf_locate` out to 16 km).
+/// (within 1 mm of `sf_locate` out to 16 km). On a layered map this samples
+/// the first (lowest) layer; `sf_lut_sample_at_level` takes the water level.
 ///
 /// Returns `SF_STATUS_OK`; `SF_STATUS_NO_INTERSECTION` (a map pixel with
 /// weight is NaN: at or above the horizon, or within a pixel of it);
@@ -289,6 +304,38 @@ pub unsafe extern "C" fn sf_lut_sample_batch(
     statuses: *mut SfStatus,
     statuses_len: usize,
 ) -> SfStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        sample_batch(
+            lut,
+            pixels,
+            pixels_len,
+            samples,
+            samples_len,
+            statuses,
+            statuses_len,
+            |l, u, v| l.sample(u, v).map_err(sample_status),
+        )
+    }
+}
+
+/// The batch loop of `sf_lut_sample_batch` and `sf_lut_sample_at_level_batch`:
+/// the call's checks, then `one` per pixel.
+///
+/// # Safety
+///
+/// As for `sf_lut_sample_batch`.
+#[allow(clippy::too_many_arguments)]
+unsafe fn sample_batch(
+    lut: *const SfLut,
+    pixels: *const SfPixel,
+    pixels_len: usize,
+    samples: *mut SfLutSample,
+    samples_len: usize,
+    statuses: *mut SfStatus,
+    statuses_len: usize,
+    one: impl Fn(&Lut, f64, f64) -> Result<Sample, SfStatus>,
+) -> SfStatus {
     tri!(check_slice(pixels, pixels_len));
     tri!(check_slice(samples.cast_const(), samples_len));
     tri!(check_slice(statuses.cast_const(), statuses_len));
@@ -313,12 +360,12 @@ pub unsafe extern "C" fn sf_lut_sample_batch(
         .zip(samples.iter_mut())
         .zip(statuses.iter_mut())
     {
-        let status = match l.sample(p.u, p.v) {
+        let status = match one(l, p.u, p.v) {
             Ok(smp) => {
                 out.write(SfLutSample::from(smp));
                 SfStatus::Ok
             }
-            Err(e) => sample_status(e),
+            Err(e) => e,
         };
         s.write(status);
     }
@@ -395,4 +442,148 @@ pub unsafe extern "C" fn sf_lut_camera(lut: *const SfLut, camera: *mut SfCamera)
     // SAFETY: checked and writable per the contract.
     unsafe { store_camera(camera, *l.camera()) };
     SfStatus::Ok
+}
+
+/// The number of layers of the map: one per water level of a layered map
+/// (`shorefix lut --water-levels`), 1 for a map of one surface height.
+///
+/// Returns `SF_STATUS_OK`, `SF_STATUS_NULL_POINTER` or `SF_STATUS_MISALIGNED`;
+/// `*n` is written only on `SF_STATUS_OK`.
+///
+/// # Safety
+///
+/// `lut` as for `sf_lut_sample`; `n` must be NULL or point to a writable
+/// `size_t`. Anything else is undefined behaviour.
+#[no_mangle]
+pub unsafe extern "C" fn sf_lut_level_count(lut: *const SfLut, n: *mut usize) -> SfStatus {
+    tri!(check_mut(n));
+    // SAFETY: forwarded contract.
+    let l = tri!(unsafe { lut_ref(lut) });
+    // SAFETY: non-null, aligned (checked), writable per the contract.
+    unsafe { n.write(l.levels().len()) };
+    SfStatus::Ok
+}
+
+/// The layers' water levels, increasing, in metres in the map's own
+/// convention (its `shorefix.level`: the height convention the levels were
+/// given to `shorefix lut --water-levels` in, that of the camera file's
+/// surface height), into `levels[0 .. n)` with n from `sf_lut_level_count`.
+/// A map of one surface height has one level: its camera's ellipsoidal
+/// surface height. These are the levels `sf_lut_sample_at_level` takes.
+///
+/// Returns `SF_STATUS_OK` (then `levels[0 .. n)` is written, the rest of the
+/// buffer untouched); `SF_STATUS_BAD_LENGTH` (`levels_len` < n, or larger
+/// than `PTRDIFF_MAX` bytes), `SF_STATUS_NULL_POINTER`,
+/// `SF_STATUS_MISALIGNED`, with nothing written.
+///
+/// # Safety
+///
+/// `lut` as for `sf_lut_sample`; `levels` must be NULL or point to
+/// `levels_len` writable `double`s. Anything else is undefined behaviour.
+#[no_mangle]
+pub unsafe extern "C" fn sf_lut_levels(
+    lut: *const SfLut,
+    levels: *mut f64,
+    levels_len: usize,
+) -> SfStatus {
+    tri!(check_slice(levels.cast_const(), levels_len));
+    // SAFETY: forwarded contract.
+    let l = tri!(unsafe { lut_ref(lut) });
+    let all = l.levels();
+    if levels_len < all.len() {
+        return SfStatus::BadLength;
+    }
+    // SAFETY: non-null, aligned, at most isize::MAX bytes (checked) and
+    // writable for levels_len ≥ all.len() elements per the contract; as
+    // `MaybeUninit` so uninitialized caller memory is fine.
+    let out =
+        unsafe { core::slice::from_raw_parts_mut(levels.cast::<MaybeUninit<f64>>(), all.len()) };
+    for (o, m) in out.iter_mut().zip(&all) {
+        o.write(m.level);
+    }
+    SfStatus::Ok
+}
+
+/// Samples a layered map at sub-pixel (u, v) and water level `level`
+/// (metres, in the map's convention: see `sf_lut_levels`): bilinear in each
+/// of the two layers around the level, then between them along the pixel's
+/// ray (`shorefix_lut::Lut::sample_at_level`, exactly). At a layer's own
+/// level only that layer is read, and the sample is what `sf_lut_sample`
+/// would give on a map of that layer alone. `h_m` is the level's
+/// ellipsoidal height; `east_m`/`north_m` are in the frame of
+/// `sf_lut_frame_origin` (the layers share its east/north axes).
+///
+/// Returns `SF_STATUS_OK`; `SF_STATUS_LEVEL_OUT_OF_RANGE` (`level` outside
+/// [lowest, highest] of `sf_lut_levels`: never extrapolated nor clamped);
+/// `SF_STATUS_INVALID_INPUT` (u, v or `level` NaN/infinite);
+/// `SF_STATUS_NO_INTERSECTION` (a map pixel with weight is NaN in a layer
+/// with weight: at or above the horizon at that level, or within a pixel of
+/// it); `SF_STATUS_OUTSIDE_IMAGE`, `SF_STATUS_NO_CONVERGENCE`,
+/// `SF_STATUS_NULL_POINTER`, `SF_STATUS_MISALIGNED` as for `sf_lut_sample`.
+/// The level is checked before the pixel. `*sample` is written only on
+/// `SF_STATUS_OK`.
+///
+/// # Safety
+///
+/// As for `sf_lut_sample`.
+#[no_mangle]
+pub unsafe extern "C" fn sf_lut_sample_at_level(
+    lut: *const SfLut,
+    u: f64,
+    v: f64,
+    level: f64,
+    sample: *mut SfLutSample,
+) -> SfStatus {
+    tri!(check_mut(sample));
+    // SAFETY: forwarded contract.
+    let l = tri!(unsafe { lut_ref(lut) });
+    match l.sample_at_level(u, v, level) {
+        Ok(s) => {
+            // SAFETY: non-null, aligned (checked), writable per the contract.
+            unsafe { sample.write(SfLutSample::from(s)) };
+            SfStatus::Ok
+        }
+        Err(e) => level_sample_status(e),
+    }
+}
+
+/// `sf_lut_sample_at_level` for `pixels_len` sub-pixels at one water level
+/// (a frame's): `samples[i]`, `statuses[i]` for `pixels[i]`, exactly as the
+/// single call would give them (a level out of range or not finite gives
+/// every pixel that status).
+///
+/// Returns as `sf_lut_sample_batch`: `SF_STATUS_OK` when the call is well
+/// formed — then every `statuses[i]` (i < `pixels_len`) is written, and
+/// `samples[i]` exactly where `statuses[i] == SF_STATUS_OK`; otherwise
+/// nothing is written and the return is `SF_STATUS_NULL_POINTER`,
+/// `SF_STATUS_MISALIGNED` or `SF_STATUS_BAD_LENGTH`.
+///
+/// # Safety
+///
+/// As for `sf_lut_sample_batch`.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn sf_lut_sample_at_level_batch(
+    lut: *const SfLut,
+    pixels: *const SfPixel,
+    pixels_len: usize,
+    level: f64,
+    samples: *mut SfLutSample,
+    samples_len: usize,
+    statuses: *mut SfStatus,
+    statuses_len: usize,
+) -> SfStatus {
+    // SAFETY: forwarded contract.
+    unsafe {
+        sample_batch(
+            lut,
+            pixels,
+            pixels_len,
+            samples,
+            samples_len,
+            statuses,
+            statuses_len,
+            |l, u, v| l.sample_at_level(u, v, level).map_err(level_sample_status),
+        )
+    }
 }

@@ -39,6 +39,10 @@ pub enum SfStatus {
     /// interpolation has no intersection (NaN): the sub-pixel is at or above
     /// the horizon, or within one pixel of it. Text: `no_intersection`.
     NoIntersection = 4006,
+    /// `sf_lut_sample_at_level`: the water level is outside the layered map's
+    /// levels [lowest, highest] (`sf_lut_levels`); a map is never
+    /// extrapolated nor clamped. Text: `level_out_of_range`.
+    LevelOutOfRange = 4007,
     /// A required pointer argument is NULL.
     NullPointer = 4100,
     /// A slice length is 0, an output slice is shorter than the input, or a
@@ -161,7 +165,7 @@ pub enum SfStatus {
     /// permitted).
     LutIo = 4300,
     /// `sf_lut_open`: not a readable OpenEXR lookup map: not EXR, corrupt or
-    /// truncated, more than one part, deep or tiled.
+    /// truncated, deep or tiled.
     LutFormat = 4301,
     /// `sf_lut_open`: the channel set is not SPEC §4's (a channel missing or
     /// unexpected, not FLOAT, or subsampled).
@@ -182,7 +186,7 @@ pub enum SfStatus {
 }
 
 /// Every status, in code order.
-static ALL_STATUSES: [SfStatus; 70] = [
+static ALL_STATUSES: [SfStatus; 71] = [
     SfStatus::Ok,
     SfStatus::AboveHorizon,
     SfStatus::BehindCamera,
@@ -190,6 +194,7 @@ static ALL_STATUSES: [SfStatus; 70] = [
     SfStatus::NoConvergence,
     SfStatus::InvalidInput,
     SfStatus::NoIntersection,
+    SfStatus::LevelOutOfRange,
     SfStatus::NullPointer,
     SfStatus::BadLength,
     SfStatus::Misaligned,
@@ -282,6 +287,7 @@ impl SfStatus {
             S::NoConvergence => c"no_convergence",
             S::InvalidInput => c"invalid_input",
             S::NoIntersection => c"no_intersection",
+            S::LevelOutOfRange => c"level_out_of_range",
             S::NullPointer => c"null_pointer: a required pointer argument is NULL",
             S::BadLength => c"bad_length: a slice length is 0, an output slice is shorter than its input, or a slice is larger than PTRDIFF_MAX bytes",
             S::Misaligned => c"misaligned: a pointer is not aligned for its type",
@@ -338,7 +344,7 @@ impl SfStatus {
             S::UncertaintySigmaWaterNegative => c"uncertainty.sigma_water: must be >= 0",
             S::InvalidConfig => c"invalid camera description",
             S::LutIo => c"lut_io: the lookup map file could not be read",
-            S::LutFormat => c"lut_format: not a readable OpenEXR lookup map (not EXR, corrupt, truncated, several parts, deep or tiled)",
+            S::LutFormat => c"lut_format: not a readable OpenEXR lookup map (not EXR, corrupt, truncated, deep or tiled)",
             S::LutChannels => c"lut_channels: the lookup map's channels are not lat, lon, east, north, range, footprint_along, footprint_cross as FLOAT",
             S::LutSize => c"lut_size: the lookup map's size is not its camera's image size",
             S::LutAttribute => c"lut_attribute: a shorefix.* header attribute of the lookup map is missing, mistyped or inconsistent",
@@ -406,6 +412,7 @@ impl SfStatus {
             | S::NoConvergence
             | S::InvalidInput
             | S::NoIntersection
+            | S::LevelOutOfRange
             | S::NullPointer
             | S::BadLength
             | S::Misaligned
@@ -504,7 +511,7 @@ pub const fn project_status(e: ProjectError) -> SfStatus {
 /// For a pixel or point status it is SPEC §5's status word (`"ok"`,
 /// `"above_horizon"`, `"behind_camera"`, `"outside_image"`,
 /// `"no_convergence"`, `"invalid_input"`, and the lookup map's
-/// `"no_intersection"`); for an invalid camera description or σ it is
+/// `"no_intersection"` and `"level_out_of_range"`); for an invalid camera description or σ it is
 /// `"<field>: <what is wrong>"`, e.g. `"camera.fx: must be greater than 0"`;
 /// for a lookup-map open error `"lut_<kind>: <what it means>"` (the message of
 /// the particular failure comes from `sf_lut_open`); for a code that is no

@@ -233,3 +233,213 @@ fn truncated_and_flipped_maps_are_errors_not_panics() {
         );
     }
 }
+
+/// The layered fixture map (three water levels) through the ABI: its levels
+/// in the file's convention, and every sample at, between and outside the
+/// levels `Lut::sample_at_level`'s to the bit, single and batch, with nothing
+/// written on failure.
+#[test]
+fn level_samples_are_the_rust_samplers_to_the_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join(fixtures::LAYERED);
+    fixtures::write_levels(&path).unwrap();
+    let (s, lut, msg) = open(&path);
+    assert_eq!(s, SfStatus::Ok, "{msg}");
+    let rust = Lut::open(&path).unwrap();
+
+    let mut n = 0usize;
+    // SAFETY: live handle, valid out-pointer.
+    assert_eq!(unsafe { sf_lut_level_count(lut, &mut n) }, SfStatus::Ok);
+    assert_eq!(n, fixtures::LEVELS.len());
+    let mut levels = [f64::NAN; 4];
+    // SAFETY: live handle, buffer of the stated length.
+    unsafe {
+        assert_eq!(
+            sf_lut_levels(lut, levels.as_mut_ptr(), n - 1),
+            SfStatus::BadLength
+        );
+        assert!(levels.iter().all(|l| l.is_nan()), "written on bad length");
+        assert_eq!(
+            sf_lut_levels(lut, levels.as_mut_ptr(), levels.len()),
+            SfStatus::Ok
+        );
+    }
+    let want: Vec<f64> = fixtures::LEVELS.iter().map(|l| l.0).collect();
+    assert_eq!(&levels[..n], &want[..]);
+    assert!(levels[n].is_nan(), "written past n");
+    let rl: Vec<f64> = rust.levels().iter().map(|l| l.level).collect();
+    assert_eq!(rl, want);
+
+    let mut px = Vec::new();
+    for j in (0..108).step_by(3) {
+        for i in (0..192).step_by(2) {
+            px.push(SfPixel {
+                u: f64::from(i),
+                v: f64::from(j),
+            });
+            px.push(SfPixel {
+                u: f64::from(i) + 0.3125,
+                v: f64::from(j) - 0.4375,
+            });
+        }
+    }
+    px.push(SfPixel {
+        u: f64::NAN,
+        v: 0.0,
+    });
+    let sentinel = SfLutSample {
+        lat_deg: -7.0,
+        lon_deg: -7.0,
+        h_m: -7.0,
+        east_m: -7.0,
+        north_m: -7.0,
+        range_m: -7.0,
+        footprint_along_m: -7.0,
+        footprint_cross_m: -7.0,
+    };
+    let bits = |s: &SfLutSample| {
+        [
+            s.lat_deg,
+            s.lon_deg,
+            s.h_m,
+            s.east_m,
+            s.north_m,
+            s.range_m,
+            s.footprint_along_m,
+            s.footprint_cross_m,
+        ]
+        .map(f64::to_bits)
+    };
+    let np = px.len();
+    let (mut ok, mut between) = (0, 0);
+    for level in [
+        -0.5,
+        -0.375,
+        -0.25,
+        -0.0625,
+        0.0,
+        0.1,
+        0.25,
+        0.4999,
+        0.5,
+        -0.5000001,
+        0.75,
+        31.4,
+        f64::NAN,
+        f64::INFINITY,
+    ] {
+        let (mut out, mut st) = (vec![sentinel; np], vec![SfStatus::InvalidConfig; np]);
+        // SAFETY: valid slices with their lengths.
+        let s = unsafe {
+            sf_lut_sample_at_level_batch(
+                lut,
+                px.as_ptr(),
+                np,
+                level,
+                out.as_mut_ptr(),
+                np,
+                st.as_mut_ptr(),
+                np,
+            )
+        };
+        assert_eq!(s, SfStatus::Ok);
+        for (k, p) in px.iter().enumerate() {
+            let mut one = sentinel;
+            // SAFETY: live handle, valid out-pointer.
+            let s1 = unsafe { sf_lut_sample_at_level(lut, p.u, p.v, level, &mut one) };
+            assert_eq!(s1, st[k], "{level} {p:?}");
+            match rust.sample_at_level(p.u, p.v, level) {
+                Ok(r) => {
+                    assert_eq!(s1, SfStatus::Ok);
+                    assert_eq!(bits(&one), bits(&SfLutSample::from(r)), "{level} {p:?}");
+                    assert_eq!(bits(&out[k]), bits(&one));
+                    ok += 1;
+                    between += usize::from(!want.contains(&level));
+                }
+                Err(e) => {
+                    assert_eq!(s1, level_sample_status(e), "{level} {p:?}");
+                    assert_eq!((one, out[k]), (sentinel, sentinel), "written on {s1:?}");
+                }
+            }
+        }
+        let expect_all = if level.is_nan() || level.is_infinite() {
+            Some(SfStatus::InvalidInput)
+        } else if !(-0.5..=0.5).contains(&level) {
+            Some(SfStatus::LevelOutOfRange)
+        } else {
+            None
+        };
+        if let Some(want_status) = expect_all {
+            assert!(st.iter().all(|s| *s == want_status), "{level}");
+        } else {
+            assert_eq!(st[np - 1], SfStatus::InvalidInput);
+        }
+    }
+    assert!(ok > 10000 && between > 5000, "ok {ok}, between {between}");
+
+    // At a layer's own level, the layer alone: the middle layer is the
+    // camera file's own surface, the map of `good.exr`.
+    let single = Lut::open(fixtures::write_all(dir.path()).unwrap()).unwrap();
+    let (a, b) = (
+        rust.sample_at_level(96.0, 100.0, 0.0).unwrap(),
+        single.sample(96.0, 100.0).unwrap(),
+    );
+    assert!((a.east_m - b.east_m).hypot(a.north_m - b.north_m) < 1e-3);
+    assert!((a.h_m - 31.4).abs() < 1e-6);
+
+    // Call errors.
+    let mut x = MaybeUninit::<SfLutSample>::uninit();
+    // SAFETY: NULL is allowed and refused; valid pointers otherwise.
+    unsafe {
+        assert_eq!(
+            sf_lut_level_count(std::ptr::null(), &mut n),
+            SfStatus::NullPointer
+        );
+        assert_eq!(
+            sf_lut_level_count(lut, std::ptr::null_mut()),
+            SfStatus::NullPointer
+        );
+        assert_eq!(
+            sf_lut_levels(lut, std::ptr::null_mut(), 3),
+            SfStatus::NullPointer
+        );
+        assert_eq!(
+            sf_lut_levels(lut, levels.as_mut_ptr(), usize::MAX),
+            SfStatus::BadLength
+        );
+        assert_eq!(
+            sf_lut_sample_at_level(std::ptr::null(), 96.0, 100.0, 0.0, x.as_mut_ptr()),
+            SfStatus::NullPointer
+        );
+        assert_eq!(
+            sf_lut_sample_at_level(lut, 96.0, 100.0, 0.0, std::ptr::null_mut()),
+            SfStatus::NullPointer
+        );
+        let mut out = [sentinel; 2];
+        let mut st = [SfStatus::InvalidConfig; 2];
+        assert_eq!(
+            sf_lut_sample_at_level_batch(
+                lut,
+                px.as_ptr(),
+                2,
+                0.0,
+                out.as_mut_ptr(),
+                1,
+                st.as_mut_ptr(),
+                2
+            ),
+            SfStatus::BadLength
+        );
+        assert_eq!(st, [SfStatus::InvalidConfig; 2]);
+        sf_lut_close(lut);
+    }
+    assert_eq!(
+        text(sf_status_str(SfStatus::LevelOutOfRange as u32)),
+        "level_out_of_range"
+    );
+}
+
+fn text(p: *const c_char) -> String {
+    // SAFETY: sf_status_str returns a static NUL-terminated string.
+    unsafe { CStr::from_ptr(p) }.to_str().unwrap().to_owned()
+}

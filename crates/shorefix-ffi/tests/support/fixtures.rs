@@ -1,13 +1,15 @@
-//! Lookup-map fixtures for the `sf_lut_*` tests: one good map and one broken
-//! file per `sf_lut_open` fault. Shared by `tests/lut.rs` and
-//! `examples/lut_fixtures.rs` (which writes them for `examples/c/lut_test.c`).
+//! Lookup-map fixtures for the `sf_lut_*` tests: one good map, one layered
+//! map (three water levels) and one broken file per `sf_lut_open` fault.
+//! Shared by `tests/lut.rs` and `examples/lut_fixtures.rs` (which writes them
+//! for `examples/c/status_test.c` and `examples/c/lut_example.c`).
 
 use std::path::{Path, PathBuf};
 
 use exr::prelude::*;
 // exr's prelude has its own `Result`.
 use shorefix_lut::{
-    generate_cpu, write_exr, Channels, MapCompression, ATTR_CAMERA, ATTR_ORIGIN, ATTR_VERSION,
+    generate_cpu, write_exr, write_exr_levels, Channels, MapCompression, MapLevel, ATTR_CAMERA,
+    ATTR_ORIGIN, ATTR_VERSION,
 };
 use std::result::Result;
 
@@ -112,9 +114,42 @@ pub const BROKEN: [(&str, &str); 8] = [
     ("camera.exr", "Camera"),
 ];
 
-/// Writes `good.exr` (the map of [`SMALL`], ZIP) and the broken files of
-/// [`BROKEN`] (all but `missing.exr`) into `dir`; returns the good map's path.
+/// The water levels of `levels.exr`: (`shorefix.level`, `shorefix.level_h`).
+/// The levels are in a chart-datum-like convention 31.4 m below the
+/// ellipsoid, so that `level` and `level_h` differ and a reader that
+/// confuses them fails; the middle layer is the camera file's own surface.
+pub const LEVELS: [(f64, f64); 3] = [(-0.5, 30.9), (0.0, 31.4), (0.5, 31.9)];
+
+/// The file name of the layered map [`write_all`] writes.
+pub const LAYERED: &str = "levels.exr";
+
+/// Writes the layered map of [`SMALL`] at [`LEVELS`] (ZIP) to `path`, as
+/// `shorefix lut --water-levels` does.
+pub fn write_levels(path: &Path) -> Result<(), String> {
+    let camera = io(shorefix_config::load_str(SMALL), "camera")?;
+    let levels: Vec<MapLevel> = LEVELS
+        .iter()
+        .map(|&(level, level_h)| MapLevel { level, level_h })
+        .collect();
+    io(
+        write_exr_levels(
+            path,
+            &camera,
+            SMALL,
+            &levels,
+            MapCompression::Zip,
+            &mut |_, cam, ch| generate_cpu(cam, ch.as_mut_slices(), &mut |_| {}),
+            &mut |_| {},
+        ),
+        LAYERED,
+    )
+}
+
+/// Writes `good.exr` (the map of [`SMALL`], ZIP), [`LAYERED`]
+/// ([`write_levels`]) and the broken files of [`BROKEN`] (all but
+/// `missing.exr`) into `dir`; returns the good map's path.
 pub fn write_all(dir: &Path) -> Result<PathBuf, String> {
+    write_levels(&dir.join(LAYERED))?;
     let camera = io(shorefix_config::load_str(SMALL), "camera")?;
     let mut ch = Channels::for_camera(&camera);
     io(
