@@ -177,6 +177,10 @@ pub struct Parsed {
     pub config: CameraConfig,
     /// N, when the file gives one (`[datum]`).
     pub undulation: Option<Undulation>,
+    /// The reference the surface height was given in: the datum of
+    /// `[surface] level` (`datum`, default "geoid"), else ellipsoidal. Water
+    /// levels on the command line (`lut --water-levels`) use the same.
+    pub surface_reference: HeightRef,
 }
 
 /// The site's vertical references from `[datum]` (conversions:
@@ -391,6 +395,7 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
         normal: None,
         refraction: None,
     });
+    let mut surface_reference = HeightRef::Ellipsoidal;
     let height_m = match (s.height, s.level, s.datum.as_deref()) {
         (Some(_), Some(_), _) => {
             return Err(err(
@@ -413,6 +418,7 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
         }
         (None, Some(level), datum) => {
             let reference = datums.reference(datum.unwrap_or("geoid"))?;
+            surface_reference = reference;
             let n = if reference.needs_undulation() {
                 datums.undulation("surface.level")?
             } else {
@@ -441,6 +447,7 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
             surface,
         },
         undulation: datums.n,
+        surface_reference,
     })
 }
 
@@ -460,12 +467,18 @@ pub fn load(path: &Path) -> Result<(Camera, String), FileError> {
 pub fn load_with_undulation(
     path: &Path,
 ) -> Result<(Camera, String, Option<Undulation>), FileError> {
+    load_parsed(path).map(|(c, t, p)| (c, t, p.undulation))
+}
+
+/// [`load`], also returning the whole parse: undulation and the surface
+/// height's reference.
+pub fn load_parsed(path: &Path) -> Result<(Camera, String, Parsed), FileError> {
     let in_file = |e: FileError| FileError(format!("{}: {e}", path.display()));
     let text =
         std::fs::read_to_string(path).map_err(|e| FileError(format!("{}: {e}", path.display())))?;
     let parsed = parse_file(&text, path.parent()).map_err(in_file)?;
     let camera = Camera::new(&parsed.config).map_err(|e| in_file(FileError(e.to_string())))?;
-    Ok((camera, text, parsed.undulation))
+    Ok((camera, text, parsed))
 }
 
 #[cfg(test)]

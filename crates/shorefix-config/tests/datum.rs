@@ -156,3 +156,25 @@ fn bad_datums_are_named() {
         "pose.camera.h",
     );
 }
+
+#[test]
+fn surface_reference_is_the_datum_of_the_level() {
+    use shorefix_core::HeightRef;
+    let n = "[datum]\ngeoid_undulation = 29.0\nvertical = { LAT = -0.52 }";
+    let of = |surface: &str| {
+        parse_file(&camera(n, "h = 73.0", "h = 31.4", surface), None)
+            .expect("valid")
+            .surface_reference
+    };
+    assert_eq!(
+        of("level = 0.5\ndatum = \"LAT\""),
+        HeightRef::AboveDatum { offset_m: -0.52 }
+    );
+    assert_eq!(of("level = 0.5"), HeightRef::Orthometric);
+    assert_eq!(
+        of("level = 30.5\ndatum = \"ellipsoid\""),
+        HeightRef::Ellipsoidal
+    );
+    assert_eq!(of("height = 31.4"), HeightRef::Ellipsoidal);
+    assert_eq!(of(""), HeightRef::Ellipsoidal);
+}

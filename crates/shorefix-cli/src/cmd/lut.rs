@@ -217,37 +217,6 @@ fn compute(
     Ok(g.name())
 }
 
-/// The convention of the camera file's surface height: the reference its
-/// `[surface] level` is given in, or ellipsoidal for `height` / no height.
-fn level_reference(text: &str) -> Result<HeightRef, CliError> {
-    let t: toml::Table = text
-        .parse()
-        .map_err(|e| CliError(format!("--water-levels: the camera file: {e}")))?;
-    let surface = t.get("surface").and_then(|s| s.as_table());
-    if surface.and_then(|s| s.get("level")).is_none() {
-        return Ok(HeightRef::Ellipsoidal);
-    }
-    let name = surface
-        .and_then(|s| s.get("datum"))
-        .and_then(|d| d.as_str())
-        .unwrap_or("geoid");
-    match name {
-        "ellipsoid" => Ok(HeightRef::Ellipsoidal),
-        "geoid" => Ok(HeightRef::Orthometric),
-        _ => t
-            .get("datum")
-            .and_then(|d| d.get("vertical"))
-            .and_then(|v| v.get(name))
-            .and_then(|z| z.as_float().or_else(|| z.as_integer().map(|i| i as f64)))
-            .map(|offset_m| HeightRef::AboveDatum { offset_m })
-            .ok_or_else(|| {
-                CliError(format!(
-                    "--water-levels: surface.datum: unknown datum {name:?}"
-                ))
-            }),
-    }
-}
-
 /// Parses `--water-levels` and converts each level to its ellipsoidal height.
 fn parse_levels(
     list: &str,
@@ -298,19 +267,9 @@ fn parse_levels(
 
 /// `lut --water-levels`: one part per level.
 fn run_levels(args: &Args, list: &str) -> Result<(), CliError> {
-    let (camera, toml_text, undulation) =
-        shorefix_config::load_with_undulation(&args.camera).map_err(|e| CliError(e.0))?;
-    if let Some(shorefix_config::Undulation {
-        n_m,
-        grid: Some(grid),
-    }) = &undulation
-    {
-        eprintln!(
-            "shorefix: geoid undulation N = {n_m:.4} m at the camera, from {}",
-            grid.display()
-        );
-    }
-    let reference = level_reference(&toml_text)?;
+    let (camera, toml_text, parsed) = super::load_camera_parsed(&args.camera)?;
+    let reference = parsed.surface_reference;
+    let undulation = parsed.undulation;
     let levels = parse_levels(
         list,
         reference,

@@ -15,17 +15,23 @@ use crate::CliError;
 /// Loads and validates a camera file; errors name the file and the key.
 /// When the file takes its geoid undulation from a grid, says which (stderr).
 pub fn load_camera(path: &Path) -> Result<(Camera, String), CliError> {
-    let (camera, text, undulation) =
-        shorefix_config::load_with_undulation(path).map_err(|e| CliError(e.0))?;
+    load_camera_parsed(path).map(|(camera, text, _)| (camera, text))
+}
+
+/// [`load_camera`], also returning the parse (undulation, surface reference).
+pub fn load_camera_parsed(
+    path: &Path,
+) -> Result<(Camera, String, shorefix_config::Parsed), CliError> {
+    let (camera, text, parsed) = shorefix_config::load_parsed(path).map_err(|e| CliError(e.0))?;
     if let Some(shorefix_config::Undulation {
         n_m,
         grid: Some(grid),
-    }) = undulation
+    }) = &parsed.undulation
     {
         eprintln!(
             "shorefix: geoid undulation N = {n_m:.4} m at the camera, from {}",
             grid.display()
         );
     }
-    Ok((camera, text))
+    Ok((camera, text, parsed))
 }
