@@ -335,3 +335,107 @@ fn lut_water_levels_bad_input_exits_1_with_one_line() {
     );
     assert!(!std::path::Path::new(&map).exists());
 }
+
+/// The test camera with an `[uncertainty]` table.
+fn uncertainty_toml() -> String {
+    format!("{TOML}[uncertainty]\nsigma_px = 0.5\nsigma_yaw = 0.02\nsigma_pitch = 0.01\nsigma_roll = 0.02\nsigma_camera_h = 0.3\nsigma_water = 0.1\n")
+}
+
+#[test]
+fn lut_uncertainty_writes_sigma_channels_equal_to_the_core() {
+    let (dir, _, map) = setup();
+    let cam = dir.path().join("unc.toml");
+    let text = uncertainty_toml();
+    std::fs::write(&cam, &text).expect("camera file");
+    let cam = cam.to_string_lossy().into_owned();
+    let r = run(&["lut", &cam, "-o", &map, "--backend", "cpu", "--uncertainty"]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert_eq!(r.stdout.lines().count(), 1, "{}", r.stdout);
+    assert!(
+        r.stdout
+            .contains("cpu backend, sigma_along/sigma_cross on cpu"),
+        "{}",
+        r.stdout
+    );
+    let (channels, _) = shorefix_lut::read_exr(std::path::Path::new(&map)).expect("reads");
+    let sigma = channels.sigma.as_ref().expect("sigma channels");
+    let (camera, _) = shorefix_config::load(std::path::Path::new(&cam)).expect("camera");
+    let sigmas = shorefix_config::uncertainty(&text)
+        .expect("table")
+        .expect("present");
+    let mut valid = 0;
+    for j in 0..36u32 {
+        for i in 0..64u32 {
+            let k = (j * 64 + i) as usize;
+            match camera.locate_with_uncertainty(f64::from(i), f64::from(j), &sigmas) {
+                Ok((_, u)) => {
+                    valid += 1;
+                    assert_eq!(sigma[0][k].to_bits(), (u.sigma_along_m as f32).to_bits());
+                    assert_eq!(sigma[1][k].to_bits(), (u.sigma_cross_m as f32).to_bits());
+                }
+                Err(_) => assert!(sigma[0][k].is_nan() && sigma[1][k].is_nan()),
+            }
+        }
+    }
+    assert!(valid > 0);
+    // Without the flag the same camera file makes a seven-channel map.
+    let r = run(&["lut", &cam, "-o", &map, "--backend", "cpu"]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert!(!r.stdout.contains("sigma"), "{}", r.stdout);
+    let (channels, _) = shorefix_lut::read_exr(std::path::Path::new(&map)).expect("reads");
+    assert!(channels.sigma.is_none());
+}
+
+#[test]
+fn lut_uncertainty_errors_name_the_flag() {
+    let (dir, cam, map) = setup();
+    // No [uncertainty] table in the camera file.
+    one_line_error(
+        &["lut", &cam, "-o", &map, "--backend", "cpu", "--uncertainty"],
+        "--uncertainty: ",
+    );
+    one_line_error(
+        &["lut", &cam, "-o", &map, "--backend", "cpu", "--uncertainty"],
+        "no [uncertainty] table",
+    );
+    let unc = dir.path().join("unc.toml");
+    std::fs::write(&unc, uncertainty_toml()).expect("camera file");
+    let unc = unc.to_string_lossy().into_owned();
+    one_line_error(
+        &[
+            "lut",
+            &unc,
+            "-o",
+            &map,
+            "--backend",
+            "cpu",
+            "--uncertainty",
+            "--water-levels",
+            "31,32",
+        ],
+        "--uncertainty: not available with --water-levels",
+    );
+    // A bad σ in the table.
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(
+        &bad,
+        uncertainty_toml().replace("sigma_px = 0.5", "sigma_px = -1.0"),
+    )
+    .expect("camera file");
+    one_line_error(
+        &[
+            "lut",
+            &bad.to_string_lossy(),
+            "-o",
+            &map,
+            "--backend",
+            "cpu",
+            "--uncertainty",
+        ],
+        "--uncertainty: ",
+    );
+    assert!(
+        !std::path::Path::new(&map).exists(),
+        "no map after failed runs"
+    );
+}

@@ -60,6 +60,41 @@ impl Channel {
     }
 }
 
+/// One of the two optional uncertainty channels of a map
+/// (`shorefix lut --uncertainty`): the 1σ error ellipse of the pixel's
+/// surface point ([`shorefix_core::Camera::locate_with_uncertainty`]),
+/// metres. Index into [`Channels::sigma`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SigmaChannel {
+    /// 1σ along the line of sight, metres.
+    Along = 0,
+    /// 1σ across the line of sight, metres.
+    Cross = 1,
+}
+
+impl SigmaChannel {
+    /// Both, in index order.
+    pub const ALL: [SigmaChannel; 2] = [SigmaChannel::Along, SigmaChannel::Cross];
+
+    /// The channel's name in the EXR file.
+    pub const fn name(self) -> &'static str {
+        match self {
+            SigmaChannel::Along => "sigma_along",
+            SigmaChannel::Cross => "sigma_cross",
+        }
+    }
+
+    /// The channel of an EXR channel name, if it is one of these two.
+    pub fn from_name(name: &str) -> Option<SigmaChannel> {
+        SigmaChannel::ALL.into_iter().find(|c| c.name() == name)
+    }
+
+    /// Index into [`Channels::sigma`].
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+}
+
 /// The channel buffers of a `width` × `height` map: `data[c][j · width + i]`
 /// is channel `c` ([`Channel::index`]) at LUT pixel (i, j) = pixel centre
 /// (u, v) = (i, j). NaN in every channel where the pixel has no intersection.
@@ -71,6 +106,12 @@ pub struct Channels {
     pub height: u32,
     /// The seven planes in [`Channel::ALL`] order, each `width · height` long.
     pub data: [Vec<f32>; 7],
+    /// The optional uncertainty planes `sigma_along`, `sigma_cross`
+    /// ([`SigmaChannel`] order, each `width · height` long, NaN where the
+    /// seven channels are NaN); `None` for a map of the seven channels only.
+    /// Filled by [`crate::generate_uncertainty_cpu`]; written by
+    /// [`crate::write_exr`] when present and read back by [`crate::read_exr`].
+    pub sigma: Option<[Vec<f32>; 2]>,
 }
 
 /// Summary of a generated map (for the CLI's summary line).
@@ -106,6 +147,7 @@ impl Channels {
             width,
             height,
             data: std::array::from_fn(|_| vec![f32::NAN; n]),
+            sigma: None,
         })
     }
 
@@ -120,6 +162,7 @@ impl Channels {
             width: lens.width,
             height: lens.height,
             data: std::array::from_fn(|_| vec![f32::NAN; n]),
+            sigma: None,
         }
     }
 
@@ -136,6 +179,11 @@ impl Channels {
     /// One channel's plane.
     pub fn channel(&self, c: Channel) -> &[f32] {
         &self.data[c.index()]
+    }
+
+    /// One uncertainty plane, when the map has them.
+    pub fn sigma(&self, c: SigmaChannel) -> Option<&[f32]> {
+        self.sigma.as_ref().map(|s| s[c.index()].as_slice())
     }
 
     /// Mutable views of the seven planes in [`Channel::ALL`] order — what a
@@ -161,7 +209,19 @@ impl Channels {
     /// Checks that every plane holds width · height values.
     pub fn check_sizes(&self) -> Result<(), LutError> {
         let n = pixel_count(self.width, self.height)?;
-        check_slices(&self.data.each_ref().map(|v| v.as_slice()), n)
+        check_slices(&self.data.each_ref().map(|v| v.as_slice()), n)?;
+        if let Some(sigma) = &self.sigma {
+            for (c, s) in SigmaChannel::ALL.iter().zip(sigma) {
+                if s.len() != n {
+                    return Err(LutError::Size(format!(
+                        "channel {}: buffer holds {} values, the map has {n} pixels",
+                        c.name(),
+                        s.len()
+                    )));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Pixel count, valid count and the range extremes (all cores).

@@ -12,8 +12,7 @@ use exr::prelude::{
 };
 use shorefix_core::{Camera, Geodetic};
 
-use crate::channels::{check_slices, pixel_count};
-use crate::{Channel, Channels, LutError, MapCompression};
+use crate::{Channel, Channels, LutError, MapCompression, SigmaChannel};
 
 /// Header attribute: the shorefix version that wrote the map (`string`).
 pub const ATTR_VERSION: &str = "shorefix.version";
@@ -198,8 +197,16 @@ pub fn write_exr_levels(
                 for plane in &mut channels.data {
                     plane.fill(f32::NAN);
                 }
+                channels.sigma = None;
                 if let Err(e) = fill(k, cam, &mut channels) {
                     failed = Some(e);
+                    return Err(exr::error::Error::Aborted);
+                }
+                if channels.sigma.is_some() {
+                    failed = Some(LutError::Channels(
+                        "a layered map has no uncertainty channels (sigma_along, sigma_cross)"
+                            .into(),
+                    ));
                     return Err(exr::error::Error::Aborted);
                 }
                 if let Err(e) = channels.check_sizes() {
@@ -402,62 +409,86 @@ fn encode<W: Write + Seek>(
 ) -> Result<(), exr::error::Error> {
     let width = channels.width as usize;
     let [lat, lon, east, north, range, along, cross] = channels.data.each_ref().map(Vec::as_slice);
-    // Sizes were checked: every plane holds width · height values, and exr
-    // asks only for positions inside the data window.
-    let pixels = SpecificChannels::build()
-        .with_channel(Channel::Lat.name())
-        .with_channel(Channel::Lon.name())
-        .with_channel(Channel::East.name())
-        .with_channel(Channel::North.name())
-        .with_channel(Channel::Range.name())
-        .with_channel(Channel::FootprintAlong.name())
-        .with_channel(Channel::FootprintCross.name())
-        .with_pixel_fn(move |p: exr::math::Vec2<usize>| {
-            let k = p.y() * width + p.x();
-            (
-                lat[k], lon[k], east[k], north[k], range[k], along[k], cross[k],
-            )
-        });
     let attributes = base_attributes(camera_toml, origin);
     let encoding = Encoding {
         compression: compression.to_exr(),
         blocks: Blocks::ScanLines,
         line_order: LineOrder::Increasing,
     };
-    let layer = Layer::new(
-        (width, channels.height as usize),
-        attributes,
-        encoding,
-        pixels,
-    );
-    let image = Image::from_layer(layer);
-    let writer = image.write();
-    match compression {
-        MapCompression::Zip | MapCompression::Zips => {
-            // exr's own ZIP encoder deflates at miniz level 4: 5 s for a 4K
-            // map on two cores, three times the whole budget. The blocks are
-            // the same OpenEXR ZIP blocks made here at zlib level 1 (readers
-            // inflate any level); exr still writes the header, the offset
-            // table and the chunks.
-            let headers = writer.infer_meta_data();
-            let lines = if compression == MapCompression::Zip {
-                16
-            } else {
-                1
-            };
-            exr::block::write(w, headers, true, |_meta, chunks| {
-                write_blocks(chunks, channels, 0, lines, &zip_block, progress)
-            })
+    let size = (width, channels.height as usize);
+    // Both arms: the same image, with or without the two σ channels; exr
+    // sorts the channel list by name either way.
+    macro_rules! finish {
+        ($pixels:expr) => {{
+            let image = Image::from_layer(Layer::new(size, attributes, encoding, $pixels));
+            let writer = image.write();
+            match compression {
+                MapCompression::Zip | MapCompression::Zips => {
+                    // exr's own ZIP encoder deflates at miniz level 4: 5 s for a 4K
+                    // map on two cores, three times the whole budget. The blocks are
+                    // the same OpenEXR ZIP blocks made here at zlib level 1 (readers
+                    // inflate any level); exr still writes the header, the offset
+                    // table and the chunks.
+                    let headers = writer.infer_meta_data();
+                    let lines = if compression == MapCompression::Zip {
+                        16
+                    } else {
+                        1
+                    };
+                    exr::block::write(w, headers, true, |_meta, chunks| {
+                        write_blocks(chunks, channels, 0, lines, &zip_block, progress)
+                    })
+                }
+                _ => writer.on_progress(progress).to_buffered(w),
+            }
+        }};
+    }
+    // Sizes were checked: every plane holds width · height values, and exr
+    // asks only for positions inside the data window.
+    let seven = SpecificChannels::build()
+        .with_channel(Channel::Lat.name())
+        .with_channel(Channel::Lon.name())
+        .with_channel(Channel::East.name())
+        .with_channel(Channel::North.name())
+        .with_channel(Channel::Range.name())
+        .with_channel(Channel::FootprintAlong.name())
+        .with_channel(Channel::FootprintCross.name());
+    match &channels.sigma {
+        None => finish!(seven.with_pixel_fn(move |p: exr::math::Vec2<usize>| {
+            let k = p.y() * width + p.x();
+            (
+                lat[k], lon[k], east[k], north[k], range[k], along[k], cross[k],
+            )
+        })),
+        Some([sa, sc]) => {
+            let (sa, sc) = (sa.as_slice(), sc.as_slice());
+            finish!(seven
+                .with_channel(SigmaChannel::Along.name())
+                .with_channel(SigmaChannel::Cross.name())
+                .with_pixel_fn(move |p: exr::math::Vec2<usize>| {
+                    let k = p.y() * width + p.x();
+                    (
+                        lat[k], lon[k], east[k], north[k], range[k], along[k], cross[k], sa[k],
+                        sc[k],
+                    )
+                }))
         }
-        _ => writer.on_progress(progress).to_buffered(w),
     }
 }
 
 /// The planes in the file's channel order (OpenEXR sorts names bytewise).
 fn sorted_planes(channels: &Channels) -> Vec<&[f32]> {
-    let mut order = Channel::ALL;
-    order.sort_by_key(|c| c.name());
-    order.iter().map(|c| channels.channel(*c)).collect()
+    let mut planes: Vec<(&str, &[f32])> = Channel::ALL
+        .iter()
+        .map(|c| (c.name(), channels.channel(*c)))
+        .collect();
+    if let Some(sigma) = &channels.sigma {
+        for (c, plane) in SigmaChannel::ALL.iter().zip(sigma) {
+            planes.push((c.name(), plane.as_slice()));
+        }
+    }
+    planes.sort_by_key(|(name, _)| *name);
+    planes.into_iter().map(|(_, p)| p).collect()
 }
 
 /// zlib level for ZIP blocks: level 1 is ~4× faster than miniz level 4 here
@@ -585,7 +616,8 @@ fn exr_message(e: &exr::error::Error) -> String {
 }
 
 /// Reads and validates the single-part map at `path`: all seven channels
-/// (planes moved out of the decoder, not copied) and the header. A layered
+/// (planes moved out of the decoder, not copied), the two uncertainty
+/// channels into [`Channels::sigma`] when the map has them, and the header. A layered
 /// map (several parts, [`write_exr_levels`]) is refused here with a message
 /// pointing to [`read_exr_layers`] / [`crate::Lut::open`], which read both.
 ///
@@ -687,29 +719,45 @@ pub fn read_exr_layers(path: &Path) -> Result<Vec<MapLayer>, LutError> {
     let mut layers = Vec::with_capacity(out.len());
     for (layer, (header, level)) in image.layer_data.into_iter().zip(out) {
         let (cw, ch) = (header.camera.lens().width, header.camera.lens().height);
-        let n = pixel_count(cw, ch)?;
         let mut data: [Vec<f32>; 7] = Default::default();
+        let mut sigma: [Option<Vec<f32>>; 2] = Default::default();
         for c in layer.channel_data.list {
             let name = String::from_utf8_lossy(c.name.as_slice()).into_owned();
-            let chan = Channel::from_name(&name)
-                .ok_or_else(|| LutError::Channels(format!("{p}: unexpected channel {name}")))?;
-            match c.sample_data {
-                FlatSamples::F32(v) => data[chan.index()] = v,
-                _ => {
-                    return Err(LutError::Channels(format!(
-                        "{p}: channel {name} is not FLOAT"
-                    )))
-                }
+            let FlatSamples::F32(v) = c.sample_data else {
+                return Err(LutError::Channels(format!(
+                    "{p}: channel {name} is not FLOAT"
+                )));
+            };
+            if let Some(chan) = Channel::from_name(&name) {
+                data[chan.index()] = v;
+            } else if let Some(chan) = SigmaChannel::from_name(&name) {
+                sigma[chan.index()] = Some(v);
+            } else {
+                return Err(LutError::Channels(format!(
+                    "{p}: unexpected channel {name}"
+                )));
             }
         }
-        check_slices(&data.each_ref().map(Vec::as_slice), n)
+        let sigma = match sigma {
+            [Some(a), Some(c)] => Some([a, c]),
+            [None, None] => None,
+            _ => {
+                return Err(LutError::Channels(format!(
+                    "{p}: sigma_along and sigma_cross come together (decoded only one)"
+                )))
+            }
+        };
+        let channels = Channels {
+            width: cw,
+            height: ch,
+            data,
+            sigma,
+        };
+        channels
+            .check_sizes()
             .map_err(|e| LutError::Size(format!("{p}: {e}")))?;
         layers.push(MapLayer {
-            channels: Channels {
-                width: cw,
-                height: ch,
-                data,
-            },
+            channels,
             header,
             level,
         });
@@ -843,16 +891,20 @@ fn check_header(
     ))
 }
 
-/// Exactly SPEC §4's channels, each FLOAT and not subsampled.
+/// Exactly SPEC §4's seven channels, or those seven and both uncertainty
+/// channels (`sigma_along`, `sigma_cross`), each FLOAT and not subsampled.
 fn check_channel_list(list: &[ChannelDescription]) -> Result<(), String> {
     let mut seen = [false; 7];
+    let mut seen_sigma = [false; 2];
     for c in list {
         let name = String::from_utf8_lossy(c.name.as_slice());
-        let Some(ch) = Channel::from_name(&name) else {
+        let ch = Channel::from_name(&name);
+        let sigma = SigmaChannel::from_name(&name);
+        if ch.is_none() && sigma.is_none() {
             return Err(format!(
-                "unexpected channel {name:?} (a lookup map has exactly lat, lon, east, north, range, footprint_along, footprint_cross)"
+                "unexpected channel {name:?} (a lookup map has exactly lat, lon, east, north, range, footprint_along, footprint_cross, optionally with sigma_along and sigma_cross)"
             ));
-        };
+        }
         if c.sample_type != SampleType::F32 {
             let t = match c.sample_type {
                 SampleType::F16 => "HALF",
@@ -868,7 +920,11 @@ fn check_channel_list(list: &[ChannelDescription]) -> Result<(), String> {
                 c.sampling.y()
             ));
         }
-        seen[ch.index()] = true;
+        match (ch, sigma) {
+            (Some(ch), _) => seen[ch.index()] = true,
+            (None, Some(s)) => seen_sigma[s.index()] = true,
+            (None, None) => {}
+        }
     }
     let missing: Vec<&str> = Channel::ALL
         .iter()
@@ -879,7 +935,17 @@ fn check_channel_list(list: &[ChannelDescription]) -> Result<(), String> {
     if !missing.is_empty() {
         return Err(format!("missing channel(s) {}", missing.join(", ")));
     }
-    Ok(())
+    match seen_sigma {
+        [true, false] => Err(
+            "channel sigma_along without sigma_cross (the uncertainty channels come as a pair)"
+                .into(),
+        ),
+        [false, true] => Err(
+            "channel sigma_cross without sigma_along (the uncertainty channels come as a pair)"
+                .into(),
+        ),
+        _ => Ok(()),
+    }
 }
 
 #[cfg(test)]

@@ -1,10 +1,10 @@
 //! The CPU generator: the f64 core at every pixel centre, on all cores.
 
 use rayon::prelude::*;
-use shorefix_core::Camera;
+use shorefix_core::{Camera, Sigmas};
 
 use crate::channels::{check_slices, pixel_count};
-use crate::LutError;
+use crate::{Channel, Channels, LutError};
 
 /// Rows per progress report. Rows inside a band are spread over the rayon
 /// pool one row at a time, so a band of sky (all NaN, cheap) next to a band of
@@ -95,4 +95,59 @@ fn fill_row(camera: &Camera, j: u32, row: &mut [&mut [f32]; 7]) {
         let [a, b, c, d, e, f, g] = locate_pixel(camera, i as u32, j);
         (*lat, *lon, *east, *north, *range, *along, *cross) = (a, b, c, d, e, f, g);
     }
+}
+
+/// Fills the uncertainty planes of `channels` (`channels.sigma`, created
+/// here, replacing any already there): at every pixel centre (u, v) = (i, j)
+/// the 1σ `sigma_along`, `sigma_cross` of
+/// [`Camera::locate_with_uncertainty`] with `sigmas`, rounded to f32, rows
+/// spread over the current rayon pool. NaN where that locate fails, and also
+/// wherever `range` is already NaN in `channels`, so the σ planes have the
+/// seven channels' mask whichever backend filled those (the σ are always
+/// computed here, on the CPU, in f64).
+///
+/// Errors (nothing written) when the seven planes are not the camera's
+/// width · height.
+pub fn generate_uncertainty_cpu(
+    camera: &Camera,
+    sigmas: &Sigmas,
+    channels: &mut Channels,
+) -> Result<(), LutError> {
+    let (width, height) = (camera.lens().width, camera.lens().height);
+    let n = pixel_count(width, height)?;
+    if (channels.width, channels.height) != (width, height) {
+        return Err(LutError::Size(format!(
+            "map is {}x{} pixels, the camera is {width}x{height}",
+            channels.width, channels.height
+        )));
+    }
+    channels.check_sizes()?;
+    let w = width as usize;
+    let mut along = vec![f32::NAN; n];
+    let mut cross = vec![f32::NAN; n];
+    let range = channels.channel(Channel::Range);
+    along
+        .par_chunks_mut(w)
+        .zip(cross.par_chunks_mut(w))
+        .zip(range.par_chunks(w))
+        .enumerate()
+        .for_each(|(j, ((along, cross), range))| {
+            for (i, ((a, c), r)) in along
+                .iter_mut()
+                .zip(cross.iter_mut())
+                .zip(range)
+                .enumerate()
+            {
+                if r.is_nan() {
+                    continue;
+                }
+                // i < width, j < height, both ≤ u32::MAX.
+                if let Ok((_, s)) = camera.locate_with_uncertainty(i as f64, j as f64, sigmas) {
+                    *a = s.sigma_along_m as f32;
+                    *c = s.sigma_cross_m as f32;
+                }
+            }
+        });
+    channels.sigma = Some([along, cross]);
+    Ok(())
 }

@@ -25,6 +25,19 @@
 //! * [`read_exr`] / [`Lut::open`] — validate and load a map; [`Lut::sample`]
 //!   interpolates it at any sub-pixel (u, v).
 //!
+//! ## Uncertainty channels (issue 5)
+//!
+//! A map may also carry `sigma_along` and `sigma_cross` ([`SigmaChannel`];
+//! FLOAT, metres, 1σ): [`generate_uncertainty_cpu`] fills
+//! [`Channels::sigma`] from [`shorefix_core::Camera::locate_with_uncertainty`]
+//! at every pixel centre (on the CPU, after whatever backend made the seven
+//! channels; NaN where `range` is NaN), [`write_exr`] writes them when present
+//! (the channel list stays sorted by name), and [`read_exr`] accepts a map
+//! with exactly the seven channels or the seven and both σ channels (a lone
+//! σ channel or any other name is a [`LutError::Channels`]), returning the σ
+//! planes in [`Channels::sigma`] ([`Lut::stored_sigma`] after
+//! [`Lut::open`]). Layered maps ([`write_exr_levels`]) have no σ channels.
+//!
 //! ## Layered maps: one layer per water level (issue 6)
 //!
 //! [`write_exr_levels`] writes one multi-part OpenEXR file, one part per
@@ -122,7 +135,7 @@ mod exr_io;
 mod generate;
 mod sampler;
 
-pub use channels::{Channel, Channels, MapStats};
+pub use channels::{Channel, Channels, MapStats, SigmaChannel};
 pub use compression::MapCompression;
 pub use error::LutError;
 pub use exr_io::{
@@ -130,5 +143,5 @@ pub use exr_io::{
     write_exr_with_progress, MapHeader, MapLayer, MapLevel, ATTR_CAMERA, ATTR_LEVEL, ATTR_LEVEL_H,
     ATTR_ORIGIN, ATTR_VERSION,
 };
-pub use generate::{generate_cpu, locate_pixel};
+pub use generate::{generate_cpu, generate_uncertainty_cpu, locate_pixel};
 pub use sampler::{LevelSampleError, LocalSample, Lut, Sample, SampleError};

@@ -8,6 +8,7 @@ use shorefix_core::Camera;
 
 use crate::{
     read_exr_layers, Channel, Channels, LutError, MapCompression, MapHeader, MapLayer, MapLevel,
+    SigmaChannel,
 };
 
 /// The five channels a sample interpolates, interleaved per pixel so that
@@ -38,6 +39,8 @@ struct LayerGrid {
     grid: Vec<Cell>,
     header: MapHeader,
     level: MapLevel,
+    /// `sigma_along`, `sigma_cross` as stored, when the map has them.
+    sigma: Option<[Vec<f32>; 2]>,
 }
 
 /// Why [`Lut::sample_at_level`] has no sample.
@@ -220,7 +223,7 @@ impl Lut {
         let (width, height) = (first.channels.width, first.channels.height);
         let mut out: Vec<LayerGrid> = Vec::with_capacity(layers.len());
         for MapLayer {
-            channels,
+            mut channels,
             header,
             level,
         } in layers
@@ -247,11 +250,14 @@ impl Lut {
                     )));
                 }
             }
+            channels.check_sizes()?;
+            let sigma = channels.sigma.take();
             let grid = interleave(channels, &header)?;
             out.push(LayerGrid {
                 grid,
                 header,
                 level,
+                sigma,
             });
         }
         Ok(Self {
@@ -304,6 +310,25 @@ impl Lut {
             Channel::Lat | Channel::Lon => None,
             other => cell.get(other.index() - 2).copied(),
         }
+    }
+
+    /// True when the map carries the uncertainty channels (`sigma_along`,
+    /// `sigma_cross`; `shorefix lut --uncertainty`).
+    pub fn has_uncertainty(&self) -> bool {
+        self.layers[0].sigma.is_some()
+    }
+
+    /// The stored uncertainty value (1σ, metres; NaN where the map has no
+    /// water) at LUT pixel (i, j); `None` outside the map or when the map
+    /// has no uncertainty channels.
+    pub fn stored_sigma(&self, c: SigmaChannel, i: u32, j: u32) -> Option<f32> {
+        if i >= self.width || j >= self.height {
+            return None;
+        }
+        let plane = &self.layers[0].sigma.as_ref()?[c.index()];
+        plane
+            .get(j as usize * self.width as usize + i as usize)
+            .copied()
     }
 
     /// Bilinear interpolation of east, north, range and the footprints at

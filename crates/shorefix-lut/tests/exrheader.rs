@@ -84,3 +84,66 @@ fn exrheader_reads_channels_types_compression_and_attributes() {
         );
     }
 }
+
+/// A map with the uncertainty channels (`shorefix lut --uncertainty`): nine
+/// FLOAT channels, listed in name order.
+#[test]
+fn exrheader_lists_nine_float_channels_with_uncertainty() {
+    if Command::new("exrheader").arg("--help").output().is_err() {
+        assert!(
+            std::env::var_os("SHOREFIX_REQUIRE_EXRHEADER").is_none(),
+            "exrheader not found (apt-get install openexr)"
+        );
+        eprintln!("exrheader not installed: skipped (scripts/test-lut.sh installs it)");
+        return;
+    }
+    let camera = shorefix_config::load_str(TOML).expect("camera");
+    let sigmas = shorefix_core::Sigmas {
+        px: 0.5,
+        yaw_deg: 0.02,
+        pitch_deg: 0.01,
+        roll_deg: 0.02,
+        camera_h_m: 0.3,
+        water_m: 0.1,
+    };
+    let mut ch = Channels::for_camera(&camera);
+    generate_cpu(&camera, ch.as_mut_slices(), &mut |_| {}).expect("generates");
+    generate_uncertainty_cpu(&camera, &sigmas, &mut ch).expect("sigma");
+    let dir = tempfile::tempdir().expect("tempdir");
+    for c in [
+        MapCompression::Zip,
+        MapCompression::Piz,
+        MapCompression::None,
+    ] {
+        let path = dir.path().join(format!("{c}.exr"));
+        write_exr(&path, &ch, TOML, camera.frame_origin(), c).expect("writes");
+        let out = Command::new("exrheader").arg(&path).output().expect("runs");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8_lossy(&out.stdout);
+        let names = [
+            "east",
+            "footprint_along",
+            "footprint_cross",
+            "lat",
+            "lon",
+            "north",
+            "range",
+            "sigma_along",
+            "sigma_cross",
+        ];
+        let mut at = Vec::new();
+        for name in names {
+            let line = format!("    {name}, 32-bit floating-point, sampling 1 1");
+            at.push(
+                text.find(&line)
+                    .unwrap_or_else(|| panic!("{c}: no FLOAT channel {name}:\n{text}")),
+            );
+        }
+        assert!(at.windows(2).all(|w| w[0] < w[1]), "{c}: order:\n{text}");
+        assert_eq!(text.matches("32-bit floating-point").count(), 9, "{text}");
+    }
+}

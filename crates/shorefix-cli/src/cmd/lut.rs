@@ -1,5 +1,6 @@
 //! `shorefix lut CAMERA.toml -o MAP.exr [--backend auto|gpu|cpu] [--compression …]
-//! [--water-levels L1,L2,…]`: the full-frame lookup map of SPEC §4.
+//! [--water-levels L1,L2,…] [--uncertainty]`: the full-frame lookup map of
+//! SPEC §4.
 //!
 //! stderr: which backend ran (and why, for `auto`), and a progress bar when
 //! stderr is a terminal. stdout: one summary line (pixels, valid fraction,
@@ -25,6 +26,17 @@
 //!
 //! Each part carries `shorefix.level` (L as given) and `shorefix.level_h`
 //! (h). Levels must be finite, strictly increasing and below the camera.
+//!
+//! ## Uncertainty channels (issue 5)
+//!
+//! `--uncertainty` adds two FLOAT channels, `sigma_along` and `sigma_cross`
+//! (metres, 1σ), from [`shorefix_core::Camera::locate_with_uncertainty`] at
+//! every pixel centre with the σ of the camera file's `[uncertainty]` table
+//! (NaN where the seven channels are NaN). They are computed on the CPU
+//! (rayon, f64) after the seven channels, whichever backend made those: with
+//! `--backend gpu` the seven channels come from the GPU and the σ from the
+//! CPU. The flag needs an `[uncertainty]` table and does not combine with
+//! `--water-levels` (a layered map has the seven channels per part only).
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -33,7 +45,8 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use shorefix_core::{Camera, HeightRef};
 use shorefix_lut::{
-    generate_cpu, write_exr_levels, write_exr_with_progress, Channels, MapCompression, MapLevel,
+    generate_cpu, generate_uncertainty_cpu, write_exr_levels, write_exr_with_progress, Channels,
+    MapCompression, MapLevel,
 };
 
 use crate::CliError;
@@ -69,19 +82,45 @@ pub struct Args {
     /// `level` + `datum`, else ellipsoidal heights.
     #[arg(long, value_name = "L1,L2,…", allow_hyphen_values = true)]
     pub water_levels: Option<String>,
+    /// Also write `sigma_along` and `sigma_cross` (metres, 1σ) from the
+    /// camera file's `[uncertainty]` table, computed on the CPU.
+    #[arg(long)]
+    pub uncertainty: bool,
 }
 
 /// Runs `lut`.
 pub fn run(args: Args) -> Result<(), CliError> {
     if let Some(levels) = args.water_levels.as_deref() {
+        if args.uncertainty {
+            return Err(CliError(
+                "--uncertainty: not available with --water-levels (a layered map has no uncertainty channels)"
+                    .into(),
+            ));
+        }
         return run_levels(&args, levels);
     }
     let (camera, toml_text) = super::load_camera(&args.camera)?;
+    let sigmas = if args.uncertainty {
+        let s = shorefix_config::uncertainty(&toml_text)
+            .map_err(|e| CliError(format!("--uncertainty: {}: {e}", args.camera.display())))?;
+        Some(s.ok_or_else(|| {
+            CliError(format!(
+                "--uncertainty: {} has no [uncertainty] table (give the σ to propagate there)",
+                args.camera.display()
+            ))
+        })?)
+    } else {
+        None
+    };
     let mut channels = Channels::for_camera(&camera);
     let bar = progress_bar(u64::from(channels.height));
     bar.set_message("computing");
     let start = Instant::now();
     let used = compute(&camera, &mut channels, args.backend, &bar)?;
+    if let Some(sigmas) = &sigmas {
+        bar.set_message("sigma");
+        generate_uncertainty_cpu(&camera, sigmas, &mut channels)?;
+    }
     let compute_time = start.elapsed();
 
     let write_start = Instant::now();
@@ -101,7 +140,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
 
     let s = channels.stats();
     println!(
-        "{}: {}x{} = {} pixels, {:.2} % valid, range {} m, {} backend, compute {}, write {} ({}), total {}",
+        "{}: {}x{} = {} pixels, {:.2} % valid, range {} m, {} backend{}, compute {}, write {} ({}), total {}",
         args.output.display(),
         channels.width,
         channels.height,
@@ -113,6 +152,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
             "none".to_owned()
         },
         used,
+        if sigmas.is_some() {
+            ", sigma_along/sigma_cross on cpu"
+        } else {
+            ""
+        },
         secs(compute_time),
         secs(write_time),
         args.compression,
