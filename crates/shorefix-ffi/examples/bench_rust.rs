@@ -7,10 +7,10 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use shorefix_core::{
-    Attitude, Camera, CameraConfig, Distortion, Ellipsoid, Fix, Geodetic, Lens, LocateError, Pose,
-    SurfaceConfig,
-};
+#[path = "scenario/mod.rs"]
+mod scenario;
+
+use shorefix_core::{Camera, Fix, LocateError};
 
 const NU: usize = 192;
 const NV: usize = 108;
@@ -21,30 +21,7 @@ fn main() {
         .and_then(|r| r.parse().ok())
         .filter(|r| (1..=1000).contains(r))
         .unwrap_or(15);
-    let config = CameraConfig {
-        ellipsoid: Ellipsoid::WGS84,
-        lens: Lens {
-            width: 1920,
-            height: 1080,
-            fx: 2201.5,
-            fy: 2198.25,
-            cx: 961.25,
-            cy: 538.75,
-            skew: 0.0,
-            distortion: Distortion([-0.12, 0.03, 1e-4, -2e-4, 0.0, 0.0, 0.0, 0.0]),
-        },
-        pose: Pose {
-            camera: Geodetic::new(54.5330, 18.5630, 73.0),
-            attitude: Attitude::TwoPoint {
-                target: Geodetic::new(54.5420, 18.5900, 31.4),
-                roll_deg: 0.0,
-            },
-        },
-        surface: SurfaceConfig {
-            refraction: 0.13,
-            ..SurfaceConfig::default()
-        },
-    };
+    let config = scenario::config();
     let Ok(cam) = Camera::new(&config) else {
         eprintln!("bench_rust: invalid camera");
         std::process::exit(1);
