@@ -128,6 +128,22 @@ pub struct Sample {
     pub footprint_cross_m: f64,
 }
 
+impl Sample {
+    /// A local sample placed at geodetic position `g`.
+    fn at(g: shorefix_core::Geodetic, l: LocalSample) -> Self {
+        Self {
+            lat_deg: g.lat_deg,
+            lon_deg: g.lon_deg,
+            h_m: g.h_m,
+            east_m: l.east_m,
+            north_m: l.north_m,
+            range_m: l.range_m,
+            footprint_along_m: l.footprint_along_m,
+            footprint_cross_m: l.footprint_cross_m,
+        }
+    }
+}
+
 /// [`Sample`] without the geodetic position: the interpolation alone, for
 /// callers that work in the map's ENU frame (the fast path).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -413,16 +429,7 @@ impl Lut {
             .camera()
             .surface_point(l.east_m, l.north_m)
             .ok_or(SampleError::NoSurfacePoint)?;
-        Ok(Sample {
-            lat_deg: g.lat_deg,
-            lon_deg: g.lon_deg,
-            h_m: g.h_m,
-            east_m: l.east_m,
-            north_m: l.north_m,
-            range_m: l.range_m,
-            footprint_along_m: l.footprint_along_m,
-            footprint_cross_m: l.footprint_cross_m,
-        })
+        Ok(Sample::at(g, l))
     }
 
     /// The layers around `level` (in the convention of `shorefix.level`) and
@@ -559,16 +566,7 @@ impl Lut {
             g.lon_deg += w * dlon;
             g.h_m += t * (gb.h_m - g.h_m);
         }
-        Ok(Sample {
-            lat_deg: g.lat_deg,
-            lon_deg: g.lon_deg,
-            h_m: g.h_m,
-            east_m: l.east_m,
-            north_m: l.north_m,
-            range_m: l.range_m,
-            footprint_along_m: l.footprint_along_m,
-            footprint_cross_m: l.footprint_cross_m,
-        })
+        Ok(Sample::at(g, l))
     }
 }
 
