@@ -6,7 +6,7 @@ use glam::{DMat3, DVec3};
 use crate::ellipsoid::{Ellipsoid, Geodetic};
 use crate::error::{ConfigError, ConfigErrorKind, LocateError, ProjectError};
 use crate::frame::{Enu, Normal};
-use crate::lens::Lens;
+use crate::lens::{Lens, Undistorted};
 use crate::math::{abs, atan2, deg, hypot, rad, sqrt, wrap_lon_deg};
 use crate::pose::{up_at, Attitude, Pose};
 use crate::surface::{Path, Surface, SurfaceModel};
@@ -75,6 +75,14 @@ pub struct Pixel {
     pub u: f64,
     /// Row, pixels.
     pub v: f64,
+}
+
+/// The last pixel a scan solved, for [`Camera::locate_near`] and
+/// [`Camera::ray_near`]: its (u, v) and undistorted coordinates with their
+/// Jacobian. `Default` is the empty hint (a cold start).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ScanHint {
+    last: Option<(f64, f64, Undistorted)>,
 }
 
 /// A validated camera. Everything that does not depend on the pixel is
@@ -287,22 +295,33 @@ impl Camera {
     /// The ray of pixel (u, v) (SPEC §2 items 1–2), and ∂d/∂u, ∂d/∂v of its unit
     /// ECEF direction.
     pub fn ray(&self, u: f64, v: f64) -> Result<(Path, DVec3, DVec3), LocateError> {
+        self.ray_near(u, v, &mut ScanHint::default())
+    }
+
+    /// [`Camera::ray`], with the distortion inverse started from `hint`'s
+    /// last pixel ([`Lens::undistort_near`]) and `hint` moved to (u, v).
+    pub fn ray_near(
+        &self,
+        u: f64,
+        v: f64,
+        hint: &mut ScanHint,
+    ) -> Result<(Path, DVec3, DVec3), LocateError> {
         if !(u.is_finite() && v.is_finite()) {
             return Err(LocateError::NotFinite);
         }
-        let und = self
-            .lens
-            .undistort(u, v)
-            .ok_or(LocateError::NoConvergence)?;
+        let near = hint.last.as_ref().map(|(u0, v0, n)| (*u0, *v0, n));
+        let found = self.lens.undistort_near(u, v, near);
+        hint.last = found.map(|n| (u, v, n));
+        let und = found.ok_or(LocateError::NoConvergence)?;
         let w = self.rotation * DVec3::new(und.x, und.y, 1.0);
-        let len = w.length();
-        let d = w / len;
+        let inv_len = 1.0 / w.length();
+        let d = w * inv_len;
         let j = und.jacobian;
         // ∂w/∂u and ∂w/∂v; the derivative of unit(w) is (δw − d (d·δw)) / |w|.
         let wu = self.rotation * DVec3::new(j[0][0], j[1][0], 0.0);
         let wv = self.rotation * DVec3::new(j[0][1], j[1][1], 0.0);
-        let du = (wu - d * d.dot(wu)) / len;
-        let dv = (wv - d * d.dot(wv)) / len;
+        let du = (wu - d * d.dot(wu)) * inv_len;
+        let dv = (wv - d * d.dot(wv)) * inv_len;
         Ok((Path::refracted(self.centre, d, self.up, self.kappa), du, dv))
     }
 
@@ -311,7 +330,17 @@ impl Camera {
     /// Footprint (SPEC §2 item 5) and water-level sensitivity are analytic:
     /// the implicit derivative of the crossing h(P(s, d)) = H.
     pub fn locate(&self, u: f64, v: f64) -> Result<Fix, LocateError> {
-        let (path, du, dv) = self.ray(u, v)?;
+        self.locate_near(u, v, &mut ScanHint::default())
+    }
+
+    /// [`Camera::locate`] for pixels visited in order, a map row for one:
+    /// the distortion inverse starts from `hint`'s last pixel
+    /// ([`Lens::undistort_near`]: one Newton step instead of 3–8), and `hint`
+    /// moves to (u, v). The answer meets the same tolerances as `locate`'s
+    /// and differs from it only below them (the undistortion by ≲ 1e-9 px);
+    /// start each row with `ScanHint::default()`.
+    pub fn locate_near(&self, u: f64, v: f64, hint: &mut ScanHint) -> Result<Fix, LocateError> {
+        let (path, du, dv) = self.ray_near(u, v, hint)?;
         let hit = self.surface.cross(&self.ellipsoid, &path)?;
         let p = hit.point;
         let enu = self.frame.to_local(p);

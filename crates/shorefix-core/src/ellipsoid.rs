@@ -170,7 +170,8 @@ impl Ellipsoid {
     /// The trigonometry-free part of [`Ellipsoid::to_geodetic`]: sin φ, cos φ,
     /// h and the unit geodetic normal at `p` (the gradient of h).
     pub(crate) fn reverse(&self, p: DVec3) -> Reverse {
-        let rho = hypot(p.x, p.y);
+        let rho2 = p.x * p.x + p.y * p.y;
+        let rho = sqrt(rho2);
         if rho == 0.0 && p.z == 0.0 {
             // The centre: every direction is a normal. Take the north pole.
             return Reverse {
@@ -181,13 +182,23 @@ impl Ellipsoid {
             };
         }
         let (a, b, e2, ep2) = (self.a, self.b, self.e2, self.ep2);
-        // One Bowring step: tan φ = (z + e′² b sin³β)/(p − e² a cos³β), then h.
+        // One Bowring step from (sin β, cos β): tan φ = (z + e′² b sin³β)/(p −
+        // e² a cos³β) as the unnormalised pair (n_s, n_c), then
+        // h = p cos φ + z sin φ − a √(1 − e² sin² φ), where
+        // √(1 − e² sin² φ) = √(n_c² + (1 − e²) n_s²) / |n|: the two square
+        // roots are independent, so they overlap instead of chaining.
         let step = |sb: f64, cb: f64| {
-            let (sp, cp) = unit2(p.z + ep2 * b * sb * sb * sb, rho - e2 * a * cb * cb * cb);
-            (sp, cp, rho * cp + p.z * sp - a * sqrt(1.0 - e2 * sp * sp))
+            let ns = p.z + ep2 * b * sb * sb * sb;
+            let nc = rho - e2 * a * cb * cb * cb;
+            let inv = 1.0 / sqrt(ns * ns + nc * nc);
+            let w = sqrt(nc * nc + (1.0 - e2) * ns * ns);
+            let (sp, cp) = (ns * inv, nc * inv);
+            (sp, cp, rho * cp + p.z * sp - a * w * inv)
         };
-        // β₀ from tan β = a z / (b p), as a unit (sin, cos) pair.
-        let (sb, cb) = unit2(a * p.z, b * rho);
+        // β₀ from tan β = a z / (b p): sin β = a z / √(a² z² + b² p²) and
+        // cos β = b p / √(…), with p² = x² + y² (no wait for √(p²)).
+        let inv0 = 1.0 / sqrt(a * a * p.z * p.z + b * b * rho2);
+        let (sb, cb) = (a * p.z * inv0, b * rho * inv0);
         let (mut sp, mut cp, mut h) = step(sb, cb);
         // The iteration converges about cubically (measured in 50-digit
         // arithmetic on WGS84, every latitude): one step leaves ≤ 1.3e-16 rad

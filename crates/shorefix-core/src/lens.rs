@@ -182,6 +182,41 @@ impl Lens {
     /// not converge in [`UNDISTORT_MAX_ITER`] steps, or meets a fold of the lens
     /// (Jacobian determinant ≤ 0: past it the inverse is not unique).
     pub fn undistort(&self, u: f64, v: f64) -> Option<Undistorted> {
+        self.undistort_near(u, v, None)
+    }
+
+    /// [`Lens::undistort`], with Newton started next to the answer when the
+    /// solution `near` = (u₀, v₀, its [`Undistorted`]) of a nearby pixel is
+    /// known: (x, y)₀ + ∂(x, y)/∂(u, v) · (u − u₀, v − v₀), first-order
+    /// exact, so a neighbour one pixel away needs one Newton step and the
+    /// check instead of the 3–8 steps from (x_d, y_d) (the map generators walk
+    /// rows this way). The stopping rule is the same, so the answer meets the
+    /// same SPEC §2 tolerance and differs from [`Lens::undistort`]'s only
+    /// below it (≲ 1e-9 px); when the warm start fails (a fold, no
+    /// convergence) the cold start is tried before giving up.
+    pub fn undistort_near(
+        &self,
+        u: f64,
+        v: f64,
+        near: Option<(f64, f64, &Undistorted)>,
+    ) -> Option<Undistorted> {
+        if let Some((u0, v0, n)) = near {
+            let (du, dv) = (u - u0, v - v0);
+            let j = n.jacobian;
+            let start = (
+                n.x + j[0][0] * du + j[0][1] * dv,
+                n.y + j[1][0] * du + j[1][1] * dv,
+            );
+            if let Some(w) = self.newton(u, v, Some(start)) {
+                return Some(w);
+            }
+        }
+        self.newton(u, v, None)
+    }
+
+    /// The Newton iteration of [`Lens::undistort`] from `start` (undistorted
+    /// normalised), or from the radial fixed-point step when `None`.
+    fn newton(&self, u: f64, v: f64, start: Option<(f64, f64)>) -> Option<Undistorted> {
         let (xd, yd) = self.from_pixel(u, v);
         // ∂(x_d, y_d)/∂(u, v) of the affine part.
         let a = [
@@ -198,13 +233,18 @@ impl Lens {
         // Start from one fixed-point step of the radial polynomial,
         // x ≈ x_d / (1 + k1 r_d² + k2 r_d⁴ + k3 r_d⁶): one Newton step fewer on a
         // typical lens (3.3 → 2.8 evaluations a pixel on the Gdynia camera).
-        let [k1, k2, _, _, k3, ..] = self.distortion.0;
-        let rd2 = xd * xd + yd * yd;
-        let q0 = 1.0 + rd2 * (k1 + rd2 * (k2 + rd2 * k3));
-        let (mut x, mut y) = if q0 > 0.5 && q0 < 2.0 {
-            (xd / q0, yd / q0)
-        } else {
-            (xd, yd)
+        let (mut x, mut y) = match start {
+            Some(s) if s.0.is_finite() && s.1.is_finite() => s,
+            _ => {
+                let [k1, k2, _, _, k3, ..] = self.distortion.0;
+                let rd2 = xd * xd + yd * yd;
+                let q0 = 1.0 + rd2 * (k1 + rd2 * (k2 + rd2 * k3));
+                if q0 > 0.5 && q0 < 2.0 {
+                    (xd / q0, yd / q0)
+                } else {
+                    (xd, yd)
+                }
+            }
         };
         for _ in 0..UNDISTORT_MAX_ITER {
             let ((fx_, fy_), j, den) = self.distortion.apply(x, y);
@@ -218,10 +258,8 @@ impl Lens {
             let ev = self.fy * ey;
             if abs(eu) < UNDISTORT_TOL_PX && abs(ev) < UNDISTORT_TOL_PX {
                 // ∂(x, y)/∂(u, v) = J⁻¹ · ∂(x_d, y_d)/∂(u, v).
-                let inv = [
-                    [j[1][1] / det, -j[0][1] / det],
-                    [-j[1][0] / det, j[0][0] / det],
-                ];
+                let id = 1.0 / det;
+                let inv = [[j[1][1] * id, -j[0][1] * id], [-j[1][0] * id, j[0][0] * id]];
                 return Some(Undistorted {
                     x,
                     y,

@@ -63,7 +63,7 @@ pub mod pose;
 pub mod surface;
 pub mod uncertainty;
 
-pub use camera::{Camera, CameraConfig, Fix, Pixel, SurfaceConfig};
+pub use camera::{Camera, CameraConfig, Fix, Pixel, ScanHint, SurfaceConfig};
 pub use datum::HeightRef;
 pub use ellipsoid::{Ellipsoid, Geodetic};
 pub use error::{ConfigError, ConfigErrorKind, LocateError, ProjectError};

@@ -52,6 +52,8 @@ pub struct Path {
     pub kappa: f64,
     /// Geodetic up at the camera, which defines the bending plane.
     up: DVec3,
+    /// 1/|q|, q = (up·d) d − up (zero for a straight ray).
+    inv_q: f64,
 }
 
 /// |κs| below which the arc's sine and versine come from their series.
@@ -60,6 +62,14 @@ const SERIES_MAX_ANGLE: f64 = 0.05;
 /// zero for its verdict to stand; closer rays take the exact closest approach.
 /// The approximation's relative error is ~(κs)², below 1e-5 on earth.
 const EFFECTIVE_RADIUS_MARGIN: f64 = 1e-3;
+
+/// The series coefficients of [`Path`]'s sine and versine.
+const INV_6: f64 = 1.0 / 6.0;
+const INV_12: f64 = 1.0 / 12.0;
+const INV_20: f64 = 1.0 / 20.0;
+const INV_30: f64 = 1.0 / 30.0;
+const INV_42: f64 = 1.0 / 42.0;
+const INV_56: f64 = 1.0 / 56.0;
 
 /// |(up·d) d − up| below which a ray is vertical and does not bend.
 const VERTICAL_TOL: f64 = 1e-12;
@@ -73,6 +83,7 @@ impl Path {
             bend: DVec3::ZERO,
             kappa: 0.0,
             up: DVec3::ZERO,
+            inv_q: 0.0,
         }
     }
 
@@ -85,12 +96,14 @@ impl Path {
         if kappa == 0.0 || len < VERTICAL_TOL {
             return Self::straight(origin, dir);
         }
+        let inv_q = 1.0 / len;
         Self {
             origin,
             dir,
-            bend: q / len,
+            bend: q * inv_q,
             kappa,
             up,
+            inv_q,
         }
     }
 
@@ -102,23 +115,25 @@ impl Path {
         }
         let k = self.kappa;
         let t = k * s;
-        let (sn, vers) = if abs(t) < SERIES_MAX_ANGLE {
+        let (alpha, beta, sn, vers) = if abs(t) < SERIES_MAX_ANGLE {
             // sin t and 1 − cos t by their series: for |t| < 0.05 (2000 km of
             // path at k = 0.13) the first omitted terms are below 1e-16 of the
-            // value, and no libm call is made.
+            // value, and no libm call is made. With sin t = t S and
+            // 1 − cos t = (t²/2) V, α = sin(t)/κ = s S and β = (1 − cos t)/κ
+            // = (κ s²/2) V need no division.
             let t2 = t * t;
-            (
-                t * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0))),
-                0.5 * t2 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0))),
-            )
+            let sv = 1.0 - t2 * INV_6 * (1.0 - t2 * INV_20 * (1.0 - t2 * INV_42));
+            let vv = 1.0 - t2 * INV_12 * (1.0 - t2 * INV_30 * (1.0 - t2 * INV_56));
+            (s * sv, 0.5 * k * s * s * vv, t * sv, 0.5 * t2 * vv)
         } else {
             let (sn, _) = sin_cos(t);
             let (sh, _) = sin_cos(0.5 * t);
             // 1 − cos t = 2 sin²(t/2), without cancellation.
-            (sn, 2.0 * sh * sh)
+            let vers = 2.0 * sh * sh;
+            (sn / k, vers / k, sn, vers)
         };
         let cs = 1.0 - vers;
-        [sn / k, vers / k, cs, sn, -k * sn, k * cs]
+        [alpha, beta, cs, sn, -k * sn, k * cs]
     }
 
     /// P(s) and P′(s) from one evaluation of the arc's coefficients.
@@ -160,9 +175,8 @@ impl Path {
         if self.kappa == 0.0 {
             return a * dd;
         }
-        let q = self.up.dot(self.dir) * self.dir - self.up;
         let dq = self.up.dot(dd) * self.dir + self.up.dot(self.dir) * dd;
-        let dn = (dq - self.bend * self.bend.dot(dq)) / q.length();
+        let dn = (dq - self.bend * self.bend.dot(dq)) * self.inv_q;
         a * dd + b * dn
     }
 }

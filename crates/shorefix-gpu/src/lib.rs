@@ -294,6 +294,13 @@ impl GpuGenerator {
         &self.info.name
     }
 
+    /// True when the adapter is a software rasterizer on the host's CPU
+    /// (`wgpu::DeviceType::Cpu`: Mesa's lavapipe/llvmpipe, SwiftShader), which
+    /// makes maps slower than the CPU backend on the same cores.
+    pub fn is_software(&self) -> bool {
+        self.info.device_type == wgpu::DeviceType::Cpu
+    }
+
     /// The backend in use (Vulkan, Metal, Dx12).
     pub fn backend(&self) -> wgpu::Backend {
         self.info.backend

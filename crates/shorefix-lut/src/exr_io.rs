@@ -349,6 +349,127 @@ fn base_attributes(camera_toml: &str, origin: Geodetic) -> LayerAttributes {
     attributes
 }
 
+/// Computes the map of `camera` on the CPU and writes it to `path` in one
+/// pass, atomically like [`write_exr`], and returns its [`MapStats`].
+///
+/// With ZIP or ZIPS each worker thread computes one block of scanlines
+/// ([`crate::generate`]'s row walk, the same values as [`crate::generate_cpu`])
+/// and compresses it while it is still in its cache, and the calling thread
+/// writes the blocks in order ([`write_block_stream`]): no phase waits for
+/// another, and the map is never whole in memory (a few blocks per
+/// thread). Other compressions go through [`crate::generate_cpu`] and
+/// [`write_exr`]. `progress` gets the number of rows written.
+pub fn write_cpu_exr(
+    path: &Path,
+    camera: &Camera,
+    camera_toml: &str,
+    compression: MapCompression,
+    progress: &mut dyn FnMut(u32),
+) -> Result<crate::MapStats, LutError> {
+    let (width, height) = (camera.lens().width, camera.lens().height);
+    let lines = match compression {
+        MapCompression::Zip => 16,
+        MapCompression::Zips => 1,
+        _ => {
+            let mut channels = Channels::for_camera(camera);
+            crate::generate_cpu(camera, channels.as_mut_slices(), &mut |_| {})?;
+            write_exr_with_progress(
+                path,
+                &channels,
+                camera_toml,
+                camera.frame_origin(),
+                compression,
+                &mut |f| progress((f * f64::from(height)) as u32),
+            )?;
+            return Ok(channels.stats());
+        }
+    };
+    crate::channels::pixel_count(width, height)?;
+    let (w, h) = (width as usize, height as usize);
+    let headers = {
+        type Px = (f32, f32, f32, f32, f32, f32, f32);
+        let nan: fn(exr::math::Vec2<usize>) -> Px = |_| {
+            (
+                f32::NAN,
+                f32::NAN,
+                f32::NAN,
+                f32::NAN,
+                f32::NAN,
+                f32::NAN,
+                f32::NAN,
+            )
+        };
+        let pixels = SpecificChannels::build()
+            .with_channel(Channel::Lat.name())
+            .with_channel(Channel::Lon.name())
+            .with_channel(Channel::East.name())
+            .with_channel(Channel::North.name())
+            .with_channel(Channel::Range.name())
+            .with_channel(Channel::FootprintAlong.name())
+            .with_channel(Channel::FootprintCross.name())
+            .with_pixel_fn(nan);
+        let encoding = Encoding {
+            compression: compression.to_exr(),
+            blocks: Blocks::ScanLines,
+            line_order: LineOrder::Increasing,
+        };
+        let attributes = base_attributes(camera_toml, camera.frame_origin());
+        Image::from_layer(Layer::new((w, h), attributes, encoding, pixels))
+            .write()
+            .infer_meta_data()
+    };
+    // The planes in the file's channel order (OpenEXR sorts names bytewise).
+    let mut order: [usize; 7] = [0, 1, 2, 3, 4, 5, 6];
+    order.sort_by_key(|&k| Channel::ALL[k].name());
+    let range_plane = Channel::ALL
+        .iter()
+        .position(|c| *c == Channel::Range)
+        .unwrap_or(4);
+    // Valid pixels, smallest and largest range, over the blocks made.
+    let stats = std::sync::Mutex::new((0u64, f32::INFINITY, f32::NEG_INFINITY));
+    let make = |b: usize| -> Result<Vec<u8>, exr::error::Error> {
+        let rows = b * lines..((b + 1) * lines).min(h);
+        let n = rows.len();
+        let mut planes: [Vec<f32>; 7] = std::array::from_fn(|_| vec![f32::NAN; n * w]);
+        {
+            let mut slices = planes.each_mut().map(|p| p.chunks_exact_mut(w));
+            for j in rows {
+                let row = slices.each_mut().map(|it| it.next());
+                let Some(mut row) = crate::generate::all_some(row) else {
+                    return Err(exr::error::Error::Invalid("block rows".into()));
+                };
+                // j < height ≤ u32::MAX.
+                crate::generate::fill_row(camera, j as u32, &mut row);
+            }
+        }
+        let (valid, lo, hi) = planes[range_plane].iter().filter(|r| !r.is_nan()).fold(
+            (0u64, f32::INFINITY, f32::NEG_INFINITY),
+            |(n, lo, hi), &r| (n + 1, lo.min(r), hi.max(r)),
+        );
+        {
+            let mut g = stats.lock().unwrap_or_else(|e| e.into_inner());
+            *g = (g.0 + valid, g.1.min(lo), g.2.max(hi));
+        }
+        let sorted: Vec<&[f32]> = order.iter().map(|&k| planes[k].as_slice()).collect();
+        zip_block(&sorted, w, 0..n)
+    };
+    write_atomic(path, |out| {
+        exr::block::write(out, headers, true, |_meta, chunks| {
+            write_block_stream(chunks, 0, h.div_ceil(lines), lines, &make, &mut |done| {
+                progress((done * lines).min(h) as u32)
+            })
+        })
+        .map_err(|e| LutError::Io(format!("{}: {}", path.display(), exr_message(&e))))
+    })?;
+    let (valid, lo, hi) = stats.into_inner().unwrap_or_else(|e| e.into_inner());
+    Ok(crate::MapStats {
+        pixels: (w * h) as u64,
+        valid,
+        range_min_m: if valid > 0 { lo } else { f32::NAN },
+        range_max_m: if valid > 0 { hi } else { f32::NAN },
+    })
+}
+
 /// Runs `body` on a buffered temporary file beside `path`, then fsyncs and
 /// renames it to `path`. On any error the temporary file is removed (the
 /// `tempfile` guard deletes it on drop) and `path` is not touched.
@@ -493,16 +614,16 @@ fn sorted_planes(channels: &Channels) -> Vec<&[f32]> {
 
 /// zlib level for ZIP blocks: level 1 is ~4× faster than miniz level 4 here
 /// and the map grows by about a tenth.
-const ZIP_LEVEL: u32 = 1;
+const ZIP_LEVEL: i32 = 1;
 
 /// Rows of the planes (in file order, row width) → one chunk's bytes.
 type BlockEncoder =
     dyn Fn(&[&[f32]], usize, std::ops::Range<usize>) -> Result<Vec<u8>, exr::error::Error> + Sync;
 
-/// Compresses the scanline blocks of `lines` rows of part `layer` on all
-/// cores with `block` (rows → the chunk's compressed bytes), a bounded batch
-/// at a time (at most a few blocks per thread in memory), and hands them to
-/// exr's chunk writer in increasing y.
+/// Compresses the scanline blocks of `lines` rows of part `layer` with
+/// `block` (rows of the map's planes → the chunk's compressed bytes) on all
+/// cores and hands them to exr's chunk writer in increasing y
+/// ([`write_block_stream`]).
 fn write_blocks(
     chunks: &mut impl exr::block::writer::ChunksWriter,
     channels: &Channels,
@@ -511,38 +632,125 @@ fn write_blocks(
     block: &BlockEncoder,
     progress: &mut dyn FnMut(f64),
 ) -> exr::error::UnitResult {
-    use exr::block::chunk::{Chunk, CompressedBlock, CompressedScanLineBlock};
-    use rayon::prelude::*;
     let planes = sorted_planes(channels);
     let (w, h) = (channels.width as usize, channels.height as usize);
-    let blocks = h.div_ceil(lines);
-    let batch = 4 * rayon::current_num_threads().max(1);
-    let mut start = 0;
-    while start < blocks {
-        let end = (start + batch).min(blocks);
-        let compressed: Vec<Vec<u8>> = (start..end)
-            .into_par_iter()
-            .map(|b| block(&planes, w, b * lines..((b + 1) * lines).min(h)))
-            .collect::<Result<_, _>>()?;
-        for (k, bytes) in compressed.into_iter().enumerate() {
-            let b = start + k;
-            let y = i32::try_from(b * lines)
-                .map_err(|_| exr::error::Error::Invalid("image too tall".into()))?;
-            chunks.write_chunk(
-                b,
-                Chunk {
-                    layer_index: layer,
-                    compressed_block: CompressedBlock::ScanLine(CompressedScanLineBlock {
-                        y_coordinate: y,
-                        compressed_pixels_le: bytes,
-                    }),
-                },
-            )?;
+    write_block_stream(
+        chunks,
+        layer,
+        h.div_ceil(lines),
+        lines,
+        &|b| block(&planes, w, b * lines..((b + 1) * lines).min(h)),
+        &mut |done| progress(done as f64 / h.div_ceil(lines) as f64),
+    )
+}
+
+/// Blocks a worker may run ahead of the last block written, per worker: the
+/// bound on compressed blocks held in memory.
+const BLOCKS_AHEAD_PER_WORKER: usize = 4;
+
+/// Makes blocks `0..count` of part `layer` (`lines` scanlines each) with
+/// `make` (block index → the chunk's compressed bytes) on
+/// `rayon::current_num_threads()` worker threads and writes them with exr's
+/// chunk writer in increasing y on the calling thread.
+///
+/// Workers take the next block from a shared counter, so a cheap block (sky)
+/// and a dear one (sea) balance without barriers; a worker waits while its
+/// block is more than [`BLOCKS_AHEAD_PER_WORKER`] × workers ahead of the
+/// writer, which bounds the memory held to a few blocks per worker.
+/// `progress` gets the number of blocks written. The first error stops every
+/// worker and is returned.
+pub(crate) fn write_block_stream(
+    chunks: &mut impl exr::block::writer::ChunksWriter,
+    layer: usize,
+    count: usize,
+    lines: usize,
+    make: &(dyn Fn(usize) -> Result<Vec<u8>, exr::error::Error> + Sync),
+    progress: &mut dyn FnMut(usize),
+) -> exr::error::UnitResult {
+    use exr::block::chunk::{Chunk, CompressedBlock, CompressedScanLineBlock};
+    use std::collections::BTreeMap;
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    use std::sync::{mpsc, Condvar, Mutex};
+
+    let workers = rayon::current_num_threads().clamp(1, count.max(1));
+    let ahead = BLOCKS_AHEAD_PER_WORKER * workers;
+    let next = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    // Blocks written so far, and the condition workers wait on.
+    let written = (Mutex::new(0usize), Condvar::new());
+    let set_written = |n: usize, stopping: bool| {
+        if stopping {
+            stop.store(true, Ordering::SeqCst);
         }
-        start = end;
-        progress(start as f64 / blocks as f64);
-    }
-    Ok(())
+        let mut g = written.0.lock().unwrap_or_else(|e| e.into_inner());
+        *g = n;
+        written.1.notify_all();
+    };
+    std::thread::scope(|scope| {
+        let (tx, rx) = mpsc::channel::<(usize, Result<Vec<u8>, exr::error::Error>)>();
+        for _ in 0..workers {
+            let tx = tx.clone();
+            let (next, stop, written, make) = (&next, &stop, &written, make);
+            scope.spawn(move || loop {
+                let b = next.fetch_add(1, Ordering::SeqCst);
+                if b >= count || stop.load(Ordering::SeqCst) {
+                    break;
+                }
+                {
+                    let mut g = written.0.lock().unwrap_or_else(|e| e.into_inner());
+                    while b >= *g + ahead && !stop.load(Ordering::SeqCst) {
+                        g = written.1.wait(g).unwrap_or_else(|e| e.into_inner());
+                    }
+                }
+                if stop.load(Ordering::SeqCst) {
+                    break;
+                }
+                let bytes = make(b);
+                let failed = bytes.is_err();
+                if tx.send((b, bytes)).is_err() || failed {
+                    break;
+                }
+            });
+        }
+        drop(tx);
+        let mut pending = BTreeMap::new();
+        let mut done = 0usize;
+        let result = (|| {
+            for (b, bytes) in rx.iter() {
+                pending.insert(b, bytes?);
+                while let Some(bytes) = pending.remove(&done) {
+                    let y = i32::try_from(done * lines)
+                        .map_err(|_| exr::error::Error::Invalid("image too tall".into()))?;
+                    chunks.write_chunk(
+                        done,
+                        Chunk {
+                            layer_index: layer,
+                            compressed_block: CompressedBlock::ScanLine(CompressedScanLineBlock {
+                                y_coordinate: y,
+                                compressed_pixels_le: bytes,
+                            }),
+                        },
+                    )?;
+                    done += 1;
+                    set_written(done, false);
+                    progress(done);
+                }
+            }
+            if done < count {
+                return Err(exr::error::Error::Invalid(
+                    format!("{done} of {count} blocks made").into(),
+                ));
+            }
+            Ok(())
+        })();
+        if result.is_err() {
+            set_written(done, true);
+        }
+        // Drain so no worker blocks on a full channel (mpsc is unbounded,
+        // but the receiver must outlive the senders' last sends).
+        drop(rx);
+        result
+    })
 }
 
 /// Rows `rows` of the planes as one block's uncompressed bytes: per row, per
@@ -577,33 +785,53 @@ fn zip_block(
     w: usize,
     rows: std::ops::Range<usize>,
 ) -> Result<Vec<u8>, exr::error::Error> {
-    let raw = raw_rows(planes, w, rows, true)?;
-    let n = raw.len();
+    let n = rows.len() * w * 4 * planes.len();
+    // The predictor's first half holds the even bytes of the little-endian
+    // stream, the second the odd ones. A row's run of samples starts at a
+    // multiple of 4, so sample i of a run at byte offset o puts its bytes
+    // b0, b2 at even o/2 + 2i, + 1 and b1, b3 at odd o/2 + 2i, + 1.
+    let half = n / 2;
     let mut t = vec![0u8; n];
-    let half = n.div_ceil(2);
     {
         let (even, odd) = t.split_at_mut(half);
-        for (k, b) in raw.iter().enumerate() {
-            if k % 2 == 0 {
-                even[k / 2] = *b;
-            } else {
-                odd[k / 2] = *b;
+        let mut at = 0;
+        for y in rows.clone() {
+            for p in planes {
+                let row = p
+                    .get(y * w..(y + 1) * w)
+                    .ok_or_else(|| exr::error::Error::Invalid("channel buffer too short".into()))?;
+                let (e, o) = (&mut even[at..at + 2 * w], &mut odd[at..at + 2 * w]);
+                for ((x, e), o) in row
+                    .iter()
+                    .zip(e.chunks_exact_mut(2))
+                    .zip(o.chunks_exact_mut(2))
+                {
+                    let [b0, b1, b2, b3] = x.to_le_bytes();
+                    e.copy_from_slice(&[b0, b2]);
+                    o.copy_from_slice(&[b1, b3]);
+                }
+                at += 2 * w;
             }
         }
     }
-    let mut prev = t.first().copied().unwrap_or(0);
-    for b in t.iter_mut().skip(1) {
-        let cur = *b;
-        *b = cur.wrapping_sub(prev).wrapping_add(128);
-        prev = cur;
+    // Byte deltas + 128, last to first so each reads its unchanged predecessor.
+    for k in (1..n).rev() {
+        t[k] = t[k].wrapping_sub(t[k - 1]).wrapping_add(128);
     }
-    let mut z = flate2::write::ZlibEncoder::new(
-        Vec::with_capacity(n / 2),
-        flate2::Compression::new(ZIP_LEVEL),
-    );
-    z.write_all(&t)?;
-    let packed = z.finish()?;
-    Ok(if packed.len() < n { packed } else { raw })
+    let mut out = vec![0u8; zlib_rs::compress_bound(n)];
+    let config = zlib_rs::DeflateConfig::new(ZIP_LEVEL);
+    let (packed, rc) = zlib_rs::compress_slice(&mut out, &t, config);
+    if rc != zlib_rs::ReturnCode::Ok {
+        return Err(exr::error::Error::Invalid(format!("zlib: {rc:?}").into()));
+    }
+    let len = packed.len();
+    if len < n {
+        out.truncate(len);
+        Ok(out)
+    } else {
+        // Incompressible: OpenEXR stores the raw samples.
+        raw_rows(planes, w, rows, true)
+    }
 }
 
 fn exr_message(e: &exr::error::Error) -> String {

@@ -1,7 +1,8 @@
-//! The CPU generator: the f64 core at every pixel centre, on all cores.
+//! The CPU generator: the f64 core at every pixel centre, on all cores,
+//! each row walked with [`Camera::locate_near`].
 
 use rayon::prelude::*;
-use shorefix_core::{Camera, Sigmas};
+use shorefix_core::{Camera, ScanHint, Sigmas};
 
 use crate::channels::{check_slices, pixel_count};
 use crate::{Channel, Channels, LutError};
@@ -16,7 +17,13 @@ const BAND_ROWS: usize = 32;
 /// [`crate::Channel::ALL`] order; NaN in all seven when the ray reaches no
 /// water or the distortion inverse does not converge.
 pub fn locate_pixel(camera: &Camera, i: u32, j: u32) -> [f32; 7] {
-    match camera.locate(f64::from(i), f64::from(j)) {
+    locate_pixel_near(camera, i, j, &mut ScanHint::default())
+}
+
+/// [`locate_pixel`] along a row: [`Camera::locate_near`] with the row's
+/// `hint` (the distortion inverse starts from the previous pixel).
+fn locate_pixel_near(camera: &Camera, i: u32, j: u32, hint: &mut ScanHint) -> [f32; 7] {
+    match camera.locate_near(f64::from(i), f64::from(j), hint) {
         Ok(f) => [
             f.lat_deg as f32,
             f.lon_deg as f32,
@@ -50,22 +57,8 @@ pub fn generate_cpu(
     // few hundred kilobytes of pointers, not a copy of the map.
     let mut planes = out.map(|s| s.chunks_exact_mut(w));
     let mut rows: Vec<[&mut [f32]; 7]> = Vec::with_capacity(height as usize);
-    loop {
-        let [a, b, c, d, e, f, g] = &mut planes;
-        match (
-            a.next(),
-            b.next(),
-            c.next(),
-            d.next(),
-            e.next(),
-            f.next(),
-            g.next(),
-        ) {
-            (Some(a), Some(b), Some(c), Some(d), Some(e), Some(f), Some(g)) => {
-                rows.push([a, b, c, d, e, f, g]);
-            }
-            _ => break,
-        }
+    while let Some(row) = all_some(planes.each_mut().map(|it| it.next())) {
+        rows.push(row);
     }
     let mut done = 0u32;
     for (band_index, band) in rows.chunks_mut(BAND_ROWS).enumerate() {
@@ -80,7 +73,10 @@ pub fn generate_cpu(
     Ok(())
 }
 
-fn fill_row(camera: &Camera, j: u32, row: &mut [&mut [f32]; 7]) {
+/// The seven values of every pixel of row `j` into the row slices `row`
+/// ([`crate::Channel::ALL`] order), walked left to right with one
+/// [`ScanHint`].
+pub(crate) fn fill_row(camera: &Camera, j: u32, row: &mut [&mut [f32]; 7]) {
     let [lat, lon, east, north, range, along, cross] = row;
     let cols = lat
         .iter_mut()
@@ -90,11 +86,18 @@ fn fill_row(camera: &Camera, j: u32, row: &mut [&mut [f32]; 7]) {
         .zip(range.iter_mut())
         .zip(along.iter_mut())
         .zip(cross.iter_mut());
+    let mut hint = ScanHint::default();
     for (i, ((((((lat, lon), east), north), range), along), cross)) in cols.enumerate() {
         // i < width ≤ u32::MAX.
-        let [a, b, c, d, e, f, g] = locate_pixel(camera, i as u32, j);
+        let [a, b, c, d, e, f, g] = locate_pixel_near(camera, i as u32, j, &mut hint);
         (*lat, *lon, *east, *north, *range, *along, *cross) = (a, b, c, d, e, f, g);
     }
+}
+
+/// The seven row slices when every plane has one more row.
+pub(crate) fn all_some<T>(row: [Option<T>; 7]) -> Option<[T; 7]> {
+    let [a, b, c, d, e, f, g] = row;
+    Some([a?, b?, c?, d?, e?, f?, g?])
 }
 
 /// Fills the uncertainty planes of `channels` (`channels.sigma`, created

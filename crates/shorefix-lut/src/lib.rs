@@ -139,7 +139,7 @@ pub use channels::{Channel, Channels, MapStats, SigmaChannel};
 pub use compression::MapCompression;
 pub use error::LutError;
 pub use exr_io::{
-    camera_at_height, read_exr, read_exr_layers, write_exr, write_exr_levels,
+    camera_at_height, read_exr, read_exr_layers, write_cpu_exr, write_exr, write_exr_levels,
     write_exr_with_progress, MapHeader, MapLayer, MapLevel, ATTR_CAMERA, ATTR_LEVEL, ATTR_LEVEL_H,
     ATTR_ORIGIN, ATTR_VERSION,
 };

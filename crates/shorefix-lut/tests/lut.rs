@@ -63,12 +63,26 @@ fn open_err(path: &Path) -> LutError {
 fn generator_is_the_core_at_every_pixel_centre_and_nan_together() {
     let (cam, ch) = generate(SMALL);
     let mut valid = 0;
+    let (mut exact, mut values) = (0, 0);
     for j in 0..ch.height {
         for i in 0..ch.width {
             let got = ch.pixel(i, j).expect("inside");
+            // The generator walks rows with `locate_near` (undistortion
+            // started from the previous pixel): the same answer as the cold
+            // `locate` up to its 1e-9 px tolerance, so the f32 values agree
+            // to within one f32 step where rounding falls differently.
             let want = locate_pixel(&cam, i, j);
             for (k, (g, w)) in got.iter().zip(want).enumerate() {
-                assert_eq!(g.to_bits(), w.to_bits(), "pixel ({i}, {j}) channel {k}");
+                values += 1;
+                if g.to_bits() == w.to_bits() {
+                    exact += 1;
+                    continue;
+                }
+                let step = (f32::from_bits(w.to_bits() + 1) - w).abs();
+                assert!(
+                    (g - w).abs() <= step,
+                    "pixel ({i}, {j}) channel {k}: {g} vs {w}"
+                );
             }
             let nans = got.iter().filter(|x| x.is_nan()).count();
             assert!(
@@ -84,6 +98,10 @@ fn generator_is_the_core_at_every_pixel_centre_and_nan_together() {
             }
         }
     }
+    assert!(
+        exact * 1000 >= values * 999,
+        "bit-equal to the cold core in {exact} of {values} values"
+    );
     let n = ch.len();
     assert!(
         valid > n / 4 && valid < n,
@@ -124,6 +142,45 @@ fn round_trip_is_bit_exact_for_every_lossless_compression() {
         assert_eq!(header.version, shorefix_core::VERSION);
         assert_eq!(header.origin, cam.frame_origin());
     }
+}
+
+#[test]
+fn one_pass_writer_is_the_generator_and_writer_bit_for_bit() {
+    let (cam, ch) = generate(SMALL);
+    let want = ch.stats();
+    let dir = tempfile::tempdir().expect("tempdir");
+    for c in MapCompression::ALL {
+        let path = dir.path().join(format!("one-pass-{c}.exr"));
+        let mut rows = Vec::new();
+        let stats = write_cpu_exr(&path, &cam, SMALL, c, &mut |r| rows.push(r)).expect("writes");
+        assert_eq!(stats, want, "{c}: stats");
+        assert!(
+            rows.windows(2).all(|w| w[0] <= w[1]),
+            "{c}: progress {rows:?}"
+        );
+        assert_eq!(
+            rows.last(),
+            Some(&ch.height),
+            "{c}: progress ends at the height"
+        );
+        let (back, header) = read_exr(&path).expect("reads");
+        assert_eq!(header.compression, c);
+        assert_eq!(header.camera_toml, SMALL);
+        assert_eq!(header.origin, cam.frame_origin());
+        for (k, (a, b)) in ch.data.iter().zip(&back.data).enumerate() {
+            let same = a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+            assert!(same, "{c}: channel {} differs", Channel::ALL[k].name());
+        }
+    }
+    let e = write_cpu_exr(
+        &dir.path().join("no/such/dir/map.exr"),
+        &cam,
+        SMALL,
+        MapCompression::Zip,
+        &mut |_| {},
+    )
+    .expect_err("no directory");
+    assert!(e.to_string().contains("no/such/dir"), "{e}");
 }
 
 #[test]

@@ -45,8 +45,8 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use shorefix_core::{Camera, HeightRef};
 use shorefix_lut::{
-    generate_cpu, generate_uncertainty_cpu, write_exr_levels, write_exr_with_progress, Channels,
-    MapCompression, MapLevel,
+    generate_cpu, generate_uncertainty_cpu, write_cpu_exr, write_exr_levels,
+    write_exr_with_progress, Channels, MapCompression, MapLevel,
 };
 
 use crate::CliError;
@@ -112,11 +112,16 @@ pub fn run(args: Args) -> Result<(), CliError> {
     } else {
         None
     };
+    let bar = progress_bar(u64::from(camera.lens().height));
+    let g = bar.suspend(|| Generator::choose(args.backend))?;
+    if matches!(g, Generator::Cpu) && sigmas.is_none() {
+        return run_cpu_one_pass(&args, &camera, &toml_text, &bar);
+    }
     let mut channels = Channels::for_camera(&camera);
-    let bar = progress_bar(u64::from(channels.height));
     bar.set_message("computing");
     let start = Instant::now();
-    let used = compute(&camera, &mut channels, args.backend, &bar)?;
+    g.fill(&camera, &mut channels, &bar)?;
+    let used = g.name();
     if let Some(sigmas) = &sigmas {
         bar.set_message("sigma");
         generate_uncertainty_cpu(&camera, sigmas, &mut channels)?;
@@ -159,6 +164,43 @@ pub fn run(args: Args) -> Result<(), CliError> {
         },
         secs(compute_time),
         secs(write_time),
+        args.compression,
+        secs(start.elapsed()),
+    );
+    Ok(())
+}
+
+/// The CPU backend's map without uncertainty channels: computed and written
+/// in one pass ([`write_cpu_exr`]), so the summary has one time for both.
+fn run_cpu_one_pass(
+    args: &Args,
+    camera: &Camera,
+    toml_text: &str,
+    bar: &ProgressBar,
+) -> Result<(), CliError> {
+    bar.set_message("mapping");
+    let start = Instant::now();
+    let s = write_cpu_exr(
+        &args.output,
+        camera,
+        toml_text,
+        args.compression,
+        &mut |rows| bar.set_position(u64::from(rows)),
+    )?;
+    bar.finish_and_clear();
+    let lens = camera.lens();
+    println!(
+        "{}: {}x{} = {} pixels, {:.2} % valid, range {} m, cpu backend, compute + write in one pass ({}), total {}",
+        args.output.display(),
+        lens.width,
+        lens.height,
+        s.pixels,
+        100.0 * s.valid_fraction(),
+        if s.valid > 0 {
+            format!("{:.1} … {:.1}", s.range_min_m, s.range_max_m)
+        } else {
+            "none".to_owned()
+        },
         args.compression,
         secs(start.elapsed()),
     );
@@ -212,6 +254,10 @@ impl Generator {
                 Err(e) => Err(CliError(format!("--backend gpu: {e}"))),
             },
             Backend::Auto => match shorefix_gpu::GpuGenerator::new() {
+                Ok(g) if g.is_software() => Ok(cpu(&format!(
+                    ", the GPU adapter is a software rasterizer ({}), slower than the CPU backend: --backend gpu uses it",
+                    g.adapter_name()
+                ))),
                 Ok(g) => Ok(gpu(g)),
                 // Only "there is no GPU" falls back; a GPU that exists but
                 // fails is an error, never a silent switch.
@@ -250,18 +296,6 @@ impl Generator {
 
 /// Fills `channels` with the chosen backend; returns the backend's name
 /// for the summary. Says on stderr which backend runs.
-fn compute(
-    camera: &Camera,
-    channels: &mut Channels,
-    backend: Backend,
-    bar: &ProgressBar,
-) -> Result<String, CliError> {
-    let g = bar.suspend(|| Generator::choose(backend))?;
-    g.fill(camera, channels, bar)?;
-    Ok(g.name())
-}
-
-/// Parses `--water-levels` and converts each level to its ellipsoidal height.
 fn parse_levels(
     list: &str,
     reference: HeightRef,
