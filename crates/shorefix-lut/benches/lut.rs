@@ -101,18 +101,20 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
-    g.throughput(Throughput::Elements(track.len() as u64));
-    g.bench_function("sample_with_f64_latlon_track", |b| {
-        b.iter(|| {
-            let mut acc = 0.0;
-            for &(u, v) in track.iter() {
-                if let Ok(x) = lut.sample(black_box(u), black_box(v)) {
-                    acc += x.lat_deg;
+    for (name, pts) in [("random", &random), ("track", &track)] {
+        g.throughput(Throughput::Elements(pts.len() as u64));
+        g.bench_function(format!("sample_with_f64_latlon_{name}"), |b| {
+            b.iter(|| {
+                let mut acc = 0.0;
+                for &(u, v) in pts.iter() {
+                    if let Ok(x) = lut.sample(black_box(u), black_box(v)) {
+                        acc += x.lat_deg;
+                    }
                 }
-            }
-            acc
-        })
-    });
+                acc
+            })
+        });
+    }
     g.finish();
 
     // Tide layers (issue 6): the same map and a second layer 0.5 m higher,

@@ -134,6 +134,7 @@ mod error;
 mod exr_io;
 mod generate;
 mod sampler;
+mod surface_fit;
 
 pub use channels::{Channel, Channels, MapStats, SigmaChannel};
 pub use compression::MapCompression;

@@ -6,6 +6,7 @@ use std::path::Path;
 use rayon::prelude::*;
 use shorefix_core::Camera;
 
+use crate::surface_fit::SurfaceFit;
 use crate::{
     read_exr_layers, Channel, Channels, LutError, MapCompression, MapHeader, MapLayer, MapLevel,
     SigmaChannel,
@@ -41,6 +42,56 @@ struct LayerGrid {
     level: MapLevel,
     /// `sigma_along`, `sigma_cross` as stored, when the map has them.
     sigma: Option<[Vec<f32>; 2]>,
+    /// The fitted surface over the valid pixels' east/north box, when it
+    /// passed its check ([`SurfaceFit`]).
+    fit: Option<SurfaceFit>,
+}
+
+impl LayerGrid {
+    /// The geodetic position of (east, north) on this layer's surface: the
+    /// checked fit inside its box, else [`Camera::surface_point`].
+    #[inline]
+    fn surface_point(&self, east_m: f64, north_m: f64) -> Option<shorefix_core::Geodetic> {
+        if let Some(g) = self.fit.as_ref().and_then(|f| f.eval(east_m, north_m)) {
+            return Some(g);
+        }
+        self.header.camera.surface_point(east_m, north_m)
+    }
+}
+
+/// (min, max) of east and of north.
+type Box2 = ((f64, f64), (f64, f64));
+
+/// The fit of `camera`'s surface over the east/north box of the valid cells.
+fn fit_surface(camera: &Camera, grid: &[Cell]) -> Option<SurfaceFit> {
+    const EMPTY: Box2 = (
+        (f64::INFINITY, f64::NEG_INFINITY),
+        (f64::INFINITY, f64::NEG_INFINITY),
+    );
+    let (e, n) = grid
+        .par_chunks(1 << 16)
+        .map(|chunk| {
+            chunk
+                .iter()
+                .filter(|c| !c[0].is_nan())
+                .fold(EMPTY, |((e0, e1), (n0, n1)), c| {
+                    let (e, n) = (f64::from(c[0]), f64::from(c[1]));
+                    ((e0.min(e), e1.max(e)), (n0.min(n), n1.max(n)))
+                })
+        })
+        .reduce(
+            || EMPTY,
+            |(ae, an), (be, bn)| {
+                (
+                    (ae.0.min(be.0), ae.1.max(be.1)),
+                    (an.0.min(bn.0), an.1.max(bn.1)),
+                )
+            },
+        );
+    if !(e.0 <= e.1 && n.0 <= n.1) {
+        return None;
+    }
+    SurfaceFit::new(camera, e, n)
 }
 
 /// Why [`Lut::sample_at_level`] has no sample.
@@ -269,11 +320,13 @@ impl Lut {
             channels.check_sizes()?;
             let sigma = channels.sigma.take();
             let grid = interleave(channels, &header)?;
+            let fit = fit_surface(&header.camera, &grid);
             out.push(LayerGrid {
                 grid,
                 header,
                 level,
                 sigma,
+                fit,
             });
         }
         Ok(Self {
@@ -380,41 +433,26 @@ impl Lut {
         else {
             return Err(SampleError::OutsideImage);
         };
-        let weights = [
-            (1.0 - tu) * (1.0 - tv),
-            tu * (1.0 - tv),
-            (1.0 - tu) * tv,
-            tu * tv,
-        ];
-        let cells = [c00, c01, c10, c11];
         // The generator writes NaN into every channel together; east stands
-        // for all five. Fast path: all four neighbours valid.
-        if cells.iter().any(|c| c[0].is_nan()) {
-            // Only a NaN that carries weight matters (a pixel centre, or the
-            // edge of a cell, ignores the zero-weight neighbours).
-            if cells
-                .iter()
-                .zip(weights)
-                .any(|(c, wt)| wt != 0.0 && c[0].is_nan())
-            {
-                return Err(SampleError::NoIntersection);
-            }
+        // for all five. Fast path: all four neighbours valid, two lerps
+        // along u and one along v per channel (exact at a pixel centre:
+        // c + 0 · (c′ − c) = c, and the f32 differences are exact in f64).
+        if !(c00[0].is_nan() | c01[0].is_nan() | c10[0].is_nan() | c11[0].is_nan()) {
+            let lerp = |a: f32, b: f32, t: f64| f64::from(a) + t * (f64::from(b) - f64::from(a));
+            let ch = |k: usize| {
+                let top = lerp(c00[k], c01[k], tu);
+                let bottom = lerp(c10[k], c11[k], tu);
+                top + tv * (bottom - top)
+            };
+            return Ok(LocalSample {
+                east_m: ch(0),
+                north_m: ch(1),
+                range_m: ch(2),
+                footprint_along_m: ch(3),
+                footprint_cross_m: ch(4),
+            });
         }
-        let mut acc = [0.0f64; 5];
-        for (c, wt) in cells.into_iter().zip(weights) {
-            if wt != 0.0 {
-                for (a, &x) in acc.iter_mut().zip(c) {
-                    *a += wt * f64::from(x);
-                }
-            }
-        }
-        Ok(LocalSample {
-            east_m: acc[0],
-            north_m: acc[1],
-            range_m: acc[2],
-            footprint_along_m: acc[3],
-            footprint_cross_m: acc[4],
-        })
+        sample_near_nan([c00, c01, c10, c11], tu, tv)
     }
 
     /// [`Lut::sample_local`] plus the f64 geodetic position of the
@@ -423,13 +461,31 @@ impl Lut {
     /// at a pixel centre within the f32 quantisation of east/north of
     /// [`Camera::locate`] (≤ 0.7 mm horizontally out to 16 km; see the crate
     /// docs).
+    ///
+    /// The position comes from a Chebyshev fit of `surface_point` over the
+    /// map's east/north box, made and checked against `surface_point` to
+    /// 0.1 mm when the map is opened ([`Lut::surface_fit_error_m`]): a few
+    /// tens of multiplications instead of a Newton solve. Where the fit was
+    /// refused, or outside its box, `surface_point` itself.
     pub fn sample(&self, u: f64, v: f64) -> Result<Sample, SampleError> {
         let l = self.sample_local(u, v)?;
-        let g = self
-            .camera()
+        let g = self.layers[0]
             .surface_point(l.east_m, l.north_m)
             .ok_or(SampleError::NoSurfacePoint)?;
         Ok(Sample::at(g, l))
+    }
+
+    /// The largest disagreement (metres, position and height) between the
+    /// fitted surface of layer `layer` and [`Camera::surface_point`] found by
+    /// the check made when the map was opened; `None` when that layer's
+    /// samples call `surface_point` (the fit was refused) or there is no
+    /// such layer.
+    pub fn surface_fit_error_m(&self, layer: usize) -> Option<f64> {
+        self.layers
+            .get(layer)?
+            .fit
+            .as_ref()
+            .map(SurfaceFit::checked_error_m)
     }
 
     /// The layers around `level` (in the convention of `shorefix.level`) and
@@ -547,8 +603,6 @@ impl Lut {
         let (l, a, b, w, t) = self.interpolate(u, v, level)?;
         let point = |k: usize| {
             self.layers[k]
-                .header
-                .camera
                 .surface_point(l.east_m, l.north_m)
                 .ok_or(LevelSampleError::Sample(SampleError::NoSurfacePoint))
         };
@@ -595,6 +649,41 @@ fn along_ray(cam_h: f64, (s0, h0): (f64, f64), (s1, h1): (f64, f64), h: f64) -> 
     (w.is_finite() && (0.0..=1.0).contains(&w)).then_some(w)
 }
 
+/// The bilinear sample of four cells of which at least one is NaN: only a
+/// NaN that carries weight matters (at a pixel centre, or on the edge of a
+/// cell, the zero-weight neighbours are ignored).
+#[cold]
+fn sample_near_nan(cells: [&Cell; 4], tu: f64, tv: f64) -> Result<LocalSample, SampleError> {
+    let weights = [
+        (1.0 - tu) * (1.0 - tv),
+        tu * (1.0 - tv),
+        (1.0 - tu) * tv,
+        tu * tv,
+    ];
+    if cells
+        .iter()
+        .zip(weights)
+        .any(|(c, wt)| wt != 0.0 && c[0].is_nan())
+    {
+        return Err(SampleError::NoIntersection);
+    }
+    let mut acc = [0.0f64; 5];
+    for (c, wt) in cells.into_iter().zip(weights) {
+        if wt != 0.0 {
+            for (a, &x) in acc.iter_mut().zip(c) {
+                *a += wt * f64::from(x);
+            }
+        }
+    }
+    Ok(LocalSample {
+        east_m: acc[0],
+        north_m: acc[1],
+        range_m: acc[2],
+        footprint_along_m: acc[3],
+        footprint_cross_m: acc[4],
+    })
+}
+
 /// The two grid indices around coordinate `x` on an axis of `n` pixels and
 /// the weight of the second; errors outside [−0.5, n − 0.5].
 #[inline]
@@ -609,9 +698,11 @@ fn axis(x: f64, n: u32) -> Result<(usize, usize, f64), SampleError> {
     if n == 1 {
         return Ok((0, 0, 0.0));
     }
-    // x ≥ −0.5, so floor(x) ≥ −1; clamp to the last full cell [n−2, n−1].
-    let i0 = x.floor().clamp(0.0, last - 1.0);
-    Ok((i0 as usize, i0 as usize + 1, x - i0))
+    // x ≥ −0.5: truncation is floor for x ≥ 0 and gives 0 on [−0.5, 0),
+    // which is floor clamped to the first cell; clamp to the last full cell
+    // [n−2, n−1] (no libm floor call on the hot path).
+    let i0 = (x.max(0.0) as usize).min(n as usize - 2);
+    Ok((i0, i0 + 1, x - i0 as f64))
 }
 
 /// The five sampled channels of a layer, interleaved per pixel (checked

@@ -1,0 +1,221 @@
+//! The f64 geodetic position of a map's east/north without a Newton solve
+//! per sample: a Chebyshev fit of [`Camera::surface_point`] over the east/north
+//! box of the map's valid pixels, checked against it when the map is opened.
+//!
+//! On the water surface, latitude, longitude and height are analytic
+//! functions of (east, north) in the map's ENU frame that vary on the scale
+//! of the earth's radius R, so over a box of half-size L their Chebyshev
+//! coefficients fall off like (L/R)ⁿ: at L = 50 km a total degree of
+//! [`DEGREE`] leaves well below a micrometre (measured: 8e-8 m over the
+//! 53 km of the bundled `cliff200` camera's 4K map). The fit is the discrete
+//! Chebyshev projection on [`NODES`] × [`NODES`] first-kind nodes (exact
+//! for degrees below [`NODES`] in each variable; no linear solve),
+//! truncated to total degree [`DEGREE`]. It is kept only when, on a
+//! [`CHECK`] × [`CHECK`] grid over the box (edges included) and at the nodes,
+//! it agrees with [`Camera::surface_point`] to [`FIT_TOL_M`] in position and
+//! height; otherwise (a box reaching near a pole, a surface point that does
+//! not exist) the sampler keeps calling `surface_point`.
+
+use shorefix_core::surface::Surface;
+use shorefix_core::{Camera, Geodetic};
+
+/// Total degree of the fitted polynomial.
+pub(crate) const DEGREE: usize = 5;
+/// Terms T_i(x) T_j(y) with i + j ≤ DEGREE.
+const TERMS: usize = (DEGREE + 1) * (DEGREE + 2) / 2;
+/// First-kind Chebyshev nodes per axis.
+pub(crate) const NODES: usize = 12;
+/// Points per axis of the acceptance check (uniform, edges included).
+pub(crate) const CHECK: usize = 33;
+/// The largest disagreement with [`Camera::surface_point`] accepted: 0.1 mm
+/// horizontally (latitude and longitude as metres on the ellipsoid's
+/// radii) and in height; SPEC §4 asks the readers for the millimetre.
+pub(crate) const FIT_TOL_M: f64 = 1e-4;
+
+/// Metres per degree of arc on a sphere of the equatorial radius, used to
+/// express latitude/longitude errors as distances (an upper bound within
+/// 0.7 % of the ellipsoid's own radii).
+const M_PER_DEG: f64 = 6_378_137.0 * core::f64::consts::PI / 180.0;
+
+/// The height of the surface points: the surface's own height for the
+/// ellipsoid of constant height, a fit for the paper's plane.
+#[derive(Clone, Debug)]
+enum Height {
+    Constant(f64),
+    Fitted([f64; TERMS]),
+}
+
+/// The fitted position of one layer's surface over an east/north box.
+#[derive(Clone, Debug)]
+pub(crate) struct SurfaceFit {
+    /// Box centre (east, north), metres.
+    centre: [f64; 2],
+    /// 1 / half-size of the box (east, north), 1/metres.
+    inv_half: [f64; 2],
+    /// The frame origin's latitude and longitude, degrees: the fits are of
+    /// the offsets from them.
+    lat0: f64,
+    lon0: f64,
+    /// Coefficients of lat − lat0, lon − lon0 (degrees) and h (metres), in
+    /// the order i = 0…DEGREE, j = 0…DEGREE − i.
+    lat: [f64; TERMS],
+    lon: [f64; TERMS],
+    h: Height,
+    /// The largest disagreement found by the check, metres.
+    checked_error_m: f64,
+}
+
+impl SurfaceFit {
+    /// Fits `camera`'s surface over east ∈ `east`, north ∈ `north` (metres,
+    /// min ≤ max), or `None` when any node or check point has no surface
+    /// point or the check finds more than [`FIT_TOL_M`].
+    pub(crate) fn new(camera: &Camera, east: (f64, f64), north: (f64, f64)) -> Option<Self> {
+        let origin = camera.frame_origin();
+        let (lat0, lon0) = (origin.lat_deg, origin.lon_deg);
+        // A box at least 1 m across, so a single valid pixel fits too.
+        let half = |(lo, hi): (f64, f64)| (0.5 * (hi - lo)).max(0.5);
+        let centre = [0.5 * (east.0 + east.1), 0.5 * (north.0 + north.1)];
+        let halves = [half(east), half(north)];
+        if !(centre.iter().chain(&halves).all(|x| x.is_finite())) {
+            return None;
+        }
+        let offsets = |g: Geodetic| [g.lat_deg - lat0, wrap180(g.lon_deg - lon0), g.h_m];
+        // Node k: x_k = cos(π (k + ½) / NODES); T_i(x_k) = cos(i π (k + ½) / NODES).
+        let angle = |i: usize, k: usize| {
+            core::f64::consts::PI * (i as f64) * (k as f64 + 0.5) / NODES as f64
+        };
+        let nodes: [f64; NODES] = core::array::from_fn(|k| angle(1, k).cos());
+        let mut values = [[[0.0f64; 3]; NODES]; NODES];
+        for (k, &x) in nodes.iter().enumerate() {
+            for (l, &y) in nodes.iter().enumerate() {
+                let g =
+                    camera.surface_point(centre[0] + halves[0] * x, centre[1] + halves[1] * y)?;
+                values[k][l] = offsets(g);
+            }
+        }
+        let mut coeff = [[0.0f64; TERMS]; 3];
+        let mut t = 0;
+        for i in 0..=DEGREE {
+            for j in 0..=DEGREE - i {
+                let norm = |d: usize| if d == 0 { 1.0 } else { 2.0 } / NODES as f64;
+                let mut sum = [0.0f64; 3];
+                for (k, row) in values.iter().enumerate() {
+                    let ti = angle(i, k).cos();
+                    for (l, v) in row.iter().enumerate() {
+                        let w = ti * angle(j, l).cos();
+                        for (s, x) in sum.iter_mut().zip(v) {
+                            *s += w * x;
+                        }
+                    }
+                }
+                for (c, s) in coeff.iter_mut().zip(sum) {
+                    c[t] = s * norm(i) * norm(j);
+                }
+                t += 1;
+            }
+        }
+        let mut fit = SurfaceFit {
+            centre,
+            inv_half: [1.0 / halves[0], 1.0 / halves[1]],
+            lat0,
+            lon0,
+            lat: coeff[0],
+            lon: coeff[1],
+            h: match camera.surface() {
+                Surface::Ellipsoid { height_m } => Height::Constant(*height_m),
+                Surface::Plane { .. } => Height::Fitted(coeff[2]),
+            },
+            checked_error_m: 0.0,
+        };
+        // The check: a uniform grid over the box, edges included, and the nodes.
+        let cos_lat = lat0.to_radians().cos();
+        let mut worst = 0.0f64;
+        let mut check = |e: f64, n: f64| -> Option<()> {
+            let want = camera.surface_point(e, n)?;
+            let got = fit.eval(e, n)?;
+            let d_lat = (got.lat_deg - want.lat_deg) * M_PER_DEG;
+            let d_lon = wrap180(got.lon_deg - want.lon_deg) * M_PER_DEG * cos_lat;
+            let err = d_lat.hypot(d_lon).max((got.h_m - want.h_m).abs());
+            worst = worst.max(err);
+            (err <= FIT_TOL_M).then_some(())
+        };
+        for a in 0..CHECK {
+            for b in 0..CHECK {
+                let x = -1.0 + 2.0 * a as f64 / (CHECK - 1) as f64;
+                let y = -1.0 + 2.0 * b as f64 / (CHECK - 1) as f64;
+                check(centre[0] + halves[0] * x, centre[1] + halves[1] * y)?;
+            }
+        }
+        for &x in &nodes {
+            for &y in &nodes {
+                check(centre[0] + halves[0] * x, centre[1] + halves[1] * y)?;
+            }
+        }
+        fit.checked_error_m = worst;
+        Some(fit)
+    }
+
+    /// The largest disagreement with [`Camera::surface_point`] the check
+    /// found, metres.
+    pub(crate) fn checked_error_m(&self) -> f64 {
+        self.checked_error_m
+    }
+
+    /// The fitted position of (east, north) (metres), or `None` outside the
+    /// box (where the fit was not checked).
+    #[inline]
+    pub(crate) fn eval(&self, east: f64, north: f64) -> Option<Geodetic> {
+        let x = (east - self.centre[0]) * self.inv_half[0];
+        let y = (north - self.centre[1]) * self.inv_half[1];
+        if !(x.abs() <= 1.0 && y.abs() <= 1.0) {
+            return None;
+        }
+        let tx = chebyshev(x);
+        let ty = chebyshev(y);
+        let lat = dot(&self.lat, &tx, &ty);
+        let lon = dot(&self.lon, &tx, &ty);
+        let h = match &self.h {
+            Height::Constant(h) => *h,
+            Height::Fitted(c) => dot(c, &tx, &ty),
+        };
+        Some(Geodetic::new(self.lat0 + lat, wrap180(self.lon0 + lon), h))
+    }
+}
+
+/// Σ_{i+j ≤ DEGREE} c_ij T_i(x) T_j(y), the inner sums (one per i)
+/// independent of each other.
+#[inline]
+fn dot(c: &[f64; TERMS], tx: &[f64; DEGREE + 1], ty: &[f64; DEGREE + 1]) -> f64 {
+    let mut rest: &[f64] = c;
+    let mut sum = 0.0;
+    for (i, txi) in tx.iter().enumerate() {
+        let (row, tail) = rest.split_at(DEGREE + 1 - i);
+        rest = tail;
+        let inner: f64 = row.iter().zip(ty).map(|(a, b)| a * b).sum();
+        sum += txi * inner;
+    }
+    sum
+}
+
+/// T_0(x) … T_DEGREE(x) by the three-term recurrence.
+#[inline]
+fn chebyshev(x: f64) -> [f64; DEGREE + 1] {
+    let mut t = [1.0; DEGREE + 1];
+    t[1] = x;
+    for k in 2..=DEGREE {
+        t[k] = 2.0 * x * t[k - 1] - t[k - 2];
+    }
+    t
+}
+
+/// An angle in degrees wrapped into (−180, 180].
+#[inline]
+fn wrap180(d: f64) -> f64 {
+    if d > 180.0 {
+        d - 360.0
+    } else if d <= -180.0 {
+        d + 360.0
+    } else {
+        d
+    }
+}
