@@ -6,7 +6,8 @@ use glam::{DMat3, DVec3};
 use crate::ellipsoid::{Ellipsoid, Geodetic};
 use crate::error::{ConfigError, ConfigErrorKind, LocateError, ProjectError};
 use crate::frame::{Enu, Normal};
-use crate::lens::{Lens, Undistorted};
+use crate::lens::Lens;
+pub use crate::lens::ScanHint;
 use crate::math::{abs, atan2, deg, hypot, rad, sqrt, wrap_lon_deg};
 use crate::pose::{up_at, Attitude, Pose};
 use crate::surface::{Path, Surface, SurfaceModel};
@@ -75,14 +76,6 @@ pub struct Pixel {
     pub u: f64,
     /// Row, pixels.
     pub v: f64,
-}
-
-/// The last pixel a scan solved, for [`Camera::locate_near`] and
-/// [`Camera::ray_near`]: its (u, v) and undistorted coordinates with their
-/// Jacobian. `Default` is the empty hint (a cold start).
-#[derive(Clone, Copy, Debug, Default)]
-pub struct ScanHint {
-    last: Option<(f64, f64, Undistorted)>,
 }
 
 /// A validated camera. Everything that does not depend on the pixel is
@@ -298,8 +291,9 @@ impl Camera {
         self.ray_near(u, v, &mut ScanHint::default())
     }
 
-    /// [`Camera::ray`], with the distortion inverse started from `hint`'s
-    /// last pixel ([`Lens::undistort_near`]) and `hint` moved to (u, v).
+    /// [`Camera::ray`], with the distortion inverse started from the
+    /// prediction of `hint` ([`Lens::undistort_scan`]) and `hint` moved on to
+    /// (u, v).
     pub fn ray_near(
         &self,
         u: f64,
@@ -309,10 +303,10 @@ impl Camera {
         if !(u.is_finite() && v.is_finite()) {
             return Err(LocateError::NotFinite);
         }
-        let near = hint.last.as_ref().map(|(u0, v0, n)| (*u0, *v0, n));
-        let found = self.lens.undistort_near(u, v, near);
-        hint.last = found.map(|n| (u, v, n));
-        let und = found.ok_or(LocateError::NoConvergence)?;
+        let und = self
+            .lens
+            .undistort_scan(u, v, hint)
+            .ok_or(LocateError::NoConvergence)?;
         let w = self.rotation * DVec3::new(und.x, und.y, 1.0);
         let inv_len = 1.0 / w.length();
         let d = w * inv_len;
@@ -334,8 +328,9 @@ impl Camera {
     }
 
     /// [`Camera::locate`] for pixels visited in order, a map row for one:
-    /// the distortion inverse starts from `hint`'s last pixel
-    /// ([`Lens::undistort_near`]: one Newton step instead of 3–8), and `hint`
+    /// the distortion inverse starts from the answer predicted from the
+    /// previous pixels ([`Lens::undistort_scan`]: mostly one evaluation of
+    /// the lens model instead of 3–8), and `hint`
     /// moves to (u, v). The answer meets the same tolerances as `locate`'s
     /// and differs from it only below them (the undistortion by ≲ 1e-9 px);
     /// start each row with `ScanHint::default()`.

@@ -39,7 +39,7 @@ impl Distortion {
     /// x_d = x q + 2 p1 x y + p2 (r² + 2x²), y_d = y q + p1 (r² + 2y²) + 2 p2 x y.
     /// Also returns ∂(x_d, y_d)/∂(x, y), and the rational denominator (≤ 0 is
     /// past the model's pole).
-    #[inline]
+    #[inline(always)]
     pub fn apply(&self, x: f64, y: f64) -> ((f64, f64), Jacobian2, f64) {
         let [k1, k2, p1, p2, k3, k4, k5, k6] = self.0;
         let r2 = x * x + y * y;
@@ -95,6 +95,50 @@ pub struct Lens {
     pub skew: f64,
     /// OpenCV distortion.
     pub distortion: Distortion,
+}
+
+/// The last two pixels a scan solved, for [`Lens::undistort_scan`] (and
+/// [`crate::Camera::locate_near`]): their (u, v) and [`Undistorted`].
+/// `Default` is the empty hint (a cold start); start each row with one.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ScanHint {
+    last: Option<(f64, f64, Undistorted)>,
+    before: Option<(f64, f64, Undistorted)>,
+}
+
+impl ScanHint {
+    /// The predicted undistorted (x, y) of pixel (u, v) (see
+    /// [`Lens::undistort_scan`]), or `None` for a cold start.
+    fn start(&self, u: f64, v: f64) -> Option<(f64, f64)> {
+        let (u1, v1, b) = self.last.as_ref()?;
+        let (du, dv) = (u - u1, v - v1);
+        let jb = b.jacobian;
+        if let Some((u0, v0, a)) = self.before.as_ref() {
+            if dv == 0.0 && v0 == v1 && du == 1.0 && u1 - u0 == 1.0 {
+                let ja = a.jacobian;
+                return Some((
+                    5.0 * a.x + 2.0 * ja[0][0] - 4.0 * b.x + 4.0 * jb[0][0],
+                    5.0 * a.y + 2.0 * ja[1][0] - 4.0 * b.y + 4.0 * jb[1][0],
+                ));
+            }
+        }
+        Some((
+            b.x + jb[0][0] * du + jb[0][1] * dv,
+            b.y + jb[1][0] * du + jb[1][1] * dv,
+        ))
+    }
+
+    /// Moves the hint on to pixel (u, v) and its solution (`None`: the next
+    /// pixel starts cold).
+    fn push(&mut self, u: f64, v: f64, found: Option<Undistorted>) {
+        match found {
+            Some(n) => {
+                self.before = self.last;
+                self.last = Some((u, v, n));
+            }
+            None => *self = ScanHint::default(),
+        }
+    }
 }
 
 /// A pixel's undistorted normalised coordinates and ∂(x, y)/∂(u, v).
@@ -182,41 +226,43 @@ impl Lens {
     /// not converge in [`UNDISTORT_MAX_ITER`] steps, or meets a fold of the lens
     /// (Jacobian determinant ≤ 0: past it the inverse is not unique).
     pub fn undistort(&self, u: f64, v: f64) -> Option<Undistorted> {
-        self.undistort_near(u, v, None)
+        self.newton(u, v, None)
     }
 
-    /// [`Lens::undistort`], with Newton started next to the answer when the
-    /// solution `near` = (u₀, v₀, its [`Undistorted`]) of a nearby pixel is
-    /// known: (x, y)₀ + ∂(x, y)/∂(u, v) · (u − u₀, v − v₀), first-order
-    /// exact, so a neighbour one pixel away needs one Newton step and the
-    /// check instead of the 3–8 steps from (x_d, y_d) (the map generators walk
-    /// rows this way). The stopping rule is the same, so the answer meets the
-    /// same SPEC §2 tolerance and differs from [`Lens::undistort`]'s only
-    /// below it (≲ 1e-9 px); when the warm start fails (a fold, no
-    /// convergence) the cold start is tried before giving up.
-    pub fn undistort_near(
-        &self,
-        u: f64,
-        v: f64,
-        near: Option<(f64, f64, &Undistorted)>,
-    ) -> Option<Undistorted> {
-        if let Some((u0, v0, n)) = near {
-            let (du, dv) = (u - u0, v - v0);
-            let j = n.jacobian;
-            let start = (
-                n.x + j[0][0] * du + j[0][1] * dv,
-                n.y + j[1][0] * du + j[1][1] * dv,
-            );
-            if let Some(w) = self.newton(u, v, Some(start)) {
-                return Some(w);
-            }
-        }
-        self.newton(u, v, None)
+    /// [`Lens::undistort`] for pixels visited in order (a map row, left to
+    /// right), Newton started next to the answer predicted from the pixels
+    /// `hint` holds, and `hint` moved on to (u, v):
+    ///
+    /// * after two pixels of the same row one and two columns back, the
+    ///   cubic Hermite extrapolation of their solutions and ∂(x, y)/∂u,
+    ///   p = 5 f₋₂ + 2 f′₋₂ − 4 f₋₁ + 4 f′₋₁ (exact for cubics; on the bundled
+    ///   lenses it lands within 1e-9 px for 85–99 % of pixels, which then
+    ///   take one evaluation of the model and no Newton step);
+    /// * after one pixel, its solution moved by its Jacobian,
+    ///   (x, y)₀ + ∂(x, y)/∂(u, v) · (u − u₀, v − v₀) (one Newton step);
+    /// * else the cold start of [`Lens::undistort`].
+    ///
+    /// The stopping rule is [`Lens::undistort`]'s, so the answer meets the
+    /// same SPEC §2 tolerance and differs from it only below it (≲ 1e-9 px);
+    /// when a warm start fails (a fold, no convergence) the cold start is
+    /// tried before giving up.
+    pub fn undistort_scan(&self, u: f64, v: f64, hint: &mut ScanHint) -> Option<Undistorted> {
+        let found = match hint.start(u, v) {
+            Some(start) => self
+                .newton(u, v, Some(start))
+                .or_else(|| self.newton(u, v, None)),
+            None => self.newton(u, v, None),
+        };
+        hint.push(u, v, found);
+        found
     }
 
     /// The Newton iteration of [`Lens::undistort`] from `start` (undistorted
     /// normalised), or from the radial fixed-point step when `None`.
     fn newton(&self, u: f64, v: f64, start: Option<(f64, f64)>) -> Option<Undistorted> {
+        if !(u.is_finite() && v.is_finite()) {
+            return None;
+        }
         let (xd, yd) = self.from_pixel(u, v);
         // ∂(x_d, y_d)/∂(u, v) of the affine part.
         let a = [

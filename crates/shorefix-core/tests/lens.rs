@@ -86,3 +86,56 @@ fn folded_lens_reports_no_convergence() {
     let u = l.cx + l.fx * (r_max * 1.01);
     assert!(l.undistort(u, l.cy).is_none());
 }
+
+/// `undistort_scan` (warm starts along a row) meets the same SPEC §2 rule as
+/// `undistort`: on each of the OpenCV vector lenses, every pixel of rows
+/// across the frame (walked left to right, then with steps that are not one
+/// column, then after a pixel the lens cannot undistort) reprojects within
+/// 1e-9 px and agrees with the cold `undistort` to 1e-8 px (two answers
+/// within 1e-9 px of reprojection differ by that times the inverse lens
+/// magnification, up to a few on the strong lenses).
+#[test]
+fn scan_inverse_meets_the_same_tolerance_as_the_cold_one() {
+    let rows = vectors("undistortion.csv");
+    let mut seen = std::collections::BTreeSet::new();
+    for r in &rows {
+        if !seen.insert(r.s("lens").to_owned()) {
+            continue;
+        }
+        let l = lens(r);
+        let check = |u: f64, v: f64, got: Option<shorefix_core::lens::Undistorted>| {
+            let cold = l.undistort(u, v);
+            assert_eq!(got.is_some(), cold.is_some(), "{} ({u}, {v})", r.s("lens"));
+            let (Some(g), Some(c)) = (got, cold) else {
+                return;
+            };
+            let (pu, pv) = l.project(g.x, g.y).expect("inside the model");
+            assert!(
+                (pu - u).abs() < 1e-9 && (pv - v).abs() < 1e-9,
+                "{} ({u}, {v}): reprojects to ({pu}, {pv})",
+                r.s("lens")
+            );
+            assert!(
+                ((g.x - c.x) * l.fx).abs() < 1e-8 && ((g.y - c.y) * l.fy).abs() < 1e-8,
+                "{} ({u}, {v}): scan and cold differ",
+                r.s("lens")
+            );
+        };
+        for v in [0.0, 137.0, 539.5, 801.25, 1079.0] {
+            let mut hint = shorefix_core::ScanHint::default();
+            for i in 0..1920 {
+                let u = f64::from(i);
+                check(u, v, l.undistort_scan(u, v, &mut hint));
+            }
+            // Uneven steps and a row change keep to the first-order start.
+            let mut hint = shorefix_core::ScanHint::default();
+            for (u, v) in [(3.0, v), (5.5, v), (6.5, v + 1.0), (900.0, v), (1919.0, v)] {
+                check(u, v, l.undistort_scan(u, v, &mut hint));
+            }
+            // A pixel that cannot be undistorted resets the hint.
+            assert!(l.undistort_scan(f64::NAN, v, &mut hint).is_none());
+            check(10.0, v, l.undistort_scan(10.0, v, &mut hint));
+        }
+    }
+    assert!(seen.len() >= 5, "expected five lenses, got {seen:?}");
+}

@@ -612,8 +612,8 @@ fn sorted_planes(channels: &Channels) -> Vec<&[f32]> {
     planes.into_iter().map(|(_, p)| p).collect()
 }
 
-/// zlib level for ZIP blocks: level 1 is ~4× faster than miniz level 4 here
-/// and the map grows by about a tenth.
+/// zlib level for ZIP blocks: level 1 (zlib-rs's `deflate_quick`) is ~4×
+/// faster than miniz level 4 here and the map grows by about a tenth.
 const ZIP_LEVEL: i32 = 1;
 
 /// Rows of the planes (in file order, row width) → one chunk's bytes.
