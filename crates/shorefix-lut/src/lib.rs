@@ -9,10 +9,18 @@
 //!   `j · width + i` holds the value for pixel centre (u, v) = (i, j). A pixel
 //!   whose ray reaches no water (or whose distortion inverse does not
 //!   converge) holds NaN in every channel.
-//! * [`generate_cpu`] — the CPU generator: [`shorefix_core::Camera::locate`] at
-//!   every pixel centre, rows spread over all cores with rayon. It is also the
+//! * [`generate_cpu`] — the CPU generator: the f64 core at every pixel
+//!   centre, rows spread over all cores with rayon, each row walked with
+//!   [`shorefix_core::Camera::locate_near`] (the distortion inverse started
+//!   from the previous pixels' answers; `locate`'s tolerances, so the f32
+//!   channels equal `locate`'s to within one f32 step). It is also the
 //!   reference the GPU generator is tested against; any backend fills the
 //!   same buffers through [`Channels::as_mut_slices`].
+//! * [`write_cpu_exr`] — the CPU generator and the writer in one pass: each
+//!   thread computes a block of scanlines and compresses it while it is in
+//!   its cache, the calling thread writes the blocks in order; no barrier
+//!   between computing and writing and the map never whole in memory (what
+//!   `shorefix lut --backend cpu` runs).
 //! * [`write_exr`] — one scanline OpenEXR file, FLOAT channels, exactly
 //!   width × height, lossless compression only ([`MapCompression`]), written
 //!   atomically (temporary file in the same directory, fsync, rename): a
@@ -23,7 +31,10 @@
 //!   uses level 4 and is ~4× slower); exr writes the header, offset table and
 //!   chunks, and any OpenEXR reader inflates them.
 //! * [`read_exr`] / [`Lut::open`] — validate and load a map; [`Lut::sample`]
-//!   interpolates it at any sub-pixel (u, v).
+//!   interpolates it at any sub-pixel (u, v), the f64 position from a
+//!   Chebyshev fit of [`shorefix_core::Camera::surface_point`] over the
+//!   map's east/north box that is checked to 0.1 mm when the map is opened
+//!   ([`Lut::surface_fit_error_m`]; `surface_point` itself where it is not).
 //!
 //! ## Uncertainty channels (issue 5)
 //!
