@@ -197,21 +197,40 @@ struct Pending {
     mapped: mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
 }
 
+/// The adapter [`GpuGenerator::new`] takes (wgpu's environment options apply).
+fn request_adapter() -> Result<wgpu::Adapter, GpuError> {
+    let instance =
+        wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+    pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+        power_preference: wgpu::PowerPreference::HighPerformance,
+        force_fallback_adapter: false,
+        compatible_surface: None,
+        apply_limit_buckets: false,
+    }))
+    .map_err(|e| GpuError::NoAdapter(e.to_string()))
+}
+
+/// The adapter [`GpuGenerator::new`] would use, without creating a device or
+/// compiling the kernel: a cheap look before choosing a backend.
+/// [`GpuError::NoAdapter`] when there is none.
+pub fn probe() -> Result<wgpu::AdapterInfo, GpuError> {
+    Ok(request_adapter()?.get_info())
+}
+
+/// True for an adapter that is a software rasterizer on the host's CPU
+/// (`wgpu::DeviceType::Cpu`: Mesa's lavapipe/llvmpipe, SwiftShader), which
+/// makes maps slower than the CPU backend on the same cores.
+pub fn is_software(info: &wgpu::AdapterInfo) -> bool {
+    info.device_type == wgpu::DeviceType::Cpu
+}
+
 impl GpuGenerator {
     /// The first high-performance adapter wgpu finds (Vulkan, Metal or
     /// DX12; wgpu's environment options such as `WGPU_BACKEND` apply), a
     /// device with wgpu's downlevel limits, and the compiled kernel. [`GpuError::NoAdapter`] when there is
     /// no adapter at all, so a caller can fall back to the CPU.
     pub fn new() -> Result<Self, GpuError> {
-        let instance =
-            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::HighPerformance,
-            force_fallback_adapter: false,
-            compatible_surface: None,
-            apply_limit_buckets: false,
-        }))
-        .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
+        let adapter = request_adapter()?;
         let info = adapter.get_info();
         let shader_f64 = adapter.features().contains(wgpu::Features::SHADER_F64);
         let required_limits = wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits());
@@ -292,13 +311,6 @@ impl GpuGenerator {
     /// The adapter's name, e.g. `llvmpipe (LLVM 15.0.6, 256 bits)`.
     pub fn adapter_name(&self) -> &str {
         &self.info.name
-    }
-
-    /// True when the adapter is a software rasterizer on the host's CPU
-    /// (`wgpu::DeviceType::Cpu`: Mesa's lavapipe/llvmpipe, SwiftShader), which
-    /// makes maps slower than the CPU backend on the same cores.
-    pub fn is_software(&self) -> bool {
-        self.info.device_type == wgpu::DeviceType::Cpu
     }
 
     /// The backend in use (Vulkan, Metal, Dx12).

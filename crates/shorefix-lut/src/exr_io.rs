@@ -256,8 +256,8 @@ pub fn write_exr_levels(
     }
 }
 
-/// The headers of a layered map (exr infers them from an image whose pixel
-/// functions are never called: the blocks are written by hand).
+/// The headers of a layered map: one part per level, each with the base
+/// attributes of its camera plus the level's.
 fn level_headers(
     camera_toml: &str,
     levels: &[MapLevel],
@@ -265,6 +265,33 @@ fn level_headers(
     width: u32,
     height: u32,
     compression: MapCompression,
+) -> exr::meta::Headers {
+    let parts = levels
+        .iter()
+        .zip(cameras)
+        .map(|(l, cam)| {
+            let mut attributes = base_attributes(camera_toml, cam.frame_origin());
+            attributes.layer_name = Some(Text::from(format!("level {}", l.level).as_str()));
+            attributes
+                .other
+                .insert(Text::from(ATTR_LEVEL), AttributeValue::F64(l.level));
+            attributes
+                .other
+                .insert(Text::from(ATTR_LEVEL_H), AttributeValue::F64(l.level_h));
+            attributes
+        })
+        .collect();
+    seven_channel_headers(width, height, compression, parts)
+}
+
+/// The headers of a map of the seven channels with one part per entry of
+/// `parts` (its attributes), as exr infers them from an image whose pixel
+/// functions are never called: the blocks are written by hand.
+fn seven_channel_headers(
+    width: u32,
+    height: u32,
+    compression: MapCompression,
+    parts: Vec<LayerAttributes>,
 ) -> exr::meta::Headers {
     type Px = (f32, f32, f32, f32, f32, f32, f32);
     let nan: fn(exr::math::Vec2<usize>) -> Px = |_| {
@@ -279,18 +306,9 @@ fn level_headers(
         )
     };
     let size = (width as usize, height as usize);
-    let layers: Vec<_> = levels
-        .iter()
-        .zip(cameras)
-        .map(|(l, cam)| {
-            let mut attributes = base_attributes(camera_toml, cam.frame_origin());
-            attributes.layer_name = Some(Text::from(format!("level {}", l.level).as_str()));
-            attributes
-                .other
-                .insert(Text::from(ATTR_LEVEL), AttributeValue::F64(l.level));
-            attributes
-                .other
-                .insert(Text::from(ATTR_LEVEL_H), AttributeValue::F64(l.level_h));
+    let layers: Vec<_> = parts
+        .into_iter()
+        .map(|attributes| {
             let pixels = SpecificChannels::build()
                 .with_channel(Channel::Lat.name())
                 .with_channel(Channel::Lon.name())
@@ -386,38 +404,12 @@ pub fn write_cpu_exr(
     };
     crate::channels::pixel_count(width, height)?;
     let (w, h) = (width as usize, height as usize);
-    let headers = {
-        type Px = (f32, f32, f32, f32, f32, f32, f32);
-        let nan: fn(exr::math::Vec2<usize>) -> Px = |_| {
-            (
-                f32::NAN,
-                f32::NAN,
-                f32::NAN,
-                f32::NAN,
-                f32::NAN,
-                f32::NAN,
-                f32::NAN,
-            )
-        };
-        let pixels = SpecificChannels::build()
-            .with_channel(Channel::Lat.name())
-            .with_channel(Channel::Lon.name())
-            .with_channel(Channel::East.name())
-            .with_channel(Channel::North.name())
-            .with_channel(Channel::Range.name())
-            .with_channel(Channel::FootprintAlong.name())
-            .with_channel(Channel::FootprintCross.name())
-            .with_pixel_fn(nan);
-        let encoding = Encoding {
-            compression: compression.to_exr(),
-            blocks: Blocks::ScanLines,
-            line_order: LineOrder::Increasing,
-        };
-        let attributes = base_attributes(camera_toml, camera.frame_origin());
-        Image::from_layer(Layer::new((w, h), attributes, encoding, pixels))
-            .write()
-            .infer_meta_data()
-    };
+    let headers = seven_channel_headers(
+        width,
+        height,
+        compression,
+        vec![base_attributes(camera_toml, camera.frame_origin())],
+    );
     // The planes in the file's channel order (OpenEXR sorts names bytewise).
     let mut order: [usize; 7] = [0, 1, 2, 3, 4, 5, 6];
     order.sort_by_key(|&k| Channel::ALL[k].name());

@@ -46,7 +46,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use shorefix_core::{Camera, HeightRef};
 use shorefix_lut::{
     generate_cpu, generate_uncertainty_cpu, write_cpu_exr, write_exr_levels,
-    write_exr_with_progress, Channels, MapCompression, MapLevel,
+    write_exr_with_progress, Channels, MapCompression, MapLevel, MapStats,
 };
 
 use crate::CliError;
@@ -143,19 +143,14 @@ pub fn run(args: Args) -> Result<(), CliError> {
     bar.finish_and_clear();
     let write_time = write_start.elapsed();
 
-    let s = channels.stats();
     println!(
-        "{}: {}x{} = {} pixels, {:.2} % valid, range {} m, {} backend{}, compute {}, write {} ({}), total {}",
-        args.output.display(),
-        channels.width,
-        channels.height,
-        s.pixels,
-        100.0 * s.valid_fraction(),
-        if s.valid > 0 {
-            format!("{:.1} … {:.1}", s.range_min_m, s.range_max_m)
-        } else {
-            "none".to_owned()
-        },
+        "{}, {} backend{}, compute {}, write {} ({}), total {}",
+        map_summary(
+            &args.output,
+            channels.width,
+            channels.height,
+            &channels.stats()
+        ),
         used,
         if sigmas.is_some() {
             ", sigma_along/sigma_cross on cpu"
@@ -190,21 +185,32 @@ fn run_cpu_one_pass(
     bar.finish_and_clear();
     let lens = camera.lens();
     println!(
-        "{}: {}x{} = {} pixels, {:.2} % valid, range {} m, cpu backend, compute + write in one pass ({}), total {}",
-        args.output.display(),
-        lens.width,
-        lens.height,
-        s.pixels,
-        100.0 * s.valid_fraction(),
-        if s.valid > 0 {
-            format!("{:.1} … {:.1}", s.range_min_m, s.range_max_m)
-        } else {
-            "none".to_owned()
-        },
+        "{}, cpu backend, compute + write in one pass ({}), total {}",
+        map_summary(&args.output, lens.width, lens.height, &s),
         args.compression,
         secs(start.elapsed()),
     );
     Ok(())
+}
+
+/// "MAP: W×H = N pixels, V % valid, range LO … HI m" of a summary line.
+fn map_summary(path: &std::path::Path, width: u32, height: u32, s: &MapStats) -> String {
+    format!(
+        "{}: {width}x{height} = {} pixels, {:.2} % valid, range {} m",
+        path.display(),
+        s.pixels,
+        100.0 * s.valid_fraction(),
+        range_text(s)
+    )
+}
+
+/// "LO … HI" of the valid pixels' slant range, or "none".
+fn range_text(s: &MapStats) -> String {
+    if s.valid > 0 {
+        format!("{:.1} … {:.1}", s.range_min_m, s.range_max_m)
+    } else {
+        "none".to_owned()
+    }
 }
 
 fn secs(d: Duration) -> String {
@@ -253,19 +259,25 @@ impl Generator {
                 Ok(g) => Ok(gpu(g)),
                 Err(e) => Err(CliError(format!("--backend gpu: {e}"))),
             },
-            Backend::Auto => match shorefix_gpu::GpuGenerator::new() {
-                Ok(g) if g.is_software() => Ok(cpu(&format!(
-                    ", the GPU adapter is a software rasterizer ({}), slower than the CPU backend: --backend gpu uses it",
-                    g.adapter_name()
-                ))),
-                Ok(g) => Ok(gpu(g)),
+            Backend::Auto => {
                 // Only "there is no GPU" falls back; a GPU that exists but
                 // fails is an error, never a silent switch.
-                Err(shorefix_gpu::GpuError::NoAdapter(why)) => {
-                    Ok(cpu(&format!(", no GPU adapter: {why}")))
+                let no_adapter = |why: &str| Ok(cpu(&format!(", no GPU adapter: {why}")));
+                let failed = |e| Err(CliError(format!("--backend auto: {e} (use --backend cpu)")));
+                match shorefix_gpu::probe() {
+                    Ok(info) if shorefix_gpu::is_software(&info) => Ok(cpu(&format!(
+                        ", the GPU adapter is a software rasterizer ({}), slower than the CPU backend: --backend gpu uses it",
+                        info.name
+                    ))),
+                    Ok(_) => match shorefix_gpu::GpuGenerator::new() {
+                        Ok(g) => Ok(gpu(g)),
+                        Err(shorefix_gpu::GpuError::NoAdapter(why)) => no_adapter(&why),
+                        Err(e) => failed(e),
+                    },
+                    Err(shorefix_gpu::GpuError::NoAdapter(why)) => no_adapter(&why),
+                    Err(e) => failed(e),
                 }
-                Err(e) => Err(CliError(format!("--backend auto: {e} (use --backend cpu)"))),
-            },
+            }
         }
     }
 
@@ -378,11 +390,7 @@ fn run_levels(args: &Args, list: &str) -> Result<(), CliError> {
                 levels[k].level,
                 levels[k].level_h,
                 100.0 * s.valid_fraction(),
-                if s.valid > 0 {
-                    format!("{:.1} … {:.1}", s.range_min_m, s.range_max_m)
-                } else {
-                    "none".to_owned()
-                },
+                range_text(&s),
             ));
             Ok(())
         },
