@@ -738,8 +738,8 @@ pub(crate) fn write_block_stream(
         if result.is_err() {
             set_written(done, true);
         }
-        // Drain so no worker blocks on a full channel (mpsc is unbounded,
-        // but the receiver must outlive the senders' last sends).
+        // From here a worker's send fails, so one still making a block
+        // stops after it; the scope joins them all.
         drop(rx);
         result
     })
@@ -1173,6 +1173,68 @@ fn check_channel_list(list: &[ChannelDescription]) -> Result<(), String> {
 mod tests {
     use super::*;
     use std::io::SeekFrom;
+
+    /// Writes `count` blocks of a 4 × (16 · count) map through
+    /// [`write_block_stream`] with `make`, returning the result and the
+    /// progress reports.
+    fn stream(
+        count: usize,
+        make: &(dyn Fn(usize) -> Result<Vec<u8>, exr::error::Error> + Sync),
+    ) -> (exr::error::UnitResult, Vec<usize>) {
+        let headers = seven_channel_headers(
+            4,
+            16 * count as u32,
+            MapCompression::Zip,
+            vec![LayerAttributes::default()],
+        );
+        let mut seen = Vec::new();
+        let r = exr::block::write(
+            std::io::Cursor::new(Vec::new()),
+            headers,
+            true,
+            |_meta, chunks| write_block_stream(chunks, 0, count, 16, make, &mut |n| seen.push(n)),
+        );
+        (r, seen)
+    }
+
+    #[test]
+    fn block_stream_writes_in_order_whatever_order_blocks_finish() {
+        let planes: Vec<Vec<f32>> = (0..7).map(|k| vec![k as f32; 4 * 16]).collect();
+        let refs: Vec<&[f32]> = planes.iter().map(Vec::as_slice).collect();
+        // Even blocks take longer, so odd ones finish first.
+        let make = |b: usize| {
+            if b % 2 == 0 {
+                std::thread::sleep(std::time::Duration::from_millis(5));
+            }
+            zip_block(&refs, 4, 0..16)
+        };
+        let (r, seen) = stream(12, &make);
+        r.expect("writes");
+        assert_eq!(seen, (1..=12).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn block_stream_stops_at_the_first_failed_block() {
+        let made = std::sync::atomic::AtomicUsize::new(0);
+        let make = |b: usize| {
+            made.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            if b == 3 {
+                Err(exr::error::Error::Invalid("block 3 fails".into()))
+            } else {
+                Ok(vec![0u8; 8])
+            }
+        };
+        let (r, seen) = stream(1000, &make);
+        let e = r.expect_err("the failure comes back");
+        assert!(exr_message(&e).contains("block 3 fails"), "{e:?}");
+        assert!(seen.iter().all(|&n| n <= 3), "{seen:?}");
+        // Workers stop within their look-ahead, far short of all 1000 blocks.
+        let n = made.load(std::sync::atomic::Ordering::SeqCst);
+        assert!(
+            n < 3 + 2 * BLOCKS_AHEAD_PER_WORKER * rayon::current_num_threads().max(1),
+            "{n}"
+        );
+    }
 
     /// A writer that fails once `left` bytes have gone through: a disk that
     /// fills up in the middle of the pixel data.

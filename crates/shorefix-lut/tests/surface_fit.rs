@@ -139,3 +139,43 @@ fn fitted_positions_are_surface_point_to_a_tenth_of_a_millimetre() {
         eprintln!("{name}: check {checked:.2e} m, 2000 samples within {worst:.2e} m");
     }
 }
+
+/// Over the pole longitude is not a smooth function of east/north: the fit
+/// is refused at open and `sample` falls back to `surface_point` itself.
+#[test]
+fn a_map_over_the_pole_samples_through_surface_point() {
+    let text = r#"
+[camera]
+width = 160
+height = 90
+fx = 120.0
+fy = 120.0
+cx = 79.5
+cy = 44.5
+[pose]
+camera = { lat = 89.995, lon = 10.0, h = 300.0 }
+yaw = 0.0
+pitch = -20.0
+roll = 0.0
+[surface]
+height = 0.0
+"#;
+    let camera = shorefix_config::load_str(text).expect("camera");
+    let mut ch = Channels::for_camera(&camera);
+    generate_cpu(&camera, ch.as_mut_slices(), &mut |_| {}).expect("generates");
+    let lut = Lut::new(ch, text).expect("opens");
+    assert_eq!(lut.surface_fit_error_m(0), None, "the fit must be refused");
+    let mut n = 0;
+    for j in 0..90 {
+        for i in 0..160 {
+            let (u, v) = (f64::from(i) + 0.25, f64::from(j) + 0.5);
+            let Ok(s) = lut.sample(u, v) else { continue };
+            let want = camera
+                .surface_point(s.east_m, s.north_m)
+                .expect("a surface point");
+            assert_eq!((s.lat_deg, s.lon_deg), (want.lat_deg, want.lon_deg));
+            n += 1;
+        }
+    }
+    assert!(n > 1000, "only {n} samples on the water");
+}
