@@ -368,15 +368,15 @@ fn base_attributes(camera_toml: &str, origin: Geodetic) -> LayerAttributes {
 }
 
 /// Computes the map of `camera` on the CPU and writes it to `path` in one
-/// pass, atomically like [`write_exr`], and returns its [`MapStats`].
+/// pass, atomically like [`write_exr`], and returns its [`crate::MapStats`].
 ///
-/// With ZIP or ZIPS each worker thread computes one block of scanlines
-/// ([`crate::generate`]'s row walk, the same values as [`crate::generate_cpu`])
-/// and compresses it while it is still in its cache, and the calling thread
-/// writes the blocks in order ([`write_block_stream`]): no phase waits for
-/// another, and the map is never whole in memory (a few blocks per
-/// thread). Other compressions go through [`crate::generate_cpu`] and
-/// [`write_exr`]. `progress` gets the number of rows written.
+/// With ZIP or ZIPS each worker thread computes one block of scanlines (the
+/// row walk of [`crate::generate_cpu`], the same values) and compresses it
+/// while it is still in its cache, and the calling thread writes the blocks
+/// in order: no phase waits for another, and the map is never whole in
+/// memory (a few blocks per thread). Other compressions go through
+/// [`crate::generate_cpu`] and [`write_exr`]. `progress` gets the number of
+/// rows written.
 pub fn write_cpu_exr(
     path: &Path,
     camera: &Camera,

@@ -21,7 +21,8 @@ pub fn locate_pixel(camera: &Camera, i: u32, j: u32) -> [f32; 7] {
 }
 
 /// [`locate_pixel`] along a row: [`Camera::locate_near`] with the row's
-/// `hint` (the distortion inverse starts from the previous pixel).
+/// `hint` (the distortion inverse starts from the previous pixels' answers,
+/// [`shorefix_core::Lens::undistort_scan`]).
 fn locate_pixel_near(camera: &Camera, i: u32, j: u32, hint: &mut ScanHint) -> [f32; 7] {
     match camera.locate_near(f64::from(i), f64::from(j), hint) {
         Ok(f) => [
