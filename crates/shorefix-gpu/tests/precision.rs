@@ -296,28 +296,9 @@ fn cliff_strong_distortion() {
 #[test]
 fn antimeridian_grs80() {
     // Longitude 179.99, looking east across ±180°, southern hemisphere.
-    let c = parse(
-        r#"
-        [ellipsoid]
-        name = "GRS80"
-        [camera]
-        width = 480
-        height = 270
-        fx = 610.3
-        fy = 611.9
-        cx = 239.1
-        cy = 135.8
-        distortion = [-0.05, 0.01]
-        [pose]
-        camera = { lat = -36.85, lon = 179.99, h = 120.0 }
-        yaw = 88.0
-        pitch = -2.0
-        roll = 0.4
-        [surface]
-        height = 0.0
-        refraction = 0.13
-        "#,
-    );
+    let c = parse(include_str!(
+        "../../../tests/data/cameras/antimeridian-grs80.toml"
+    ));
     check("antimeridian", c);
 }
 
@@ -325,25 +306,9 @@ fn antimeridian_grs80() {
 fn latitude_70_geocentric_frame() {
     // 70° N, strong refraction, the paper's geocentric normal for the frame
     // and pose (the surface is still the ellipsoid of constant height).
-    let c = parse(
-        r#"
-        [camera]
-        width = 480
-        height = 270
-        fx = 520.7
-        fy = 518.2
-        cx = 240.6
-        cy = 134.1
-        distortion = [-0.09, 0.02, 0.0003, 0.0002]
-        [pose]
-        camera = { lat = 70.0, lon = 23.68, h = 85.0 }
-        target = { lat = 70.02, lon = 23.71, h = 12.0 }
-        roll = 0.7
-        [surface]
-        normal = "geocentric"
-        refraction = 0.25
-        "#,
-    );
+    let c = parse(include_str!(
+        "../../../tests/data/cameras/lat70-geocentric.toml"
+    ));
     check("lat 70", c);
 }
 

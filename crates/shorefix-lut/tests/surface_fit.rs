@@ -30,46 +30,11 @@ refraction = 0.13
     ),
     (
         "antimeridian, GRS80",
-        r#"
-[ellipsoid]
-name = "GRS80"
-[camera]
-width = 480
-height = 270
-fx = 610.3
-fy = 611.9
-cx = 239.1
-cy = 135.8
-distortion = [-0.05, 0.01]
-[pose]
-camera = { lat = -36.85, lon = 179.99, h = 120.0 }
-yaw = 88.0
-pitch = -2.0
-roll = 0.4
-[surface]
-height = 0.0
-refraction = 0.13
-"#,
+        include_str!("../../../tests/data/cameras/antimeridian-grs80.toml"),
     ),
     (
         "70 N, geocentric frame",
-        r#"
-[camera]
-width = 480
-height = 270
-fx = 520.7
-fy = 518.2
-cx = 240.6
-cy = 134.1
-distortion = [-0.09, 0.02, 0.0003, 0.0002]
-[pose]
-camera = { lat = 70.0, lon = 23.68, h = 85.0 }
-target = { lat = 70.02, lon = 23.71, h = 12.0 }
-roll = 0.7
-[surface]
-normal = "geocentric"
-refraction = 0.25
-"#,
+        include_str!("../../../tests/data/cameras/lat70-geocentric.toml"),
     ),
     (
         "the paper's plane",
