@@ -7,7 +7,7 @@
 use glam::DVec3;
 
 use crate::error::{ConfigError, ConfigErrorKind};
-use crate::math::{abs, atan, atan2, deg, hypot, rad, sin_cos, sqrt, wrap_lon_deg};
+use crate::math::{abs, atan, atan2, deg, hypot, rad, sin_cos, sqrt, wrap_lon_deg, Real};
 
 /// A geodetic position: latitude φ and longitude λ in degrees, ellipsoidal
 /// height h in metres.
@@ -52,7 +52,7 @@ const REVERSE_TOL: f64 = 1e-16;
 /// Iterations allowed beyond 1000 km.
 const REVERSE_MAX_ITER: usize = 8;
 /// |h| up to which one Bowring step is exact to f64 (≤ 1.3e-16 rad).
-const ONE_STEP_MAX_H_M: f64 = 300.0;
+pub(crate) const ONE_STEP_MAX_H_M: f64 = 300.0;
 /// |h| up to which two steps are (≤ 4e-21 rad at 1000 km).
 const TWO_STEP_MAX_H_M: f64 = 1.2e6;
 
@@ -181,24 +181,10 @@ impl Ellipsoid {
                 normal: DVec3::Z,
             };
         }
-        let (a, b, e2, ep2) = (self.a, self.b, self.e2, self.ep2);
-        // One Bowring step from (sin β, cos β): tan φ = (z + e′² b sin³β)/(p −
-        // e² a cos³β) as the unnormalised pair (n_s, n_c), then
-        // h = p cos φ + z sin φ − a √(1 − e² sin² φ), where
-        // √(1 − e² sin² φ) = √(n_c² + (1 − e²) n_s²) / |n|: the two square
-        // roots are independent, so they overlap instead of chaining.
-        let step = |sb: f64, cb: f64| {
-            let ns = p.z + ep2 * b * sb * sb * sb;
-            let nc = rho - e2 * a * cb * cb * cb;
-            let inv = 1.0 / sqrt(ns * ns + nc * nc);
-            let w = sqrt(nc * nc + (1.0 - e2) * ns * ns);
-            let (sp, cp) = (ns * inv, nc * inv);
-            (sp, cp, rho * cp + p.z * sp - a * w * inv)
-        };
-        // β₀ from tan β = a z / (b p): sin β = a z / √(a² z² + b² p²) and
-        // cos β = b p / √(…), with p² = x² + y² (no wait for √(p²)).
-        let inv0 = 1.0 / sqrt(a * a * p.z * p.z + b * b * rho2);
-        let (sb, cb) = (a * p.z * inv0, b * rho * inv0);
+        // One Bowring step from (sin β, cos β) ([`Ellipsoid::bowring_step`]),
+        // β₀ from tan β = a z / (b p) ([`Ellipsoid::bowring_start`]).
+        let step = |sb: f64, cb: f64| self.bowring_step(rho, p.z, sb, cb);
+        let (sb, cb) = self.bowring_start(rho2, rho, p.z);
         let (mut sp, mut cp, mut h) = step(sb, cb);
         // The iteration converges about cubically (measured in 50-digit
         // arithmetic on WGS84, every latitude): one step leaves ≤ 1.3e-16 rad
@@ -213,7 +199,7 @@ impl Ellipsoid {
         };
         for _ in 0..steps {
             // tan β = (b/a) tan φ.
-            let (sb, cb) = unit2(b * sp, a * cp);
+            let (sb, cb) = unit2(self.b * sp, self.a * cp);
             let (sp1, cp1, h1) = step(sb, cb);
             let change = abs(sp1 - sp) + abs(cp1 - cp);
             (sp, cp, h) = (sp1, cp1, h1);
@@ -233,6 +219,33 @@ impl Ellipsoid {
             h,
             normal: DVec3::new(cp * cl, cp * sl, sp),
         }
+    }
+
+    /// sin β, cos β of the reduced latitude from tan β = a z / (b p), with
+    /// p² = x² + y² = `rho2`, p = `rho` (no wait for √(p²)): the start of
+    /// [`Ellipsoid::reverse`]'s iteration.
+    #[inline(always)]
+    pub(crate) fn bowring_start<T: Real>(&self, rho2: T, rho: T, z: T) -> (T, T) {
+        let (a, b) = (self.a, self.b);
+        let inv0 = T::splat(1.0) / (z * (a * a) * z + rho2 * (b * b)).sqrt();
+        (z * a * inv0, rho * b * inv0)
+    }
+
+    /// One Bowring step from (sin β, cos β): tan φ = (z + e′² b sin³β)/(p −
+    /// e² a cos³β) as the unnormalised pair (n_s, n_c), then
+    /// h = p cos φ + z sin φ − a √(1 − e² sin² φ), where
+    /// √(1 − e² sin² φ) = √(n_c² + (1 − e²) n_s²) / |n|: the two square
+    /// roots are independent, so they overlap instead of chaining.
+    /// Returns (sin φ, cos φ, h).
+    #[inline(always)]
+    pub(crate) fn bowring_step<T: Real>(&self, rho: T, z: T, sb: T, cb: T) -> (T, T, T) {
+        let (a, b, e2, ep2) = (self.a, self.b, self.e2, self.ep2);
+        let ns = z + sb * (ep2 * b) * sb * sb;
+        let nc = rho - cb * (e2 * a) * cb * cb;
+        let inv = T::splat(1.0) / (ns * ns + nc * nc).sqrt();
+        let w = (nc * nc + ns * (1.0 - e2) * ns).sqrt();
+        let (sp, cp) = (ns * inv, nc * inv);
+        (sp, cp, rho * cp + z * sp - w * a * inv)
     }
 
     /// Bowring 1976, paper eqs. 11–12 exactly: one non-iterated step,

@@ -6,7 +6,7 @@
 //! the lens makes of them.
 
 use crate::error::{ConfigError, ConfigErrorKind};
-use crate::math::abs;
+use crate::math::{abs, Real};
 
 /// OpenCV's distortion coefficients in OpenCV's order:
 /// `[k1, k2, p1, p2, k3, k4, k5, k6]` (radial k1–k3, tangential p1 p2,
@@ -41,29 +41,39 @@ impl Distortion {
     /// past the model's pole).
     #[inline(always)]
     pub fn apply(&self, x: f64, y: f64) -> ((f64, f64), Jacobian2, f64) {
+        self.apply_t(x, y)
+    }
+
+    /// [`Distortion::apply`] over any [`Real`] (several points side by side
+    /// in [`crate::lanes::Lanes`]): the same formula, the same bits per point.
+    #[inline(always)]
+    pub fn apply_t<T: Real>(&self, x: T, y: T) -> ((T, T), [[T; 2]; 2], T) {
+        // The order of every operation is `apply`'s historical scalar one
+        // (r2 * k3 + k2 is k2 + r2 k3; products associate left to right).
         let [k1, k2, p1, p2, k3, k4, k5, k6] = self.0;
         let r2 = x * x + y * y;
-        let num = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-        let dnum = k1 + r2 * (2.0 * k2 + 3.0 * r2 * k3);
+        let num = r2 * ((r2 * (r2 * k3 + k2)) + k1) + 1.0;
+        let dnum = r2 * (r2 * 3.0 * k3 + 2.0 * k2) + k1;
         // q and dq/d(r²); the rational denominator only when it is there (two
         // divisions saved for the common five-coefficient lens).
         let (q, dq, den) = if k4 == 0.0 && k5 == 0.0 && k6 == 0.0 {
-            (num, dnum, 1.0)
+            (num, dnum, T::splat(1.0))
         } else {
-            let den = 1.0 + r2 * (k4 + r2 * (k5 + r2 * k6));
-            let dden = k4 + r2 * (2.0 * k5 + 3.0 * r2 * k6);
+            let den = r2 * ((r2 * (r2 * k6 + k5)) + k4) + 1.0;
+            let dden = r2 * (r2 * 3.0 * k6 + 2.0 * k5) + k4;
             (num / den, (dnum * den - num * dden) / (den * den), den)
         };
-        let xd = x * q + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
-        let yd = y * q + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
+        let (two_p1, two_p2, six_p1, six_p2) = (2.0 * p1, 2.0 * p2, 6.0 * p1, 6.0 * p2);
+        let xd = x * q + x * two_p1 * y + (r2 + x * 2.0 * x) * p2;
+        let yd = y * q + (r2 + y * 2.0 * y) * p1 + x * two_p2 * y;
         let j = [
             [
-                q + 2.0 * x * x * dq + 2.0 * p1 * y + 6.0 * p2 * x,
-                2.0 * x * y * dq + 2.0 * p1 * x + 2.0 * p2 * y,
+                q + x * 2.0 * x * dq + y * two_p1 + x * six_p2,
+                x * 2.0 * y * dq + x * two_p1 + y * two_p2,
             ],
             [
-                2.0 * x * y * dq + 2.0 * p1 * x + 2.0 * p2 * y,
-                q + 2.0 * y * y * dq + 6.0 * p1 * y + 2.0 * p2 * x,
+                x * 2.0 * y * dq + x * two_p1 + y * two_p2,
+                q + y * 2.0 * y * dq + y * six_p1 + x * two_p2,
             ],
         ];
         ((xd, yd), j, den)
@@ -109,7 +119,7 @@ pub struct ScanHint {
 impl ScanHint {
     /// The predicted undistorted (x, y) of pixel (u, v) (see
     /// [`Lens::undistort_scan`]), or `None` for a cold start.
-    fn start(&self, u: f64, v: f64) -> Option<(f64, f64)> {
+    pub(crate) fn start(&self, u: f64, v: f64) -> Option<(f64, f64)> {
         let (u1, v1, b) = self.last.as_ref()?;
         let (du, dv) = (u - u1, v - v1);
         let jb = b.jacobian;
@@ -130,7 +140,7 @@ impl ScanHint {
 
     /// Moves the hint on to pixel (u, v) and its solution (`None`: the next
     /// pixel starts cold).
-    fn push(&mut self, u: f64, v: f64, found: Option<Undistorted>) {
+    pub(crate) fn push(&mut self, u: f64, v: f64, found: Option<Undistorted>) {
         match found {
             Some(n) => {
                 self.before = self.last;
@@ -206,8 +216,24 @@ impl Lens {
     /// Pixel → distorted normalised (the inverse of [`Lens::to_pixel`]).
     #[inline]
     pub fn from_pixel(&self, u: f64, v: f64) -> (f64, f64) {
+        self.from_pixel_t(u, v)
+    }
+
+    /// [`Lens::from_pixel`] over any [`Real`].
+    #[inline(always)]
+    pub fn from_pixel_t<T: Real>(&self, u: T, v: T) -> (T, T) {
         let yd = (v - self.cy) / self.fy;
-        ((u - self.cx - self.skew * yd) / self.fx, yd)
+        ((u - self.cx - yd * self.skew) / self.fx, yd)
+    }
+
+    /// ∂(x_d, y_d)/∂(u, v) of the affine part of K (the inverse of
+    /// [`Lens::to_pixel`]'s matrix).
+    #[inline(always)]
+    pub(crate) fn affine_jacobian(&self) -> Jacobian2 {
+        [
+            [1.0 / self.fx, -self.skew / (self.fx * self.fy)],
+            [0.0, 1.0 / self.fy],
+        ]
     }
 
     /// Undistorted normalised (x, y) → pixel, with OpenCV's forward model.
@@ -265,10 +291,7 @@ impl Lens {
         }
         let (xd, yd) = self.from_pixel(u, v);
         // ∂(x_d, y_d)/∂(u, v) of the affine part.
-        let a = [
-            [1.0 / self.fx, -self.skew / (self.fx * self.fy)],
-            [0.0, 1.0 / self.fy],
-        ];
+        let a = self.affine_jacobian();
         if self.distortion.is_none() {
             return Some(Undistorted {
                 x: xd,
@@ -332,7 +355,9 @@ impl Lens {
     }
 }
 
-fn mul2(a: Jacobian2, b: Jacobian2) -> Jacobian2 {
+/// a · b for 2 × 2 matrices, b constant.
+#[inline(always)]
+pub(crate) fn mul2<T: Real>(a: [[T; 2]; 2], b: Jacobian2) -> [[T; 2]; 2] {
     [
         [
             a[0][0] * b[0][0] + a[0][1] * b[1][0],

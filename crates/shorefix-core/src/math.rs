@@ -76,3 +76,41 @@ pub fn wrap_lon_deg(lon: f64) -> f64 {
     }
     l
 }
+
+/// A number the core's per-pixel formulas are written over: `f64` for one
+/// pixel, [`crate::lanes::Lanes`] for several side by side. Every operation
+/// is the IEEE 754 one, lane by lane, so a formula written once over `Real`
+/// gives the same bits for a pixel whichever way it is evaluated.
+///
+/// Constants stand on the right (`x * 2.0`, `t + 1.0`; IEEE addition and
+/// multiplication commute exactly) or are splat (`T::splat(1.0) - x`), since
+/// a bound `f64: Mul<T>` would stop `f64 * f64` from type-checking in the
+/// same function.
+pub trait Real:
+    Copy
+    + core::ops::Add<Output = Self>
+    + core::ops::Sub<Output = Self>
+    + core::ops::Mul<Output = Self>
+    + core::ops::Div<Output = Self>
+    + core::ops::Neg<Output = Self>
+    + core::ops::Add<f64, Output = Self>
+    + core::ops::Sub<f64, Output = Self>
+    + core::ops::Mul<f64, Output = Self>
+    + core::ops::Div<f64, Output = Self>
+{
+    /// Every lane `x`.
+    fn splat(x: f64) -> Self;
+    /// Square root, correctly rounded.
+    fn sqrt(self) -> Self;
+}
+
+impl Real for f64 {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        libm::sqrt(self)
+    }
+}

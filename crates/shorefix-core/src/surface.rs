@@ -5,7 +5,7 @@ use glam::DVec3;
 
 use crate::ellipsoid::{Ellipsoid, Reverse};
 use crate::error::LocateError;
-use crate::math::{abs, sin_cos, sqrt};
+use crate::math::{abs, sin_cos, sqrt, Real};
 
 /// The surface model named in the camera file (`surface.model`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -57,11 +57,11 @@ pub struct Path {
 }
 
 /// |κs| below which the arc's sine and versine come from their series.
-const SERIES_MAX_ANGLE: f64 = 0.05;
+pub(crate) const SERIES_MAX_ANGLE: f64 = 0.05;
 /// How far (relative to qb²) the effective-radius discriminant must be from
 /// zero for its verdict to stand; closer rays take the exact closest approach.
 /// The approximation's relative error is ~(κs)², below 1e-5 on earth.
-const EFFECTIVE_RADIUS_MARGIN: f64 = 1e-3;
+pub(crate) const EFFECTIVE_RADIUS_MARGIN: f64 = 1e-3;
 
 /// The series coefficients of [`Path`]'s sine and versine.
 const INV_6: f64 = 1.0 / 6.0;
@@ -72,7 +72,7 @@ const INV_42: f64 = 1.0 / 42.0;
 const INV_56: f64 = 1.0 / 56.0;
 
 /// |(up·d) d − up| below which a ray is vertical and does not bend.
-const VERTICAL_TOL: f64 = 1e-12;
+pub(crate) const VERTICAL_TOL: f64 = 1e-12;
 
 impl Path {
     /// A straight ray from `origin` along unit `dir`.
@@ -115,23 +115,14 @@ impl Path {
         }
         let k = self.kappa;
         let t = k * s;
-        let (alpha, beta, sn, vers) = if abs(t) < SERIES_MAX_ANGLE {
-            // sin t and 1 − cos t by their series: for |t| < 0.05 (2000 km of
-            // path at k = 0.13) the first omitted terms are below 1e-16 of the
-            // value, and no libm call is made. With sin t = t S and
-            // 1 − cos t = (t²/2) V, α = sin(t)/κ = s S and β = (1 − cos t)/κ
-            // = (κ s²/2) V need no division.
-            let t2 = t * t;
-            let sv = 1.0 - t2 * INV_6 * (1.0 - t2 * INV_20 * (1.0 - t2 * INV_42));
-            let vv = 1.0 - t2 * INV_12 * (1.0 - t2 * INV_30 * (1.0 - t2 * INV_56));
-            (s * sv, 0.5 * k * s * s * vv, t * sv, 0.5 * t2 * vv)
-        } else {
-            let (sn, _) = sin_cos(t);
-            let (sh, _) = sin_cos(0.5 * t);
-            // 1 − cos t = 2 sin²(t/2), without cancellation.
-            let vers = 2.0 * sh * sh;
-            (sn / k, vers / k, sn, vers)
-        };
+        if abs(t) < SERIES_MAX_ANGLE {
+            return series_coeffs(k, s);
+        }
+        let (sn, _) = sin_cos(t);
+        let (sh, _) = sin_cos(0.5 * t);
+        // 1 − cos t = 2 sin²(t/2), without cancellation.
+        let vers = 2.0 * sh * sh;
+        let (alpha, beta) = (sn / k, vers / k);
         let cs = 1.0 - vers;
         [alpha, beta, cs, sn, -k * sn, k * cs]
     }
@@ -179,6 +170,24 @@ impl Path {
         let dn = (dq - self.bend * self.bend.dot(dq)) * self.inv_q;
         a * dd + b * dn
     }
+}
+
+/// [`Path`]'s (α, β, α′, β′, α″, β″) at arc length s for |κ s| <
+/// [`SERIES_MAX_ANGLE`]: sin t and 1 − cos t (t = κ s) by their series. For
+/// |t| < 0.05 (2000 km of path at k = 0.13) the first omitted terms are
+/// below 1e-16 of the value, and no libm call is made. With sin t = t S and
+/// 1 − cos t = (t²/2) V, α = sin(t)/κ = s S and β = (1 − cos t)/κ
+/// = (κ s²/2) V need no division.
+#[inline(always)]
+pub(crate) fn series_coeffs<T: Real>(k: f64, s: T) -> [T; 6] {
+    let one = T::splat(1.0);
+    let t = s * k;
+    let t2 = t * t;
+    let sv = one - t2 * INV_6 * (one - t2 * INV_20 * (one - t2 * INV_42));
+    let vv = one - t2 * INV_12 * (one - t2 * INV_30 * (one - t2 * INV_56));
+    let (alpha, beta, sn, vers) = (s * sv, s * (0.5 * k) * s * vv, t * sv, t2 * 0.5 * vv);
+    let cs = one - vers;
+    [alpha, beta, cs, sn, sn * -k, cs * k]
 }
 
 /// Where a ray meets the surface.

@@ -9,6 +9,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use shorefix_core::LANES;
 use shorefix_lut::*;
 
 fn camera_text() -> String {
@@ -201,6 +202,42 @@ fn bench(c: &mut Criterion) {
                 pts.iter()
                     .filter(|&&(u, v)| cam.locate(black_box(u), black_box(v)).is_ok())
                     .count()
+            })
+        });
+    }
+    g.finish();
+
+    // The map's walk: whole rows with `locate_near` one row at a time, and
+    // LANES rows side by side with `locate_lanes` (bit-identical answers);
+    // rows 1400.. are all sea, 10.. all sky.
+    let w = cam.lens().width;
+    let mut g = c.benchmark_group("core_walk_cliff200");
+    g.sample_size(20);
+    g.throughput(Throughput::Elements(u64::from(w) * LANES as u64));
+    for (name, j0) in [("sea", 1400.0), ("sky", 10.0)] {
+        g.bench_function(format!("rows_{name}"), |b| {
+            b.iter(|| {
+                let mut n = 0;
+                for k in 0..LANES {
+                    let mut hint = shorefix_core::ScanHint::default();
+                    for i in 0..w {
+                        let v = j0 + k as f64;
+                        n += usize::from(cam.locate_near(f64::from(i), v, &mut hint).is_ok());
+                    }
+                }
+                n
+            })
+        });
+        g.bench_function(format!("lanes_{name}"), |b| {
+            b.iter(|| {
+                let mut n = 0;
+                let mut hints = [shorefix_core::ScanHint::default(); LANES];
+                let v: [f64; LANES] = std::array::from_fn(|k| j0 + k as f64);
+                for i in 0..w {
+                    let fixes = cam.locate_lanes([f64::from(i); LANES], black_box(v), &mut hints);
+                    n += fixes.iter().filter(|f| f.is_ok()).count();
+                }
+                n
             })
         });
     }

@@ -425,14 +425,16 @@ pub fn write_cpu_exr(
         let mut planes: [Vec<f32>; 7] = std::array::from_fn(|_| vec![f32::NAN; n * w]);
         {
             let mut slices = planes.each_mut().map(|p| p.chunks_exact_mut(w));
-            for j in rows {
+            let mut block_rows = Vec::with_capacity(n);
+            for _ in rows.clone() {
                 let row = slices.each_mut().map(|it| it.next());
-                let Some(mut row) = crate::generate::all_some(row) else {
+                let Some(row) = crate::generate::all_some(row) else {
                     return Err(exr::error::Error::Invalid("block rows".into()));
                 };
-                // j < height ≤ u32::MAX.
-                crate::generate::fill_row(camera, j as u32, &mut row);
+                block_rows.push(row);
             }
+            // rows.start < height ≤ u32::MAX.
+            crate::generate::fill_rows(camera, rows.start as u32, &mut block_rows);
         }
         let (valid, lo, hi) = planes[range_plane].iter().filter(|r| !r.is_nan()).fold(
             (0u64, f32::INFINITY, f32::NEG_INFINITY),
@@ -607,6 +609,9 @@ fn sorted_planes(channels: &Channels) -> Vec<&[f32]> {
 /// zlib level for ZIP blocks: level 1 (zlib-rs's `deflate_quick`) is ~4×
 /// faster than miniz level 4 here and the map grows by about a tenth.
 const ZIP_LEVEL: i32 = 1;
+/// Output room beyond `compress_bound` for the flush between a block's two
+/// deflate segments.
+const ZLIB_SLACK: usize = 64;
 
 /// Rows of the planes (in file order, row width) → one chunk's bytes.
 type BlockEncoder =
@@ -781,42 +786,75 @@ fn zip_block(
     // The predictor's first half holds the even bytes of the little-endian
     // stream, the second the odd ones. A row's run of samples starts at a
     // multiple of 4, so sample i of a run at byte offset o puts its bytes
-    // b0, b2 at even o/2 + 2i, + 1 and b1, b3 at odd o/2 + 2i, + 1.
+    // b0, b2 at even o/2 + 2i, + 1 and b1, b3 at odd o/2 + 2i, + 1. The byte
+    // deltas (+ 128) are taken in the same pass: within a half the
+    // predecessor of b0 is the previous sample's b2 (of b1, its b3), of b2
+    // it is b0 (of b3, b1). The first byte keeps its value (a predecessor of
+    // 128 gives that) and the odd half's first byte follows the even half's
+    // last, the b2 of the block's last sample.
+    fn row_of(p: &[f32], w: usize, y: usize) -> Result<&[f32], exr::error::Error> {
+        p.get(y * w..(y + 1) * w)
+            .ok_or_else(|| exr::error::Error::Invalid("channel buffer too short".into()))
+    }
+    let last_b2 = match (rows.clone().last(), planes.last()) {
+        (Some(y), Some(p)) => row_of(p, w, y)?.last().map_or(0, |x| x.to_le_bytes()[2]),
+        _ => 0,
+    };
     let half = n / 2;
     let mut t = vec![0u8; n];
+    let mut finite = 0usize;
     {
         let (even, odd) = t.split_at_mut(half);
+        let (mut prev_even, mut prev_odd) = (128u8, last_b2);
         let mut at = 0;
         for y in rows.clone() {
             for p in planes {
-                let row = p
-                    .get(y * w..(y + 1) * w)
-                    .ok_or_else(|| exr::error::Error::Invalid("channel buffer too short".into()))?;
+                let row = row_of(p, w, y)?;
                 let (e, o) = (&mut even[at..at + 2 * w], &mut odd[at..at + 2 * w]);
                 for ((x, e), o) in row
                     .iter()
                     .zip(e.chunks_exact_mut(2))
                     .zip(o.chunks_exact_mut(2))
                 {
+                    finite += usize::from(x.is_finite());
                     let [b0, b1, b2, b3] = x.to_le_bytes();
-                    e.copy_from_slice(&[b0, b2]);
-                    o.copy_from_slice(&[b1, b3]);
+                    let delta = |b: u8, before: u8| b.wrapping_sub(before).wrapping_add(128);
+                    e.copy_from_slice(&[delta(b0, prev_even), delta(b2, b0)]);
+                    o.copy_from_slice(&[delta(b1, prev_odd), delta(b3, b1)]);
+                    (prev_even, prev_odd) = (b2, b3);
                 }
                 at += 2 * w;
             }
         }
     }
-    // Byte deltas + 128, last to first so each reads its unchanged predecessor.
-    for k in (1..n).rev() {
-        t[k] = t[k].wrapping_sub(t[k - 1]).wrapping_add(128);
+    // One zlib stream, two deflate segments: the even half (the low byte
+    // and the low mantissa byte of every sample) stored when most samples
+    // of the block are numbers — their deltas are close to noise, and
+    // level 1 shrinks them by about an eighth at three fifths of the
+    // deflate time — else deflated like the odd half (sign, exponent, high
+    // mantissa: there deflate pays).
+    let store_low = 2 * finite >= n / 4;
+    let mut out = vec![0u8; zlib_rs::compress_bound(n) + ZLIB_SLACK];
+    let zlib_error =
+        |e: &dyn std::fmt::Debug| exr::error::Error::Invalid(format!("zlib: {e:?}").into());
+    let (even, odd) = t.split_at(half);
+    let mut z = zlib_rs::Deflate::new(if store_low { 0 } else { ZIP_LEVEL }, true, 15);
+    z.compress(even, &mut out, zlib_rs::DeflateFlush::Block)
+        .map_err(|e| zlib_error(&e))?;
+    if store_low {
+        z.set_level(ZIP_LEVEL).map_err(|e| zlib_error(&e))?;
     }
-    let mut out = vec![0u8; zlib_rs::compress_bound(n)];
-    let config = zlib_rs::DeflateConfig::new(ZIP_LEVEL);
-    let (packed, rc) = zlib_rs::compress_slice(&mut out, &t, config);
-    if rc != zlib_rs::ReturnCode::Ok {
-        return Err(exr::error::Error::Invalid(format!("zlib: {rc:?}").into()));
+    let used = usize::try_from(z.total_out()).map_err(|e| zlib_error(&e))?;
+    let rest = out
+        .get_mut(used..)
+        .ok_or_else(|| zlib_error(&"output buffer"))?;
+    let status = z
+        .compress(odd, rest, zlib_rs::DeflateFlush::Finish)
+        .map_err(|e| zlib_error(&e))?;
+    if status != zlib_rs::Status::StreamEnd {
+        return Err(zlib_error(&status));
     }
-    let len = packed.len();
+    let len = usize::try_from(z.total_out()).map_err(|e| zlib_error(&e))?;
     if len < n {
         out.truncate(len);
         Ok(out)
@@ -1286,9 +1324,11 @@ mod tests {
         ] {
             let mut wrote = 0;
             let r = write_atomic(&path, |w| {
+                // A quarter of the uncompressed file: inside every
+                // compression's file (ZIP and PIZ take about half).
                 let fail = FailAfter {
                     inner: w,
-                    left: good.len() / 2,
+                    left: good.len() / 4,
                 };
                 wrote = 1;
                 encode(

@@ -1,8 +1,9 @@
 //! The CPU generator: the f64 core at every pixel centre, on all cores,
-//! each row walked with [`Camera::locate_near`].
+//! each row walked with [`Camera::locate_near`], [`LANES`] rows side by side
+//! ([`Camera::locate_lanes`], the same answers bit for bit).
 
 use rayon::prelude::*;
-use shorefix_core::{Camera, ScanHint, Sigmas};
+use shorefix_core::{Camera, Fix, LocateError, ScanHint, Sigmas, LANES};
 
 use crate::channels::{check_slices, pixel_count};
 use crate::{Channel, Channels, LutError};
@@ -24,7 +25,13 @@ pub fn locate_pixel(camera: &Camera, i: u32, j: u32) -> [f32; 7] {
 /// `hint` (the distortion inverse starts from the previous pixels' answers,
 /// [`shorefix_core::Lens::undistort_scan`]).
 fn locate_pixel_near(camera: &Camera, i: u32, j: u32, hint: &mut ScanHint) -> [f32; 7] {
-    match camera.locate_near(f64::from(i), f64::from(j), hint) {
+    values(camera.locate_near(f64::from(i), f64::from(j), hint))
+}
+
+/// A fix's seven SPEC §4 values, rounded to f32; NaN in all seven for none.
+#[inline]
+fn values(fix: Result<Fix, LocateError>) -> [f32; 7] {
+    match fix {
         Ok(f) => [
             f.lat_deg as f32,
             f.lon_deg as f32,
@@ -64,10 +71,12 @@ pub fn generate_cpu(
     let mut done = 0u32;
     for (band_index, band) in rows.chunks_mut(BAND_ROWS).enumerate() {
         let j0 = band_index * BAND_ROWS;
-        band.par_iter_mut().enumerate().for_each(|(k, row)| {
-            // j0 + k < height ≤ u32::MAX.
-            fill_row(camera, (j0 + k) as u32, row);
-        });
+        band.par_chunks_mut(LANES)
+            .enumerate()
+            .for_each(|(k, group)| {
+                // j0 + k · LANES < height ≤ u32::MAX.
+                fill_rows(camera, (j0 + k * LANES) as u32, group);
+            });
         done += band.len() as u32;
         progress(done);
     }
@@ -92,6 +101,36 @@ pub(crate) fn fill_row(camera: &Camera, j: u32, row: &mut [&mut [f32]; 7]) {
         // i < width ≤ u32::MAX.
         let [a, b, c, d, e, f, g] = locate_pixel_near(camera, i as u32, j, &mut hint);
         (*lat, *lon, *east, *north, *range, *along, *cross) = (a, b, c, d, e, f, g);
+    }
+}
+
+/// The seven values of every pixel of rows `j0`, `j0` + 1, … (one entry of
+/// `rows` a row, as in [`fill_row`]): [`LANES`] rows at a time walked left
+/// to right together with [`Camera::locate_lanes`], each row with its own
+/// [`ScanHint`]; the rows left over one by one.
+pub(crate) fn fill_rows(camera: &Camera, j0: u32, rows: &mut [[&mut [f32]; 7]]) {
+    let mut j = j0;
+    let mut groups = rows.chunks_exact_mut(LANES);
+    for group in groups.by_ref() {
+        let w = group.first().map_or(0, |r| r[0].len());
+        let mut hints = [ScanHint::default(); LANES];
+        let v: [f64; LANES] = std::array::from_fn(|k| f64::from(j) + k as f64);
+        for i in 0..w {
+            let u = [i as f64; LANES];
+            let fixes = camera.locate_lanes(u, v, &mut hints);
+            for (row, fix) in group.iter_mut().zip(fixes) {
+                for (plane, x) in row.iter_mut().zip(values(fix)) {
+                    if let Some(p) = plane.get_mut(i) {
+                        *p = x;
+                    }
+                }
+            }
+        }
+        j += LANES as u32;
+    }
+    for row in groups.into_remainder() {
+        fill_row(camera, j, row);
+        j += 1;
     }
 }
 

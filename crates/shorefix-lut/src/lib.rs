@@ -27,12 +27,16 @@
 //!   failed write never leaves a truncated map where a good one was. Pixels
 //!   are streamed from the channel buffers into exr's per-block encoder, so no
 //!   second full copy of the map is made. ZIP/ZIPS blocks are OpenEXR's
-//!   standard ZIP blocks deflated here at zlib level 1 (exr's own encoder
-//!   uses level 4 and is ~4× slower); exr writes the header, offset table and
-//!   chunks, and any OpenEXR reader inflates them.
+//!   standard ZIP blocks (its predictor, then one zlib stream) made here:
+//!   zlib level 1 (exr's own encoder uses level 4 and is ~4× slower), and in
+//!   a block that is mostly numbers the predicted low-byte half is stored
+//!   rather than deflated — it is close to noise (level 1 saved an eighth of
+//!   it) and took three fifths of the deflate time; the map grows by about
+//!   8 %. exr writes the header, offset table and chunks, and any OpenEXR
+//!   reader inflates them.
 //! * [`read_exr`] / [`Lut::open`] — validate and load a map; [`Lut::sample`]
 //!   interpolates it at any sub-pixel (u, v), the f64 position from a
-//!   Chebyshev fit of [`shorefix_core::Camera::surface_point`] over the
+//!   polynomial fit of [`shorefix_core::Camera::surface_point`] over the
 //!   map's east/north box that is checked to 0.1 mm when the map is opened
 //!   ([`Lut::surface_fit_error_m`]; `surface_point` itself where it is not).
 //!

@@ -50,11 +50,18 @@ struct LayerGrid {
 impl LayerGrid {
     /// The geodetic position of (east, north) on this layer's surface: the
     /// checked fit inside its box, else [`Camera::surface_point`].
-    #[inline]
+    #[inline(always)]
     fn surface_point(&self, east_m: f64, north_m: f64) -> Option<shorefix_core::Geodetic> {
         if let Some(g) = self.fit.as_ref().and_then(|f| f.eval(east_m, north_m)) {
             return Some(g);
         }
+        self.solve_surface_point(east_m, north_m)
+    }
+
+    /// [`Camera::surface_point`] itself, out of the fast path.
+    #[cold]
+    #[inline(never)]
+    fn solve_surface_point(&self, east_m: f64, north_m: f64) -> Option<shorefix_core::Geodetic> {
         self.header.camera.surface_point(east_m, north_m)
     }
 }
@@ -419,7 +426,7 @@ impl Lut {
     }
 
     /// [`Lut::sample_local`] in layer `layer` (< the layer count).
-    #[inline]
+    #[inline(always)]
     fn sample_layer(&self, layer: usize, u: f64, v: f64) -> Result<LocalSample, SampleError> {
         let Some(grid) = self.layers.get(layer).map(|l| &l.grid) else {
             return Err(SampleError::OutsideImage);
@@ -438,18 +445,27 @@ impl Lut {
         // along u and one along v per channel (exact at a pixel centre:
         // c + 0 · (c′ − c) = c, and the f32 differences are exact in f64).
         if !(c00[0].is_nan() | c01[0].is_nan() | c10[0].is_nan() | c11[0].is_nan()) {
-            let lerp = |a: f32, b: f32, t: f64| f64::from(a) + t * (f64::from(b) - f64::from(a));
-            let ch = |k: usize| {
-                let top = lerp(c00[k], c01[k], tu);
-                let bottom = lerp(c10[k], c11[k], tu);
-                top + tv * (bottom - top)
+            // Channels k and k + 1 side by side (the same operations as one
+            // at a time, in pairs the compiler keeps in one register).
+            let pair = |c: &Cell, k: usize| [f64::from(c[k]), f64::from(c[k + 1])];
+            let lerp = |a: [f64; 2], b: [f64; 2], t: f64| {
+                [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
             };
+            let ch = |k: usize| {
+                let top = lerp(pair(c00, k), pair(c01, k), tu);
+                let bottom = lerp(pair(c10, k), pair(c11, k), tu);
+                lerp(top, bottom, tv)
+            };
+            let ([east_m, north_m], [range_m, footprint_along_m]) = (ch(0), ch(2));
+            let last = |c: &Cell| [f64::from(c[4]), 0.0];
+            let top = lerp(last(c00), last(c01), tu);
+            let bottom = lerp(last(c10), last(c11), tu);
             return Ok(LocalSample {
-                east_m: ch(0),
-                north_m: ch(1),
-                range_m: ch(2),
-                footprint_along_m: ch(3),
-                footprint_cross_m: ch(4),
+                east_m,
+                north_m,
+                range_m,
+                footprint_along_m,
+                footprint_cross_m: lerp(top, bottom, tv)[0],
             });
         }
         sample_near_nan([c00, c01, c10, c11], tu, tv)
@@ -462,7 +478,7 @@ impl Lut {
     /// [`Camera::locate`] (≤ 0.7 mm horizontally out to 16 km; see the crate
     /// docs).
     ///
-    /// The position comes from a Chebyshev fit of `surface_point` over the
+    /// The position comes from a polynomial fit of `surface_point` over the
     /// map's east/north box, made and checked against `surface_point` to
     /// 0.1 mm when the map is opened ([`Lut::surface_fit_error_m`]): a few
     /// tens of multiplications instead of a Newton solve. Where the fit was

@@ -10,7 +10,11 @@
 //! 53 km of the bundled `cliff200` camera's 4K map). The fit is the discrete
 //! Chebyshev projection on [`NODES`] × [`NODES`] first-kind nodes (exact
 //! for degrees below [`NODES`] in each variable; no linear solve),
-//! truncated to total degree [`DEGREE`]. It is kept only when, on a
+//! truncated to total degree [`DEGREE`], then rewritten in monomials
+//! x^i y^j (exact arithmetic apart, the same polynomial), which evaluate
+//! for latitude and longitude side by side with independent products and
+//! pairwise sums: a chain of a dozen operations instead of the Chebyshev
+//! recurrences' and Clenshaw's dozens. It is kept only when, on a
 //! [`CHECK`] × [`CHECK`] grid over the box (edges included) and at the nodes,
 //! it agrees with [`Camera::surface_point`] to [`FIT_TOL_M`] in position and
 //! height; otherwise (a box reaching near a pole, a surface point that does
@@ -56,10 +60,10 @@ pub(crate) struct SurfaceFit {
     /// the offsets from them.
     lat0: f64,
     lon0: f64,
-    /// Coefficients of lat − lat0, lon − lon0 (degrees) and h (metres), in
-    /// the order i = 0…DEGREE, j = 0…DEGREE − i.
-    lat: [f64; TERMS],
-    lon: [f64; TERMS],
+    /// Monomial coefficients of (lat − lat0, lon − lon0) (degrees) in the
+    /// box's normalised coordinates, term x^i y^j in the order i = 0…DEGREE,
+    /// j = 0…DEGREE − i; the pair is evaluated side by side.
+    latlon: [[f64; 2]; TERMS],
     h: Height,
     /// The largest disagreement found by the check, metres.
     checked_error_m: f64,
@@ -114,16 +118,16 @@ impl SurfaceFit {
                 t += 1;
             }
         }
+        let [lat, lon, h] = coeff.map(|c| monomial(&c));
         let mut fit = SurfaceFit {
             centre,
             inv_half: [1.0 / halves[0], 1.0 / halves[1]],
             lat0,
             lon0,
-            lat: coeff[0],
-            lon: coeff[1],
+            latlon: core::array::from_fn(|t| [lat[t], lon[t]]),
             h: match camera.surface() {
                 Surface::Ellipsoid { height_m } => Height::Constant(*height_m),
-                Surface::Plane { .. } => Height::Fitted(coeff[2]),
+                Surface::Plane { .. } => Height::Fitted(h),
             },
             checked_error_m: 0.0,
         };
@@ -163,49 +167,98 @@ impl SurfaceFit {
 
     /// The fitted position of (east, north) (metres), or `None` outside the
     /// box (where the fit was not checked).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn eval(&self, east: f64, north: f64) -> Option<Geodetic> {
         let x = (east - self.centre[0]) * self.inv_half[0];
         let y = (north - self.centre[1]) * self.inv_half[1];
         if !(x.abs() <= 1.0 && y.abs() <= 1.0) {
             return None;
         }
-        let tx = chebyshev(x);
-        let ty = chebyshev(y);
-        let lat = dot(&self.lat, &tx, &ty);
-        let lon = dot(&self.lon, &tx, &ty);
+        let (xp, yp) = (powers(x), powers(y));
+        let [lat, lon] = poly2(&self.latlon, &xp, &yp);
         let h = match &self.h {
             Height::Constant(h) => *h,
-            Height::Fitted(c) => dot(c, &tx, &ty),
+            Height::Fitted(c) => {
+                let c2: [[f64; 2]; TERMS] = core::array::from_fn(|t| [c[t], 0.0]);
+                poly2(&c2, &xp, &yp)[0]
+            }
         };
         Some(Geodetic::new(self.lat0 + lat, wrap180(self.lon0 + lon), h))
     }
 }
 
-/// Σ_{i+j ≤ DEGREE} c_ij T_i(x) T_j(y), the inner sums (one per i)
-/// independent of each other.
-#[inline]
-fn dot(c: &[f64; TERMS], tx: &[f64; DEGREE + 1], ty: &[f64; DEGREE + 1]) -> f64 {
-    let mut rest: &[f64] = c;
-    let mut sum = 0.0;
-    for (i, txi) in tx.iter().enumerate() {
-        let (row, tail) = rest.split_at(DEGREE + 1 - i);
-        rest = tail;
-        let inner: f64 = row.iter().zip(ty).map(|(a, b)| a * b).sum();
-        sum += txi * inner;
+/// Σ_{i+j ≤ DEGREE} c_ij x^i y^j for two polynomials at once, from the
+/// powers `xp`, `yp`: every product is independent and the sums are pairwise
+/// trees, so the dependency chain is a few operations long (a Horner or
+/// Clenshaw scheme chains all 21 terms).
+#[inline(always)]
+fn poly2(c: &[[f64; 2]; TERMS], xp: &[f64; DEGREE + 1], yp: &[f64; DEGREE + 1]) -> [f64; 2] {
+    let mut rows = [[0.0f64; 2]; DEGREE + 1];
+    let mut t = 0;
+    for (i, row) in rows.iter_mut().enumerate() {
+        let len = DEGREE + 1 - i;
+        let mut terms = [[0.0f64; 2]; DEGREE + 1];
+        for (j, term) in terms.iter_mut().enumerate().take(len) {
+            *term = [c[t + j][0] * yp[j], c[t + j][1] * yp[j]];
+        }
+        t += len;
+        let s = tree_sum(&terms, len);
+        *row = [s[0] * xp[i], s[1] * xp[i]];
     }
-    sum
+    tree_sum(&rows, DEGREE + 1)
 }
 
-/// T_0(x) … T_DEGREE(x) by the three-term recurrence.
-#[inline]
-fn chebyshev(x: f64) -> [f64; DEGREE + 1] {
-    let mut t = [1.0; DEGREE + 1];
-    t[1] = x;
-    for k in 2..=DEGREE {
-        t[k] = 2.0 * x * t[k - 1] - t[k - 2];
+/// The sum of the first `len` (1 ≤ len ≤ 6) of `a`, pairwise:
+/// ((a0 + a1) + (a2 + a3)) + (a4 + a5) for six.
+#[inline(always)]
+fn tree_sum(a: &[[f64; 2]; DEGREE + 1], len: usize) -> [f64; 2] {
+    let add = |p: [f64; 2], q: [f64; 2]| [p[0] + q[0], p[1] + q[1]];
+    let head = || add(add(a[0], a[1]), add(a[2], a[3]));
+    match len {
+        1 => a[0],
+        2 => add(a[0], a[1]),
+        3 => add(add(a[0], a[1]), a[2]),
+        4 => head(),
+        5 => add(head(), a[4]),
+        _ => add(head(), add(a[4], a[5])),
     }
-    t
+}
+
+/// 1, x, …, x^DEGREE with the shortest chain (x⁴ = (x²)², x⁵ = x⁴ x).
+#[inline(always)]
+fn powers(x: f64) -> [f64; DEGREE + 1] {
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    [1.0, x, x2, x2 * x, x4, x4 * x]
+}
+
+/// Chebyshev coefficients (T_i(x) T_j(y), i + j ≤ DEGREE, in the order of
+/// [`SurfaceFit`]'s terms) → monomial ones (x^k y^l, same order), with
+/// T_i(x) = Σ_k t_ik x^k from T_{i+1} = 2x T_i − T_{i−1}. On [−1, 1]² the
+/// monomial form of a degree-5 fit loses at most a few bits (|t_ik| ≤ 16).
+fn monomial(c: &[f64; TERMS]) -> [f64; TERMS] {
+    let mut t = [[0.0f64; DEGREE + 1]; DEGREE + 1];
+    t[0][0] = 1.0;
+    t[1][1] = 1.0;
+    for i in 2..=DEGREE {
+        for k in 0..=i {
+            let up = if k > 0 { 2.0 * t[i - 1][k - 1] } else { 0.0 };
+            t[i][k] = up - t[i - 2][k];
+        }
+    }
+    let index = |i: usize, j: usize| (0..i).map(|r| DEGREE + 1 - r).sum::<usize>() + j;
+    let mut m = [0.0f64; TERMS];
+    for i in 0..=DEGREE {
+        for j in 0..=DEGREE - i {
+            let cij = c[index(i, j)];
+            for k in 0..=i {
+                for l in 0..=j {
+                    m[index(k, l)] += cij * t[i][k] * t[j][l];
+                }
+            }
+        }
+    }
+    m
 }
 
 /// An angle in degrees wrapped into (−180, 180].
