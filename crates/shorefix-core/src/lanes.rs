@@ -3,9 +3,10 @@
 //! by side in [`Lanes`], so that the compiler puts them in the CPU's vector
 //! registers (two f64 in an SSE2 or NEON register, the baseline of x86-64
 //! and AArch64) for the chains of square roots and divisions that bound a
-//! pixel's time: the lookup-map generator's walk (two map rows at one
-//! column), ~1.5× the row-by-row walk on sea and ~1.7× on sky (measured,
-//! BENCHMARKS.md). Four lanes (two registers each) were slower.
+//! pixel's time: the lookup-map generator's walk (four map rows at one
+//! columns), measured in BENCHMARKS.md; the lookup-map generator compiles
+//! the same code once more for AVX2 (one register a value) and picks it at
+//! run time where the CPU has it.
 //!
 //! The formulas are the core's own, written once over [`Real`]
 //! ([`Distortion::apply_t`](crate::lens::Distortion::apply_t), the Bowring
@@ -28,7 +29,7 @@ use crate::math::{abs, atan2, deg, wrap_lon_deg, Real};
 use crate::surface::{Surface, HEIGHT_TOL_M};
 
 /// Pixels per [`Camera::locate_lanes`] call.
-pub const LANES: usize = 2;
+pub const LANES: usize = 4;
 
 /// Newton steps of the distortion inverse tried side by side before a lane
 /// is handed to [`Camera::locate_near`] (a warm start needs zero or one).
@@ -110,7 +111,44 @@ impl Real for Lanes {
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
-        map(self, libm::sqrt)
+        let mut out = self.0;
+        for pair in out.chunks_exact_mut(2) {
+            if let [a, b] = pair {
+                (*a, *b) = sqrt2(*a, *b);
+            }
+        }
+        Lanes(out)
+    }
+}
+
+/// √a, √b, correctly rounded (IEEE 754), as one packed instruction where
+/// the target has one in its baseline: libm's scalar `sqrt` is an opaque
+/// `sqrtsd` (inline assembly) that the compiler can neither pair up nor
+/// re-encode for AVX, and that stalls when it runs inside AVX code.
+#[inline(always)]
+fn sqrt2(a: f64, b: f64) -> (f64, f64) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use core::arch::x86_64::{_mm_cvtsd_f64, _mm_set_pd, _mm_sqrt_pd, _mm_unpackhi_pd};
+        // SAFETY: SSE2 is part of the x86_64 baseline, so these intrinsics
+        // exist on every x86_64 CPU; they work on registers only.
+        unsafe {
+            let r = _mm_sqrt_pd(_mm_set_pd(b, a));
+            (_mm_cvtsd_f64(r), _mm_cvtsd_f64(_mm_unpackhi_pd(r, r)))
+        }
+    }
+    #[cfg(target_arch = "aarch64")]
+    {
+        use core::arch::aarch64::{vdupq_n_f64, vgetq_lane_f64, vsetq_lane_f64, vsqrtq_f64};
+        // SAFETY: NEON is part of the AArch64 baseline; register-only.
+        unsafe {
+            let r = vsqrtq_f64(vsetq_lane_f64::<1>(b, vdupq_n_f64(a)));
+            (vgetq_lane_f64::<0>(r), vgetq_lane_f64::<1>(r))
+        }
+    }
+    #[cfg(not(any(target_arch = "x86_64", target_arch = "aarch64")))]
+    {
+        (libm::sqrt(a), libm::sqrt(b))
     }
 }
 

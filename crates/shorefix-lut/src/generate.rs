@@ -107,8 +107,34 @@ pub(crate) fn fill_row(camera: &Camera, j: u32, row: &mut [&mut [f32]; 7]) {
 /// The seven values of every pixel of rows `j0`, `j0` + 1, … (one entry of
 /// `rows` a row, as in [`fill_row`]): [`LANES`] rows at a time walked left
 /// to right together with [`Camera::locate_lanes`], each row with its own
-/// [`ScanHint`]; the rows left over one by one.
+/// [`ScanHint`]; the rows left over one by one. On an x86-64 CPU with AVX2
+/// the walk runs compiled for AVX2 (four f64 lanes in one register instead
+/// of two): the same operations, so the same bits.
 pub(crate) fn fill_rows(camera: &Camera, j0: u32, rows: &mut [[&mut [f32]; 7]]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, checked just above.
+        unsafe { fill_rows_avx2(camera, j0, rows) };
+        return;
+    }
+    fill_rows_baseline(camera, j0, rows);
+}
+
+/// [`fill_rows`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn fill_rows_avx2(camera: &Camera, j0: u32, rows: &mut [[&mut [f32]; 7]]) {
+    walk_rows(camera, j0, rows);
+}
+
+/// [`fill_rows`] for the target's baseline instruction set.
+pub(crate) fn fill_rows_baseline(camera: &Camera, j0: u32, rows: &mut [[&mut [f32]; 7]]) {
+    walk_rows(camera, j0, rows);
+}
+
+/// The body of [`fill_rows`], inlined into each instruction-set version.
+#[inline(always)]
+fn walk_rows(camera: &Camera, j0: u32, rows: &mut [[&mut [f32]; 7]]) {
     let mut j = j0;
     let mut groups = rows.chunks_exact_mut(LANES);
     for group in groups.by_ref() {
@@ -193,4 +219,64 @@ pub fn generate_uncertainty_cpu(
         });
     channels.sigma = Some([along, cross]);
     Ok(())
+}
+
+#[cfg(test)]
+#[allow(clippy::expect_used, clippy::panic)]
+mod tests {
+    use super::*;
+
+    /// The seven planes of `camera`'s map made by `fill`, called on groups
+    /// of ten rows.
+    fn map(camera: &Camera, fill: fn(&Camera, u32, &mut [[&mut [f32]; 7]])) -> Vec<Vec<f32>> {
+        let (w, h) = (camera.lens().width as usize, camera.lens().height as usize);
+        let mut planes: Vec<Vec<f32>> = (0..7).map(|_| vec![0.0; w * h]).collect();
+        let mut its: Vec<_> = planes.iter_mut().map(|p| p.chunks_exact_mut(w)).collect();
+        let mut rows = Vec::new();
+        for _ in 0..h {
+            let row: [Option<&mut [f32]>; 7] = std::array::from_fn(|k| its[k].next());
+            rows.push(all_some(row).expect("a row in every plane"));
+        }
+        // Groups of 10 rows: full lane groups and a remainder.
+        for (g, chunk) in rows.chunks_mut(10).enumerate() {
+            fill(camera, (g * 10) as u32, chunk);
+        }
+        drop(rows);
+        planes
+    }
+
+    /// Every instruction-set version of the lanes walk is the row-by-row
+    /// walk (`locate_near`), bit for bit, on a strong lens with refraction
+    /// (sea, sky and the horizon) — on this machine's CPU, so where it has
+    /// AVX2 the AVX2 build is what is checked against the baseline build.
+    #[test]
+    fn lane_walks_are_the_row_walk_bit_for_bit() {
+        let camera = shorefix_config::load_str(
+            "[camera]\nwidth = 321\nheight = 183\nfx = 176.0\nfy = 175.9\ncx = 160.4\ncy = 91.1\n\
+             distortion = [-0.28, 0.09, 0.0006, -0.0004, -0.012]\n\
+             [pose]\ncamera = { lat = 50.7361, lon = -1.9792, h = 248.0 }\nyaw = 215.0\npitch = -4.5\nroll = 0.3\n\
+             [surface]\nheight = 48.2\nrefraction = 0.13\n",
+        )
+        .expect("camera");
+        let rows = map(&camera, |c, j0, rows| {
+            for (k, row) in rows.iter_mut().enumerate() {
+                fill_row(c, j0 + k as u32, row);
+            }
+        });
+        let valid = rows[4].iter().filter(|r| !r.is_nan()).count();
+        assert!(valid > 0 && valid < rows[4].len(), "sea and sky: {valid}");
+        for (name, fill) in [
+            (
+                "dispatched",
+                fill_rows as fn(&Camera, u32, &mut [[&mut [f32]; 7]]),
+            ),
+            ("baseline", fill_rows_baseline),
+        ] {
+            let got = map(&camera, fill);
+            for (c, (a, b)) in got.iter().zip(&rows).enumerate() {
+                let same = a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+                assert!(same, "{name}: plane {c} differs from the row walk");
+            }
+        }
+    }
 }
