@@ -480,17 +480,12 @@ impl Camera {
         // 4. The height refinement (surface::refine_height), safeguarded
         // Newton without its bisection: a lane that would bisect goes scalar.
         let mut lo = [0.0f64; LANES];
-        let mut s = Lanes(core::array::from_fn(|k| {
-            let (st, hk) = (
-                s0.get(k).copied().unwrap_or(0.0),
-                hi.get(k).copied().unwrap_or(0.0),
-            );
-            if st > 0.0 && st < hk {
-                st
-            } else {
-                0.5 * hk
+        let mut s = Lanes(s0);
+        for (sk, &hk) in s.0.iter_mut().zip(&hi) {
+            if !(*sk > 0.0 && *sk < hk) {
+                *sk = 0.5 * hk;
             }
-        }));
+        }
         let mut hit = [false; LANES];
         let zero = Lanes::splat(0.0);
         let (mut p_hit, mut t_hit) = (
@@ -630,17 +625,20 @@ impl Camera {
         let n_t = n_hit.dot(tangent);
         let [a, b, ..] = arc_coeffs(kappa, s_hit);
         let dir_up = d.dot_c(up);
-        let dp = |dd: V3<Lanes>| {
-            let fd = if straight {
-                dd.scale(a)
-            } else {
-                let dq = d.scale(dd.dot_c(up)).add(dd.scale(dir_up));
-                let dn = dq.sub(bend.scale(bend.dot(dq))).scale(inv_q);
-                dd.scale(a).add(dn.scale(b))
-            };
-            fd.sub(tangent.scale(n_hit.dot(fd) / n_t))
+        // dP = F_d δd − P′ (N·F_d δd)/(N·P′) for δd = ∂d/∂u and ∂d/∂v, side by
+        // side (written out: a closure called twice is not inlined into the
+        // AVX2 build).
+        let (fu, fv) = if straight {
+            (du.scale(a), dv.scale(a))
+        } else {
+            let dqu = d.scale(du.dot_c(up)).add(du.scale(dir_up));
+            let dqv = d.scale(dv.dot_c(up)).add(dv.scale(dir_up));
+            let dnu = dqu.sub(bend.scale(bend.dot(dqu))).scale(inv_q);
+            let dnv = dqv.sub(bend.scale(bend.dot(dqv))).scale(inv_q);
+            (du.scale(a).add(dnu.scale(b)), dv.scale(a).add(dnv.scale(b)))
         };
-        let (pu, pv) = (dp(du), dp(dv));
+        let pu = fu.sub(tangent.scale(n_hit.dot(fu) / n_t));
+        let pv = fv.sub(tangent.scale(n_hit.dot(fv) / n_t));
         let dp_dlevel = tangent.div(n_t);
         let (east, north) = (fr.x_axis, fr.y_axis);
         let ju = (pu.dot_c(east), pu.dot_c(north));
@@ -651,15 +649,16 @@ impl Camera {
         let cross = map(-ju.0 * an + ju.1 * ae, abs) + map(-jv.0 * an + jv.1 * ae, abs);
         let range = p_hit.sub(V3::splat(centre)).length();
         let (dl_e, dl_n) = (dp_dlevel.dot_c(east), dp_dlevel.dot_c(north));
-        core::array::from_fn(|k| {
-            if state.get(k) != Some(&Lane::Open) {
-                return None;
+        // A plain loop (not `array::from_fn`, whose closure is not inlined
+        // into the AVX2 build of the caller).
+        let mut out = none;
+        for (k, (o, st)) in out.iter_mut().zip(state.iter_mut()).enumerate() {
+            if *st != Lane::Open {
+                continue;
             }
             if !(at(dist, k) > 0.0) {
-                if let Some(st) = state.get_mut(k) {
-                    *st = Lane::Scalar;
-                }
-                return None;
+                *st = Lane::Scalar;
+                continue;
             }
             let fix = Fix {
                 lat_deg: deg(atan2(at(sp_hit, k), at(cp_hit, k))),
@@ -673,18 +672,17 @@ impl Camera {
                 d_east_d_level: at(dl_e, k),
                 d_north_d_level: at(dl_n, k),
             };
-            if !(fix.footprint_along_m.is_finite()
+            if fix.footprint_along_m.is_finite()
                 && fix.footprint_cross_m.is_finite()
-                && fix.lat_deg.is_finite())
+                && fix.lat_deg.is_finite()
             {
+                *o = Some(fix);
+            } else {
                 // locate_near reports this as NoConvergence; let it.
-                if let Some(st) = state.get_mut(k) {
-                    *st = Lane::Scalar;
-                }
-                return None;
+                *st = Lane::Scalar;
             }
-            Some(fix)
-        })
+        }
+        out
     }
 }
 

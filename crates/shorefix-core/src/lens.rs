@@ -119,6 +119,7 @@ pub struct ScanHint {
 impl ScanHint {
     /// The predicted undistorted (x, y) of pixel (u, v) (see
     /// [`Lens::undistort_scan`]), or `None` for a cold start.
+    #[inline]
     pub(crate) fn start(&self, u: f64, v: f64) -> Option<(f64, f64)> {
         let (u1, v1, b) = self.last.as_ref()?;
         let (du, dv) = (u - u1, v - v1);
@@ -140,6 +141,7 @@ impl ScanHint {
 
     /// Moves the hint on to pixel (u, v) and its solution (`None`: the next
     /// pixel starts cold).
+    #[inline]
     pub(crate) fn push(&mut self, u: f64, v: f64, found: Option<Undistorted>) {
         match found {
             Some(n) => {
