@@ -18,13 +18,31 @@ use shorefix_core::{
 fn with(f: impl FnOnce(&mut CameraConfig)) -> CameraConfig {
     let mut c = support::gdynia_config();
     c.lens.width = 160;
-    c.lens.height = 90;
+    c.lens.height = 92;
     c.lens.fx = 190.0;
     c.lens.fy = 189.5;
     c.lens.cx = 80.3;
     c.lens.cy = 44.9;
     f(&mut c);
     c
+}
+
+/// A strong lens with k = 0.13 on an explicit pose at (lat, lon, h) with
+/// [yaw, pitch, roll] in degrees, over water at `height` metres.
+fn explicit(lat: f64, lon: f64, h: f64, [yaw, pitch, roll]: [f64; 3], height: f64) -> CameraConfig {
+    with(|c| {
+        c.lens.distortion = Distortion([-0.28, 0.09, 0.0006, -0.0004, -0.012, 0.0, 0.0, 0.0]);
+        c.surface.refraction = 0.13;
+        c.pose = Pose {
+            camera: Geodetic::new(lat, lon, h),
+            attitude: Attitude::Explicit {
+                yaw_deg: yaw,
+                pitch_deg: pitch,
+                roll_deg: roll,
+            },
+        };
+        c.surface.height_m = Some(height);
+    })
 }
 
 fn cameras() -> Vec<(&'static str, Camera)> {
@@ -63,51 +81,15 @@ fn cameras() -> Vec<(&'static str, Camera)> {
         ),
         (
             "looking down",
-            with(|c| {
-                c.lens.distortion = strong;
-                c.surface.refraction = 0.13;
-                c.pose = Pose {
-                    camera: Geodetic::new(54.5330, 18.5630, 250.0),
-                    attitude: Attitude::Explicit {
-                        yaw_deg: 40.0,
-                        pitch_deg: -80.0,
-                        roll_deg: 3.0,
-                    },
-                };
-                c.surface.height_m = Some(31.4);
-            }),
+            explicit(54.5330, 18.5630, 250.0, [40.0, -80.0, 3.0], 31.4),
         ),
         (
             "antimeridian",
-            with(|c| {
-                c.lens.distortion = strong;
-                c.surface.refraction = 0.13;
-                c.pose = Pose {
-                    camera: Geodetic::new(-16.78, 179.995, 180.0),
-                    attitude: Attitude::Explicit {
-                        yaw_deg: 95.0,
-                        pitch_deg: -3.0,
-                        roll_deg: 0.0,
-                    },
-                };
-                c.surface.height_m = Some(0.0);
-            }),
+            explicit(-16.78, 179.995, 180.0, [95.0, -3.0, 0.0], 0.0),
         ),
         (
             "70 N",
-            with(|c| {
-                c.lens.distortion = strong;
-                c.surface.refraction = 0.13;
-                c.pose = Pose {
-                    camera: Geodetic::new(70.0, 23.7, 120.0),
-                    attitude: Attitude::Explicit {
-                        yaw_deg: 300.0,
-                        pitch_deg: -2.0,
-                        roll_deg: -1.0,
-                    },
-                };
-                c.surface.height_m = Some(20.0);
-            }),
+            explicit(70.0, 23.7, 120.0, [300.0, -2.0, -1.0], 20.0),
         ),
     ];
     configs
