@@ -2,16 +2,17 @@
 //! pipeline of [`Camera::locate_near`] (SPEC §2) over [`LANES`] pixels side
 //! by side in [`Lanes`], so that the compiler puts them in the CPU's vector
 //! registers (two f64 in an SSE2 or NEON register, the baseline of x86-64
-//! and AArch64) for the chains of square roots and divisions that bound a
-//! pixel's time: the lookup-map generator's walk (four map rows at one
-//! columns), measured in BENCHMARKS.md; the lookup-map generator compiles
-//! the same code once more for AVX2 (one register a value) and picks it at
-//! run time where the CPU has it.
+//! and AArch64; a value of four lanes is two of them) for the chains of
+//! square roots and divisions that bound a pixel's time. The lookup-map
+//! generator walks four map rows at one column at a time this way, and
+//! compiles the same code once more for AVX2 (one register a value), picked
+//! at run time where the CPU has it; the speed-ups are in BENCHMARKS.md.
 //!
 //! The formulas are the core's own, written once over [`Real`]
 //! ([`Distortion::apply_t`](crate::lens::Distortion::apply_t), the Bowring
-//! step of [`Ellipsoid`](crate::Ellipsoid), the arc's series); the glue between them repeats
-//! `locate_near`'s operations in its order. Every pixel is either finished
+//! step of [`Ellipsoid`](crate::Ellipsoid), the arc's series); the glue
+//! between them repeats `locate_near`'s operations in its order. Every
+//! pixel is either finished
 //! here on the common path — warm distortion inverse, a clear verdict from
 //! the effective-radius quadratic, a height refinement that converges
 //! within [`REFINE_STEPS`] Newton steps — or handed, whole, to
