@@ -9,7 +9,7 @@
 //!   atan(y/x) is taken as atan2.
 //! - **[Bowring 1976]** B. R. Bowring, *Transformation from spatial to
 //!   geographical coordinates*, Survey Review 23(181), 323–327. Paper eq. 11.
-//! - **[OpenCV]** OpenCV camera calibration and 3D reconstruction module:
+//! - **\[OpenCV\]** OpenCV camera calibration and 3D reconstruction module:
 //!   the pinhole + Brown–Conrady + rational distortion model, coefficient order
 //!   k1 k2 p1 p2 k3 k4 k5 k6.
 //! - **[Karney 2011]** C. F. F. Karney, GeographicLib `Geocentric` — the
