@@ -340,6 +340,7 @@ impl Camera {
         let mut y = Lanes(start.map(|s| s.1));
         let mut done = [false; LANES];
         let mut jac = [[Lanes::splat(0.0); 2]; 2];
+        let affine = lens.affine_jacobian();
         for _ in 0..=UNDISTORT_STEPS {
             let ((fx_, fy_), j, den) = lens.distortion.apply_t(x, y);
             let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
@@ -360,18 +361,24 @@ impl Camera {
                     }
                 }
             }
-            let id = 1.0 / det;
-            let inv = [[j[1][1] * id, -j[0][1] * id], [-j[1][0] * id, j[0][0] * id]];
-            let jnew = crate::lens::mul2(inv, lens.affine_jacobian());
-            for (r, rn) in jac.iter_mut().zip(jnew) {
-                for (c, cn) in r.iter_mut().zip(rn) {
-                    *c = Lanes::select(converged, cn, *c);
+            // 1/det serves both the converged lanes' Jacobian and the others'
+            // Newton step (Lens::newton computes the same quotient for each).
+            let inv_det = 1.0 / det;
+            if converged.contains(&true) {
+                let inv = [
+                    [j[1][1] * inv_det, -j[0][1] * inv_det],
+                    [-j[1][0] * inv_det, j[0][0] * inv_det],
+                ];
+                let jnew = crate::lens::mul2(inv, affine);
+                for (r, rn) in jac.iter_mut().zip(jnew) {
+                    for (c, cn) in r.iter_mut().zip(rn) {
+                        *c = Lanes::select(converged, cn, *c);
+                    }
                 }
             }
             if state.iter().zip(&done).all(|(s, d)| *s != Lane::Open || *d) {
                 break;
             }
-            let inv_det = 1.0 / det;
             let nx = x - (j[1][1] * ex - j[0][1] * ey) * inv_det;
             let ny = y - (-j[1][0] * ex + j[0][0] * ey) * inv_det;
             x = Lanes::select(done, x, nx);

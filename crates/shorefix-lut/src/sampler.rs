@@ -457,15 +457,16 @@ impl Lut {
                 lerp(top, bottom, tv)
             };
             let ([east_m, north_m], [range_m, footprint_along_m]) = (ch(0), ch(2));
-            let last = |c: &Cell| [f64::from(c[4]), 0.0];
-            let top = lerp(last(c00), last(c01), tu);
-            let bottom = lerp(last(c10), last(c11), tu);
+            // The fifth channel alone.
+            let lerp1 = |a: f64, b: f64, t: f64| a + t * (b - a);
+            let top = lerp1(f64::from(c00[4]), f64::from(c01[4]), tu);
+            let bottom = lerp1(f64::from(c10[4]), f64::from(c11[4]), tu);
             return Ok(LocalSample {
                 east_m,
                 north_m,
                 range_m,
                 footprint_along_m,
-                footprint_cross_m: lerp(top, bottom, tv)[0],
+                footprint_cross_m: lerp1(top, bottom, tv),
             });
         }
         sample_near_nan([c00, c01, c10, c11], tu, tv)
