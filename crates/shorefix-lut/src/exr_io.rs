@@ -609,9 +609,12 @@ fn sorted_planes(channels: &Channels) -> Vec<&[f32]> {
 /// zlib level for ZIP blocks: level 1 (zlib-rs's `deflate_quick`) is ~4×
 /// faster than miniz level 4 here and the map grows by about a tenth.
 const ZIP_LEVEL: i32 = 1;
-/// Output room beyond `compress_bound` for the flush between a block's two
-/// deflate segments.
-const ZLIB_SLACK: usize = 64;
+/// Output room beyond `compress_bound` for each deflate segment of a block
+/// (the end of a block, a stored block's header, byte alignment).
+const ZLIB_SLACK_PER_RUN: usize = 16;
+/// A row segment is deflated when at least one byte in this many repeats
+/// ([`worth_deflating`]).
+const REPEATS_TO_DEFLATE: usize = 8;
 
 /// Rows of the planes (in file order, row width) → one chunk's bytes.
 type BlockEncoder =
@@ -777,6 +780,11 @@ fn raw_rows(
 /// the little-endian samples; then OpenEXR's predictor (bytes split into
 /// even/odd halves, then byte deltas + 128) and zlib. Stored raw when
 /// compression does not shrink it, as OpenEXR requires.
+///
+/// The predictor output is taken in segments — one row of one channel in
+/// one half — and the zlib stream has one deflate segment per run of them
+/// that [`worth_deflating`] treats alike: the repetitive ones deflated at
+/// [`ZIP_LEVEL`], the noise-like ones stored.
 fn zip_block(
     planes: &[&[f32]],
     w: usize,
@@ -801,12 +809,17 @@ fn zip_block(
         _ => 0,
     };
     let half = n / 2;
+    let segments = rows.len() * planes.len();
     let mut t = vec![0u8; n];
-    let mut finite = 0usize;
+    // Per segment, in stream order (the even half's, then the odd half's):
+    // deflate it (else store it).
+    let mut deflate = vec![false; 2 * segments];
     {
         let (even, odd) = t.split_at_mut(half);
+        let (deflate_even, deflate_odd) = deflate.split_at_mut(segments);
         let (mut prev_even, mut prev_odd) = (128u8, last_b2);
         let mut at = 0;
+        let mut s = 0;
         for y in rows.clone() {
             for p in planes {
                 let row = row_of(p, w, y)?;
@@ -816,43 +829,63 @@ fn zip_block(
                     .zip(e.chunks_exact_mut(2))
                     .zip(o.chunks_exact_mut(2))
                 {
-                    finite += usize::from(x.is_finite());
                     let [b0, b1, b2, b3] = x.to_le_bytes();
                     let delta = |b: u8, before: u8| b.wrapping_sub(before).wrapping_add(128);
                     e.copy_from_slice(&[delta(b0, prev_even), delta(b2, b0)]);
                     o.copy_from_slice(&[delta(b1, prev_odd), delta(b3, b1)]);
                     (prev_even, prev_odd) = (b2, b3);
                 }
+                if let (Some(de), Some(dodd)) = (deflate_even.get_mut(s), deflate_odd.get_mut(s)) {
+                    *de = worth_deflating(e);
+                    *dodd = worth_deflating(o);
+                }
                 at += 2 * w;
+                s += 1;
             }
         }
     }
-    // One zlib stream, two deflate segments: the even half (the low byte
-    // and the low mantissa byte of every sample) stored when most samples
-    // of the block are numbers — their deltas are close to noise, and
-    // level 1 shrinks them by about an eighth at three fifths of the
-    // deflate time — else deflated like the odd half (sign, exponent, high
-    // mantissa: there deflate pays).
-    let store_low = 2 * finite >= n / 4;
-    let mut out = vec![0u8; zlib_rs::compress_bound(n) + ZLIB_SLACK];
     let zlib_error =
         |e: &dyn std::fmt::Debug| exr::error::Error::Invalid(format!("zlib: {e:?}").into());
-    let (even, odd) = t.split_at(half);
-    let mut z = zlib_rs::Deflate::new(if store_low { 0 } else { ZIP_LEVEL }, true, 15);
-    z.compress(even, &mut out, zlib_rs::DeflateFlush::Block)
-        .map_err(|e| zlib_error(&e))?;
-    if store_low {
-        z.set_level(ZIP_LEVEL).map_err(|e| zlib_error(&e))?;
-    }
-    let used = usize::try_from(z.total_out()).map_err(|e| zlib_error(&e))?;
-    let rest = out
-        .get_mut(used..)
-        .ok_or_else(|| zlib_error(&"output buffer"))?;
-    let status = z
-        .compress(odd, rest, zlib_rs::DeflateFlush::Finish)
-        .map_err(|e| zlib_error(&e))?;
-    if status != zlib_rs::Status::StreamEnd {
-        return Err(zlib_error(&status));
+    let segment = 2 * w;
+    let runs = 1 + deflate.windows(2).filter(|p| p[0] != p[1]).count();
+    let mut out = vec![0u8; zlib_rs::compress_bound(n) + ZLIB_SLACK_PER_RUN * runs];
+    let level = |d: bool| if d { ZIP_LEVEL } else { 0 };
+    let mut z = zlib_rs::Deflate::new(level(deflate.first() == Some(&true)), true, 15);
+    let mut current = deflate.first().copied();
+    let mut k = 0;
+    loop {
+        let d = deflate.get(k).copied();
+        let end = deflate
+            .iter()
+            .skip(k)
+            .position(|&x| Some(x) != d)
+            .map_or(deflate.len(), |m| k + m);
+        if d != current {
+            z.set_level(level(d == Some(true)))
+                .map_err(|e| zlib_error(&e))?;
+            current = d;
+        }
+        let last = end >= deflate.len();
+        let input = t
+            .get(k * segment..if last { n } else { end * segment })
+            .ok_or_else(|| zlib_error(&"segment"))?;
+        let used = usize::try_from(z.total_out()).map_err(|e| zlib_error(&e))?;
+        let rest = out
+            .get_mut(used..)
+            .ok_or_else(|| zlib_error(&"output buffer"))?;
+        let flush = if last {
+            zlib_rs::DeflateFlush::Finish
+        } else {
+            zlib_rs::DeflateFlush::Block
+        };
+        let status = z.compress(input, rest, flush).map_err(|e| zlib_error(&e))?;
+        if last {
+            if status != zlib_rs::Status::StreamEnd {
+                return Err(zlib_error(&status));
+            }
+            break;
+        }
+        k = end;
     }
     let len = usize::try_from(z.total_out()).map_err(|e| zlib_error(&e))?;
     if len < n {
@@ -862,6 +895,26 @@ fn zip_block(
         // Incompressible: OpenEXR stores the raw samples.
         raw_rows(planes, w, rows, true)
     }
+}
+
+/// Whether a segment of predictor output — one row of one channel in one
+/// half of a block — is deflated rather than stored: when at least one in
+/// [`REPEATS_TO_DEFLATE`] of its bytes equals the byte two before (the same
+/// delta in the same byte of the previous sample).
+///
+/// The precise channels' low bytes are noise and their high bytes a slow
+/// drift: level 1 saves 1–17 % of such a row at ~10 ns a byte (measured on
+/// the `cliff200` 4K map), and one byte in 200 repeats. Rows of a channel
+/// that hardly changes from pixel to pixel (latitude quantised to f32, the
+/// NaN of the sky) repeat in most bytes and deflate to a few per cent.
+#[inline]
+fn worth_deflating(segment: &[u8]) -> bool {
+    let repeats = segment
+        .iter()
+        .zip(segment.iter().skip(2))
+        .map(|(a, b)| usize::from(a == b))
+        .sum::<usize>();
+    repeats * REPEATS_TO_DEFLATE >= segment.len()
 }
 
 fn exr_message(e: &exr::error::Error) -> String {
@@ -1233,6 +1286,48 @@ mod tests {
             |_meta, chunks| write_block_stream(chunks, 0, count, 16, make, &mut |n| seen.push(n)),
         );
         (r, seen)
+    }
+
+    /// A block whose rows alternate between noise (stored), constants and
+    /// NaN (deflated) in every pattern inflates, through OpenEXR's inverse
+    /// predictor, to its samples, and is smaller than them.
+    #[test]
+    fn zip_blocks_mixing_stored_and_deflated_rows_decode_to_the_samples() {
+        let (w, rows) = (97usize, 16usize);
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut noise = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            f32::from_bits(0x3f80_0000 | (seed as u32 & 0x007f_ffff)) * 1000.0
+        };
+        let planes: Vec<Vec<f32>> = (0..7)
+            .map(|k| {
+                (0..w * rows)
+                    .map(|i| match (k + i / w) % 3 {
+                        0 => noise(),
+                        1 => 54.25,
+                        _ => f32::NAN,
+                    })
+                    .collect()
+            })
+            .collect();
+        let refs: Vec<&[f32]> = planes.iter().map(Vec::as_slice).collect();
+        let block = zip_block(&refs, w, 0..rows).expect("block");
+        let raw = raw_rows(&refs, w, 0..rows, true).expect("raw");
+        assert!(block.len() < raw.len() * 3 / 4, "{} of {}", block.len(), raw.len());
+        let mut t = vec![0u8; raw.len()];
+        let (got, rc) =
+            zlib_rs::decompress_slice(&mut t, &block, zlib_rs::InflateConfig::default());
+        assert_eq!((rc, got.len()), (zlib_rs::ReturnCode::Ok, raw.len()));
+        for i in 1..t.len() {
+            t[i] = t[i].wrapping_add(t[i - 1]).wrapping_sub(128);
+        }
+        let half = t.len() / 2;
+        let bytes: Vec<u8> = (0..raw.len())
+            .map(|i| t[if i % 2 == 0 { i / 2 } else { half + i / 2 }])
+            .collect();
+        assert!(bytes == raw, "the block does not decode to its samples");
     }
 
     #[test]
