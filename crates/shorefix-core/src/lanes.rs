@@ -18,6 +18,13 @@
 //! within [`REFINE_STEPS`] Newton steps — or handed, whole, to
 //! `locate_near` itself. Either way the answer is `locate_near`'s, bit for
 //! bit (`tests/lanes.rs` checks every pixel of whole frames).
+//!
+//! [`Camera::locate_lanes_local`] is the lookup map's variant: the same
+//! path, but a crossing is taken from the Newton step itself once the step's
+//! own error bound is below the height tolerance (one height evaluation a
+//! pixel instead of two), and no geodetic position is made — a map stores
+//! latitude and longitude in f32 and gets them from east/north. Its answers
+//! are `locate_near`'s to the refinement's tolerance, not bit for bit.
 
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -36,8 +43,39 @@ pub const LANES: usize = 4;
 /// is handed to [`Camera::locate_near`] (a warm start needs zero or one).
 const UNDISTORT_STEPS: usize = 3;
 /// Height evaluations of the crossing tried side by side (two on the
-/// common path: the start and one Newton step).
+/// common path: the start and one Newton step; one for
+/// [`Camera::locate_lanes_local`]).
 pub const REFINE_STEPS: usize = 3;
+
+/// A pixel's fix in the camera's ENU frame alone ([`Camera::locate_lanes_local`]):
+/// everything a lookup map stores of it (SPEC §4) but its f32 latitude
+/// and longitude, which a map gets from east/north and the frame origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LocalFix {
+    /// East of the frame origin, metres.
+    pub east_m: f64,
+    /// North of the frame origin, metres.
+    pub north_m: f64,
+    /// Straight-line distance from the camera, metres.
+    pub range_m: f64,
+    /// The pixel's extent along the line of sight, metres.
+    pub footprint_along_m: f64,
+    /// The pixel's extent across the line of sight, metres.
+    pub footprint_cross_m: f64,
+}
+
+impl From<Fix> for LocalFix {
+    #[inline(always)]
+    fn from(f: Fix) -> Self {
+        LocalFix {
+            east_m: f.east_m,
+            north_m: f.north_m,
+            range_m: f.range_m,
+            footprint_along_m: f.footprint_along_m,
+            footprint_cross_m: f.footprint_cross_m,
+        }
+    }
+}
 
 /// [`LANES`] f64 values operated on together, lane by lane.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -268,9 +306,45 @@ impl Camera {
         v: [f64; LANES],
         hints: &mut [ScanHint; LANES],
     ) -> [Result<Fix, LocateError>; LANES] {
+        self.lanes::<false>(u, v, hints)
+    }
+
+    /// [`Camera::locate_lanes`] for a lookup map: the fixes in the ENU frame
+    /// alone, with a crossing taken from a Newton step of the height
+    /// refinement once that step's error bound is below
+    /// [`HEIGHT_TOL_M`](crate::surface::HEIGHT_TOL_M) — the Taylor remainder
+    /// |g(s₁)| ≤ ½ max|g″| (g/g′)² of the height g along the ray, with
+    /// |g″| ≤ 1/(b²/a + h) + |κ| (the surface's sharpest curvature plus the
+    /// ray's), taken twice over — instead of from a second height
+    /// evaluation. So the crossing meets the surface to the same tolerance as
+    /// [`Camera::locate_near`]'s, and differs from it by at most that
+    /// tolerance over the grazing angle's sine along the ray; pixels off the
+    /// common path are `locate_near`'s own. The hints move on as
+    /// `locate_lanes` moves them.
+    #[inline(always)]
+    pub fn locate_lanes_local(
+        &self,
+        u: [f64; LANES],
+        v: [f64; LANES],
+        hints: &mut [ScanHint; LANES],
+    ) -> [Result<LocalFix, LocateError>; LANES] {
+        self.lanes::<true>(u, v, hints)
+            .map(|r| r.map(LocalFix::from))
+    }
+
+    /// [`Camera::locate_lanes`] (`LOCAL` false) or the fixes of
+    /// [`Camera::locate_lanes_local`] (`LOCAL` true: latitude, longitude and
+    /// height of the common path's fixes are not computed and hold NaN).
+    #[inline(always)]
+    fn lanes<const LOCAL: bool>(
+        &self,
+        u: [f64; LANES],
+        v: [f64; LANES],
+        hints: &mut [ScanHint; LANES],
+    ) -> [Result<Fix, LocateError>; LANES] {
         let mut state = [Lane::Open; LANES];
         let mut und = [None; LANES];
-        let found = self.lanes_common(u, v, hints, &mut state, &mut und);
+        let found = self.lanes_common::<LOCAL>(u, v, hints, &mut state, &mut und);
         let mut out = [Err(LocateError::AboveHorizon); LANES];
         let lanes = out.iter_mut().zip(state).zip(hints.iter_mut());
         for (k, ((o, s), hint)) in lanes.enumerate() {
@@ -292,12 +366,13 @@ impl Camera {
         out
     }
 
-    /// The common path of [`Camera::locate_lanes`]: the fixes of the lanes
-    /// left [`Lane::Open`]; `state` marks the others, and `und` gets the
+    /// The common path of [`Camera::locate_lanes`] (`LOCAL`: of
+    /// [`Camera::locate_lanes_local`]): the fixes of the lanes left
+    /// [`Lane::Open`]; `state` marks the others, and `und` gets the
     /// distortion inverse of the lanes finished here (open and sky), with
     /// which the caller moves their hints on.
     #[inline(always)]
-    fn lanes_common(
+    fn lanes_common<const LOCAL: bool>(
         &self,
         u: [f64; LANES],
         v: [f64; LANES],
@@ -519,6 +594,8 @@ impl Camera {
             },
         );
         let mut s_hit = zero;
+        // The bound of |g″| for a crossing taken from a Newton step (LOCAL).
+        let g2_max = 1.0 / (ell.b() * ell.b() / ell.a() + height) + abs(kappa);
         for _ in 0..REFINE_STEPS {
             let c = arc_coeffs(kappa, s);
             let [a, b, a1, b1, ..] = c;
@@ -550,8 +627,10 @@ impl Camera {
             let gp = normal.dot(tangent);
             let next = s - g / gp;
             let mut landed = [false; LANES];
-            for (k, (st, (hk, (lk, lnd)))) in state
+            let mut stepped = [false; LANES];
+            for (k, ((st, stp), (hk, (lk, lnd)))) in state
                 .iter_mut()
+                .zip(stepped.iter_mut())
                 .zip(hi.iter_mut().zip(lo.iter_mut().zip(landed.iter_mut())))
                 .enumerate()
             {
@@ -578,9 +657,31 @@ impl Camera {
                 let bracketed = at(gp, k) < 0.0 && nk > *lk && nk < *hk;
                 if !(bracketed && *hk - *lk > 1e-12 * *hk) {
                     *st = Lane::Scalar;
+                } else if LOCAL {
+                    let step = gk / at(gp, k);
+                    // |g(next)| ≤ ½ g2_max step², taken twice over; the
+                    // series must hold at next as it did at s.
+                    *stp = g2_max * step * step <= HEIGHT_TOL_M
+                        && (straight || abs(kappa * nk) < crate::surface::SERIES_MAX_ANGLE);
                 }
             }
-            s_hit = Lanes::select(landed, s, s_hit);
+            // A lane that stepped onto the surface ends at next, with the
+            // normal carried there from s (normal_stepped) and its point and
+            // tangent made at next below.
+            s_hit = Lanes::select(stepped, next, Lanes::select(landed, s, s_hit));
+            let normal = if LOCAL {
+                let moved = normal_stepped(&ell, normal, (sp, cp, sl, cl), tangent, next - s);
+                V3 {
+                    x: Lanes::select(stepped, moved.x, normal.x),
+                    y: Lanes::select(stepped, moved.y, normal.y),
+                    z: Lanes::select(stepped, moved.z, normal.z),
+                }
+            } else {
+                normal
+            };
+            for (l, st) in landed.iter_mut().zip(stepped) {
+                *l |= st;
+            }
             p_hit = V3 {
                 x: Lanes::select(landed, p.x, p_hit.x),
                 y: Lanes::select(landed, p.y, p_hit.y),
@@ -620,6 +721,12 @@ impl Camera {
             return none;
         }
 
+        if LOCAL {
+            let [a, b, a1, b1, ..] = arc_coeffs(kappa, s_hit);
+            p_hit = V3::splat(centre).add(d.scale(a)).add(bend.scale(b));
+            t_hit = d.scale(a1).add(bend.scale(b1));
+        }
+
         // 5. The fix (Camera::locate_near).
         let frame = self.frame();
         let fr = frame.rotation;
@@ -657,6 +764,14 @@ impl Camera {
         let cross = map(-ju.0 * an + ju.1 * ae, abs) + map(-jv.0 * an + jv.1 * ae, abs);
         let range = p_hit.sub(V3::splat(centre)).length();
         let (dl_e, dl_n) = (dp_dlevel.dot_c(east), dp_dlevel.dot_c(north));
+        // Made here, side by side: left to the compiler, the lane loop below
+        // (no calls in it for LOCAL) would get them computed lane by lane.
+        let made = [enu.x, enu.y, range, along, cross, dist, dl_e, dl_n];
+        let [enu_x, enu_y, range, along, cross, dist, dl_e, dl_n] = if LOCAL {
+            core::hint::black_box(made)
+        } else {
+            made
+        };
         // A plain loop (not `array::from_fn`, whose closure is not inlined
         // into the AVX2 build of the caller).
         let mut out = none;
@@ -668,13 +783,22 @@ impl Camera {
                 *st = Lane::Scalar;
                 continue;
             }
+            let (lat_deg, lon_deg, h_m) = if LOCAL {
+                (f64::NAN, f64::NAN, f64::NAN)
+            } else {
+                (
+                    deg(atan2(at(sp_hit, k), at(cp_hit, k))),
+                    wrap_lon_deg(deg(atan2(at(p_hit.y, k), at(p_hit.x, k)))),
+                    at(h_hit, k),
+                )
+            };
             let fix = Fix {
-                lat_deg: deg(atan2(at(sp_hit, k), at(cp_hit, k))),
-                lon_deg: wrap_lon_deg(deg(atan2(at(p_hit.y, k), at(p_hit.x, k)))),
-                h_m: at(h_hit, k),
+                lat_deg,
+                lon_deg,
+                h_m,
                 range_m: at(range, k),
-                east_m: at(enu.x, k),
-                north_m: at(enu.y, k),
+                east_m: at(enu_x, k),
+                north_m: at(enu_y, k),
                 footprint_along_m: at(along, k),
                 footprint_cross_m: at(cross, k),
                 d_east_d_level: at(dl_e, k),
@@ -682,7 +806,7 @@ impl Camera {
             };
             if fix.footprint_along_m.is_finite()
                 && fix.footprint_cross_m.is_finite()
-                && fix.lat_deg.is_finite()
+                && (LOCAL || fix.lat_deg.is_finite())
             {
                 *o = Some(fix);
             } else {
@@ -692,6 +816,44 @@ impl Camera {
         }
         out
     }
+}
+
+/// The surface normal at P + t Δs from the normal `n` at P, whose geodetic
+/// latitude and longitude have sines and cosines `(sp, cp, sl, cl)`, for a
+/// step `ds` (metres) along the unit tangent `t`, to first order:
+/// dN = n̂ (t·n̂) Δs / (M + h) + ê (t·ê) Δs / (N + h) with ê = (−sin λ, cos λ, 0)
+/// and n̂ = (−sin φ cos λ, −sin φ sin λ, cos φ) the east and north directions
+/// and M, N the meridian and prime-vertical radii of curvature, here from
+/// W = √(1 − e² sin² φ) by its series (the step is below a metre, so the
+/// neglected terms are below 1e-13 rad; the height of the surface is left
+/// out of the radii, a relative 1e-5 of a correction that is itself ~1e-7).
+#[inline(always)]
+fn normal_stepped(
+    ell: &crate::Ellipsoid,
+    n: V3<Lanes>,
+    (sp, cp, sl, cl): (Lanes, Lanes, Lanes, Lanes),
+    t: V3<Lanes>,
+    ds: Lanes,
+) -> V3<Lanes> {
+    let e2 = ell.e2();
+    let q = sp * sp * e2;
+    // W ≈ 1 − q/2 − q²/8 − q³/16 (q ≤ e² < 0.0067: the next term is < 1e-11).
+    let w = 1.0 - q * (0.5 + q * (0.125 + q * 0.0625));
+    let inv_n = w * (1.0 / ell.a());
+    let inv_m = w * w * w * (1.0 / (ell.a() * (1.0 - e2)));
+    let north = V3 {
+        x: -(sp * cl),
+        y: -(sp * sl),
+        z: cp,
+    };
+    let east = V3 {
+        x: -sl,
+        y: cl,
+        z: Lanes::splat(0.0),
+    };
+    let kn = north.dot(t) * inv_m * ds;
+    let ke = east.dot(t) * inv_n * ds;
+    n.add(north.scale(kn)).add(east.scale(ke))
 }
 
 /// [`crate::surface::Path`]'s (α, β, α′, β′, α″, β″) at arc lengths `s`:
@@ -758,7 +920,7 @@ mod tests {
                 let u = [f64::from(i); LANES];
                 let mut state = [Lane::Open; LANES];
                 let mut und = [None; LANES];
-                let found = cam.lanes_common(u, v, &hints, &mut state, &mut und);
+                let found = cam.lanes_common::<false>(u, v, &hints, &mut state, &mut und);
                 for (s, f) in state.iter().zip(found) {
                     match (s, f) {
                         (Lane::Open, Some(_)) => sea += 1,

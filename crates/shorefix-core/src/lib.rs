@@ -70,7 +70,7 @@ pub use ellipsoid::{Ellipsoid, Geodetic};
 pub use error::{ConfigError, ConfigErrorKind, LocateError, ProjectError};
 pub use frame::{Enu, Normal};
 pub use glam::{DMat3, DVec3};
-pub use lanes::{Lanes, LANES};
+pub use lanes::{Lanes, LocalFix, LANES};
 pub use lens::{Distortion, Lens};
 pub use pose::{Attitude, Pose};
 pub use surface::{Path, Surface, SurfaceModel};

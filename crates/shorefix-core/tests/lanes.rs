@@ -155,6 +155,62 @@ fn lanes_are_locate_near_bit_for_bit_over_whole_frames() {
     }
 }
 
+/// `Camera::locate_lanes_local` over the same frames: the same pixels on
+/// the water (and the same errors elsewhere), each within a millionth of its
+/// along-range footprint of `locate_near`'s crossing (both meet the surface
+/// to 1e-7 m in height; along the ray that is 1e-7 m over the grazing
+/// angle's sine, which the footprint grows with), footprints to 1e-6
+/// relative.
+#[test]
+fn local_lanes_are_locate_near_to_the_refinements_tolerance_over_whole_frames() {
+    for (name, cam) in cameras() {
+        let (w, h) = (cam.lens().width, cam.lens().height);
+        let (mut sea, mut worst) = (0u32, 0.0f64);
+        for j0 in (0..h - LANES as u32 + 1).step_by(LANES) {
+            let mut lanes = [ScanHint::default(); LANES];
+            let mut rows = [ScanHint::default(); LANES];
+            let v: [f64; LANES] = std::array::from_fn(|k| f64::from(j0) + k as f64);
+            for i in 0..w {
+                let u = [f64::from(i); LANES];
+                let got = cam.locate_lanes_local(u, v, &mut lanes);
+                for (k, (g, hint)) in got.iter().zip(rows.iter_mut()).enumerate() {
+                    let want = cam.locate_near(u[k], v[k], hint);
+                    match (g, &want) {
+                        (Ok(a), Ok(b)) => {
+                            sea += 1;
+                            let along = b.footprint_along_m;
+                            for (what, x, y, tol) in [
+                                ("east", a.east_m, b.east_m, 1e-6 * along + 1e-9),
+                                ("north", a.north_m, b.north_m, 1e-6 * along + 1e-9),
+                                ("range", a.range_m, b.range_m, 1e-6 * along + 1e-9),
+                                ("along", a.footprint_along_m, along, 1e-6 * along),
+                                (
+                                    "cross",
+                                    a.footprint_cross_m,
+                                    b.footprint_cross_m,
+                                    1e-6 * b.footprint_cross_m,
+                                ),
+                            ] {
+                                assert!(
+                                    (x - y).abs() <= tol,
+                                    "{name} ({}, {}) {what}: {x} vs {y}",
+                                    u[k],
+                                    v[k]
+                                );
+                            }
+                            worst = worst.max((a.east_m - b.east_m).hypot(a.north_m - b.north_m));
+                        }
+                        (Err(a), Err(b)) => assert_eq!(a, b, "{name} ({}, {})", u[k], v[k]),
+                        _ => panic!("{name} ({}, {}): lanes {g:?}, row {want:?}", u[k], v[k]),
+                    }
+                }
+            }
+        }
+        eprintln!("{name}: {sea} on the water, worst horizontal difference {worst:.2e} m");
+        assert!(sea > 0, "{name}: no pixel reached the water");
+    }
+}
+
 #[test]
 fn lanes_take_bad_pixels_one_by_one() {
     let (_, cam) = cameras().into_iter().next().expect("a camera");
@@ -167,6 +223,10 @@ fn lanes_take_bad_pixels_one_by_one() {
     let mut v = [60.0; LANES];
     u[LANES - 1] = f64::NAN;
     v[0] = f64::INFINITY;
+    let mut local_hints = hints;
+    let local = cam.locate_lanes_local(u, v, &mut local_hints);
+    assert_eq!(local[0].err(), Some(LocateError::NotFinite));
+    assert_eq!(local[LANES - 1].err(), Some(LocateError::NotFinite));
     let got = cam.locate_lanes(u, v, &mut hints);
     assert_eq!(got[0].err(), Some(LocateError::NotFinite));
     assert_eq!(got[LANES - 1].err(), Some(LocateError::NotFinite));
@@ -174,5 +234,7 @@ fn lanes_take_bad_pixels_one_by_one() {
         let want = cam.locate(u[k], v[k]).expect("a sea pixel");
         let g = g.as_ref().expect("the good lane");
         assert!((g.east_m - want.east_m).abs() < 1e-6, "lane {k}");
+        let l = local[k].as_ref().expect("the good local lane");
+        assert!((l.east_m - want.east_m).abs() < 1e-6, "local lane {k}");
     }
 }

@@ -419,6 +419,7 @@ pub fn write_cpu_exr(
         .unwrap_or(4);
     // Valid pixels, smallest and largest range, over the blocks made.
     let stats = std::sync::Mutex::new((0u64, f32::INFINITY, f32::NEG_INFINITY));
+    let walk = crate::generate::MapWalk::new(camera);
     let make = |b: usize| -> Result<Vec<u8>, exr::error::Error> {
         let rows = b * lines..((b + 1) * lines).min(h);
         let n = rows.len();
@@ -434,7 +435,7 @@ pub fn write_cpu_exr(
                 block_rows.push(row);
             }
             // rows.start < height ≤ u32::MAX.
-            crate::generate::fill_rows(camera, rows.start as u32, &mut block_rows);
+            crate::generate::fill_rows(&walk, rows.start as u32, &mut block_rows);
         }
         let (valid, lo, hi) = planes[range_plane].iter().filter(|r| !r.is_nan()).fold(
             (0u64, f32::INFINITY, f32::NEG_INFINITY),
@@ -818,23 +819,30 @@ fn zip_block(
         let (even, odd) = t.split_at_mut(half);
         let (deflate_even, deflate_odd) = deflate.split_at_mut(segments);
         let (mut prev_even, mut prev_odd) = (128u8, last_b2);
+        // One row of one channel split into its two halves' bytes, then
+        // differenced into `t`: two passes the compiler vectorises (a fused
+        // pass carries the previous byte from sample to sample).
+        let (mut split_even, mut split_odd) = (vec![0u8; 2 * w], vec![0u8; 2 * w]);
         let mut at = 0;
         let mut s = 0;
         for y in rows.clone() {
             for p in planes {
                 let row = row_of(p, w, y)?;
-                let (e, o) = (&mut even[at..at + 2 * w], &mut odd[at..at + 2 * w]);
                 for ((x, e), o) in row
                     .iter()
-                    .zip(e.chunks_exact_mut(2))
-                    .zip(o.chunks_exact_mut(2))
+                    .zip(split_even.chunks_exact_mut(2))
+                    .zip(split_odd.chunks_exact_mut(2))
                 {
-                    let [b0, b1, b2, b3] = x.to_le_bytes();
-                    let delta = |b: u8, before: u8| b.wrapping_sub(before).wrapping_add(128);
-                    e.copy_from_slice(&[delta(b0, prev_even), delta(b2, b0)]);
-                    o.copy_from_slice(&[delta(b1, prev_odd), delta(b3, b1)]);
-                    (prev_even, prev_odd) = (b2, b3);
+                    // b0, b2 and b1, b3 of the little-endian sample.
+                    let b = x.to_bits();
+                    let pair_even = (b & 0xff) | ((b >> 8) & 0xff00);
+                    let pair_odd = ((b >> 8) & 0xff) | ((b >> 16) & 0xff00);
+                    e.copy_from_slice(&(pair_even as u16).to_le_bytes());
+                    o.copy_from_slice(&(pair_odd as u16).to_le_bytes());
                 }
+                let (e, o) = (&mut even[at..at + 2 * w], &mut odd[at..at + 2 * w]);
+                prev_even = differences(&split_even, prev_even, e);
+                prev_odd = differences(&split_odd, prev_odd, o);
                 if let (Some(de), Some(dodd)) = (deflate_even.get_mut(s), deflate_odd.get_mut(s)) {
                     *de = worth_deflating(e);
                     *dodd = worth_deflating(o);
@@ -897,6 +905,22 @@ fn zip_block(
     }
 }
 
+/// OpenEXR's predictor over one run of bytes: `out[i] = bytes[i] −
+/// bytes[i − 1] + 128` (mod 256), the byte before the run being `before`;
+/// returns the run's last byte, the next run's `before`.
+#[inline]
+fn differences(bytes: &[u8], before: u8, out: &mut [u8]) -> u8 {
+    let (Some(&first), Some(&last), Some(o0)) = (bytes.first(), bytes.last(), out.first_mut())
+    else {
+        return before;
+    };
+    *o0 = first.wrapping_sub(before).wrapping_add(128);
+    for ((o, &b), &a) in out.iter_mut().skip(1).zip(bytes.iter().skip(1)).zip(bytes) {
+        *o = b.wrapping_sub(a).wrapping_add(128);
+    }
+    last
+}
+
 /// Whether a segment of predictor output — one row of one channel in one
 /// half of a block — is deflated rather than stored: when at least one in
 /// [`REPEATS_TO_DEFLATE`] of its bytes equals the byte two before (the same
@@ -909,10 +933,16 @@ fn zip_block(
 /// NaN of the sky) repeat in most bytes and deflate to a few per cent.
 #[inline]
 fn worth_deflating(segment: &[u8]) -> bool {
-    let repeats = segment
-        .iter()
-        .zip(segment.iter().skip(2))
-        .map(|(a, b)| usize::from(a == b))
+    // Counted in runs of 255 into a byte, which the compiler keeps sixteen
+    // or thirty-two to a register.
+    let later = segment.get(2..).unwrap_or_default();
+    let repeats = later
+        .chunks(255)
+        .zip(segment.chunks(255))
+        .map(|(b, a)| {
+            let run = b.iter().zip(a).fold(0u8, |n, (x, y)| n + u8::from(x == y));
+            usize::from(run)
+        })
         .sum::<usize>();
     repeats * REPEATS_TO_DEFLATE >= segment.len()
 }
@@ -1315,7 +1345,12 @@ mod tests {
         let refs: Vec<&[f32]> = planes.iter().map(Vec::as_slice).collect();
         let block = zip_block(&refs, w, 0..rows).expect("block");
         let raw = raw_rows(&refs, w, 0..rows, true).expect("raw");
-        assert!(block.len() < raw.len() * 3 / 4, "{} of {}", block.len(), raw.len());
+        assert!(
+            block.len() < raw.len() * 3 / 4,
+            "{} of {}",
+            block.len(),
+            raw.len()
+        );
         let mut t = vec![0u8; raw.len()];
         let (got, rc) =
             zlib_rs::decompress_slice(&mut t, &block, zlib_rs::InflateConfig::default());

@@ -1,11 +1,14 @@
 //! The CPU generator: the f64 core at every pixel centre, on all cores,
 //! each row walked with [`Camera::locate_near`], [`LANES`] rows side by side
-//! ([`Camera::locate_lanes`], the same answers bit for bit).
+//! ([`Camera::locate_lanes_local`]: the crossing to the refinement's
+//! tolerance with one height evaluation a pixel), latitude and longitude
+//! from east/north through the fitted surface ([`MapWalk`]).
 
 use rayon::prelude::*;
-use shorefix_core::{Camera, Fix, LocateError, ScanHint, Sigmas, LANES};
+use shorefix_core::{Camera, Fix, LocalFix, LocateError, ScanHint, Sigmas, LANES};
 
 use crate::channels::{check_slices, pixel_count};
+use crate::surface_fit::SurfaceFit;
 use crate::{Channel, Channels, LutError};
 
 /// Rows per progress report. Rows inside a band are spread over the rayon
@@ -45,6 +48,177 @@ fn values(fix: Result<Fix, LocateError>) -> [f32; 7] {
     }
 }
 
+/// A camera ready for the map walk: with the fit of its surface over the
+/// east/north box its image covers, from which the walk takes each pixel's
+/// f32 latitude and longitude — the f32 nearest to the fitted value when the
+/// fit's margin ([`SurfaceFit::margin_deg`]) rounds to the same f32 on both
+/// sides, so the f32 nearest to [`Camera::surface_point`]'s; else
+/// `surface_point`'s own. Without a fit (refused: a box near a pole, …) the
+/// walk is [`Camera::locate_lanes`]'s, with the core's own latitude and
+/// longitude.
+pub(crate) struct MapWalk<'a> {
+    camera: &'a Camera,
+    fit: Option<(SurfaceFit, [f64; 2])>,
+}
+
+/// Grid step (pixels) of the survey that finds the east/north box of a map
+/// before its walk ([`MapWalk::new`]).
+const SURVEY_STEP: u32 = 32;
+
+impl<'a> MapWalk<'a> {
+    /// Surveys `camera`'s image — every [`SURVEY_STEP`]-th pixel of every
+    /// [`SURVEY_STEP`]-th row, and the last pixel on the water between
+    /// neighbouring survey pixels of which one is and one is not (found by
+    /// bisection: the horizon's far points) — and fits its surface over the
+    /// box of their east/north, widened by 2 % and a metre. A pixel of the
+    /// map outside that box gets `surface_point`'s latitude and longitude.
+    pub(crate) fn new(camera: &'a Camera) -> Self {
+        let (w, h) = (camera.lens().width, camera.lens().height);
+        let axis = |n: u32| -> Vec<u32> {
+            let mut a: Vec<u32> = (0..n).step_by(SURVEY_STEP as usize).collect();
+            if a.last() != Some(&(n - 1)) {
+                a.push(n - 1);
+            }
+            a
+        };
+        let (cols, rows) = (axis(w), axis(h));
+        let fix = |i: u32, j: u32| camera.locate(f64::from(i), f64::from(j)).ok();
+        // The last pixel on the water going from `from` (on it) towards `to`
+        // (not), along one axis.
+        let edge = |from: (u32, u32), to: (u32, u32)| -> Option<Fix> {
+            let (mut good, mut bad) = (from, to);
+            let mut best = fix(good.0, good.1)?;
+            loop {
+                let mid = ((good.0 + bad.0) / 2, (good.1 + bad.1) / 2);
+                if mid == good || mid == bad {
+                    return Some(best);
+                }
+                match fix(mid.0, mid.1) {
+                    Some(f) => (good, best) = (mid, f),
+                    None => bad = mid,
+                }
+            }
+        };
+        type Box2 = ((f64, f64), (f64, f64));
+        const EMPTY: Box2 = (
+            (f64::INFINITY, f64::NEG_INFINITY),
+            (f64::INFINITY, f64::NEG_INFINITY),
+        );
+        let grow = |((e0, e1), (n0, n1)): Box2, f: &Fix| {
+            (
+                (e0.min(f.east_m), e1.max(f.east_m)),
+                (n0.min(f.north_m), n1.max(f.north_m)),
+            )
+        };
+        let union = |(ae, an): Box2, (be, bn): Box2| {
+            (
+                (ae.0.min(be.0), ae.1.max(be.1)),
+                (an.0.min(bn.0), an.1.max(bn.1)),
+            )
+        };
+        let (e, n) = rows
+            .par_iter()
+            .enumerate()
+            .map(|(r, &j)| {
+                let mut b = EMPTY;
+                for (c, &i) in cols.iter().enumerate() {
+                    let here = fix(i, j);
+                    if let Some(f) = &here {
+                        b = grow(b, f);
+                    }
+                    // Neighbours to the right and below.
+                    for next in [
+                        cols.get(c + 1).map(|&i2| (i2, j)),
+                        rows.get(r + 1).map(|&j2| (i, j2)),
+                    ]
+                    .into_iter()
+                    .flatten()
+                    {
+                        let there = fix(next.0, next.1).is_some();
+                        let far = match (&here, there) {
+                            (Some(_), false) => edge((i, j), next),
+                            (None, true) => edge(next, (i, j)),
+                            _ => None,
+                        };
+                        if let Some(f) = far {
+                            b = grow(b, &f);
+                        }
+                    }
+                }
+                b
+            })
+            .reduce(|| EMPTY, union);
+        let fit = (e.0 <= e.1 && n.0 <= n.1)
+            .then(|| {
+                let widen = |(lo, hi): (f64, f64)| {
+                    let m = 0.02 * (hi - lo) + 1.0;
+                    (lo - m, hi + m)
+                };
+                SurfaceFit::new(camera, widen(e), widen(n))
+            })
+            .flatten()
+            .map(|f| {
+                let margin = f.margin_deg();
+                (f, margin)
+            });
+        MapWalk { camera, fit }
+    }
+
+    /// The f32 latitude and longitude of the surface point at (east, north)
+    /// (metres); `None` when it has none.
+    #[inline(always)]
+    fn lat_lon(&self, east_m: f64, north_m: f64) -> Option<(f32, f32)> {
+        if let Some((fit, [m_lat, m_lon])) = &self.fit {
+            if let Some(g) = fit.eval(east_m, north_m) {
+                if let (Some(lat), Some(lon)) = (
+                    round_within(g.lat_deg, *m_lat),
+                    round_within(g.lon_deg, *m_lon),
+                ) {
+                    return Some((lat, lon));
+                }
+            }
+        }
+        self.solve_lat_lon(east_m, north_m)
+    }
+
+    /// [`MapWalk::lat_lon`] by [`Camera::surface_point`], off the fast path.
+    #[cold]
+    #[inline(never)]
+    fn solve_lat_lon(&self, east_m: f64, north_m: f64) -> Option<(f32, f32)> {
+        let g = self.camera.surface_point(east_m, north_m)?;
+        Some((g.lat_deg as f32, g.lon_deg as f32))
+    }
+
+    /// The seven values of a [`Camera::locate_lanes_local`] fix of pixel
+    /// (u, v).
+    #[inline(always)]
+    fn values(&self, fix: Result<LocalFix, LocateError>, u: f64, v: f64) -> [f32; 7] {
+        match fix {
+            Ok(f) => match self.lat_lon(f.east_m, f.north_m) {
+                Some((lat, lon)) => [
+                    lat,
+                    lon,
+                    f.east_m as f32,
+                    f.north_m as f32,
+                    f.range_m as f32,
+                    f.footprint_along_m as f32,
+                    f.footprint_cross_m as f32,
+                ],
+                None => values(self.camera.locate(u, v)),
+            },
+            Err(_) => [f32::NAN; 7],
+        }
+    }
+}
+
+/// `x` rounded to f32 when `x − margin` and `x + margin` round to the same
+/// f32 (so does every value within `margin` of `x`).
+#[inline(always)]
+fn round_within(x: f64, margin: f64) -> Option<f32> {
+    let r = x as f32;
+    ((x - margin) as f32 == r && (x + margin) as f32 == r).then_some(r)
+}
+
 /// Fills `out` (the seven planes, [`crate::Channel::ALL`] order, each
 /// width · height of the camera's image, row-major) with the map of `camera`,
 /// using every thread of the current rayon pool. `progress` is called on the
@@ -68,6 +242,7 @@ pub fn generate_cpu(
     while let Some(row) = all_some(planes.each_mut().map(|it| it.next())) {
         rows.push(row);
     }
+    let walk = MapWalk::new(camera);
     let mut done = 0u32;
     for (band_index, band) in rows.chunks_mut(BAND_ROWS).enumerate() {
         let j0 = band_index * BAND_ROWS;
@@ -75,7 +250,7 @@ pub fn generate_cpu(
             .enumerate()
             .for_each(|(k, group)| {
                 // j0 + k · LANES < height ≤ u32::MAX.
-                fill_rows(camera, (j0 + k * LANES) as u32, group);
+                fill_rows(&walk, (j0 + k * LANES) as u32, group);
             });
         done += band.len() as u32;
         progress(done);
@@ -106,35 +281,53 @@ pub(crate) fn fill_row(camera: &Camera, j: u32, row: &mut [&mut [f32]; 7]) {
 
 /// The seven values of every pixel of rows `j0`, `j0` + 1, … (one entry of
 /// `rows` a row, as in [`fill_row`]): [`LANES`] rows at a time walked left
-/// to right together with [`Camera::locate_lanes`], each row with its own
+/// to right together with [`Camera::locate_lanes_local`] (with
+/// [`Camera::locate_lanes`] when `walk` has no fit), each row with its own
 /// [`ScanHint`]; the rows left over one by one. On an x86-64 CPU with AVX2
 /// the walk runs compiled for AVX2 (four f64 lanes in one register instead
 /// of two): the same operations, so the same bits.
-pub(crate) fn fill_rows(camera: &Camera, j0: u32, rows: &mut [[&mut [f32]; 7]]) {
+pub(crate) fn fill_rows(walk: &MapWalk<'_>, j0: u32, rows: &mut [[&mut [f32]; 7]]) {
+    let local = walk.fit.is_some();
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2, checked just above.
-        unsafe { fill_rows_avx2(camera, j0, rows) };
+        unsafe {
+            if local {
+                fill_rows_avx2::<true>(walk, j0, rows)
+            } else {
+                fill_rows_avx2::<false>(walk, j0, rows)
+            }
+        };
         return;
     }
-    fill_rows_baseline(camera, j0, rows);
+    if local {
+        fill_rows_baseline::<true>(walk, j0, rows)
+    } else {
+        fill_rows_baseline::<false>(walk, j0, rows)
+    }
 }
 
-/// [`fill_rows`] compiled for AVX2.
+/// [`fill_rows`] compiled for AVX2; `LOCAL`: with
+/// [`Camera::locate_lanes_local`] (`walk` has a fit).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn fill_rows_avx2(camera: &Camera, j0: u32, rows: &mut [[&mut [f32]; 7]]) {
-    walk_rows(camera, j0, rows);
+fn fill_rows_avx2<const LOCAL: bool>(walk: &MapWalk<'_>, j0: u32, rows: &mut [[&mut [f32]; 7]]) {
+    walk_rows::<LOCAL>(walk, j0, rows);
 }
 
 /// [`fill_rows`] for the target's baseline instruction set.
-pub(crate) fn fill_rows_baseline(camera: &Camera, j0: u32, rows: &mut [[&mut [f32]; 7]]) {
-    walk_rows(camera, j0, rows);
+pub(crate) fn fill_rows_baseline<const LOCAL: bool>(
+    walk: &MapWalk<'_>,
+    j0: u32,
+    rows: &mut [[&mut [f32]; 7]],
+) {
+    walk_rows::<LOCAL>(walk, j0, rows);
 }
 
 /// The body of [`fill_rows`], inlined into each instruction-set version.
 #[inline(always)]
-fn walk_rows(camera: &Camera, j0: u32, rows: &mut [[&mut [f32]; 7]]) {
+fn walk_rows<const LOCAL: bool>(walk: &MapWalk<'_>, j0: u32, rows: &mut [[&mut [f32]; 7]]) {
+    let camera = walk.camera;
     let mut j = j0;
     let mut groups = rows.chunks_exact_mut(LANES);
     for group in groups.by_ref() {
@@ -143,12 +336,15 @@ fn walk_rows(camera: &Camera, j0: u32, rows: &mut [[&mut [f32]; 7]]) {
         let v: [f64; LANES] = std::array::from_fn(|k| f64::from(j) + k as f64);
         for i in 0..w {
             let u = [i as f64; LANES];
-            let fixes = camera.locate_lanes(u, v, &mut hints);
-            for (row, fix) in group.iter_mut().zip(fixes) {
-                for (plane, x) in row.iter_mut().zip(values(fix)) {
-                    if let Some(p) = plane.get_mut(i) {
-                        *p = x;
-                    }
+            if LOCAL {
+                let fixes = camera.locate_lanes_local(u, v, &mut hints);
+                for ((row, fix), &vk) in group.iter_mut().zip(fixes).zip(&v) {
+                    put(row, i, walk.values(fix, i as f64, vk));
+                }
+            } else {
+                let fixes = camera.locate_lanes(u, v, &mut hints);
+                for (row, fix) in group.iter_mut().zip(fixes) {
+                    put(row, i, values(fix));
                 }
             }
         }
@@ -157,6 +353,16 @@ fn walk_rows(camera: &Camera, j0: u32, rows: &mut [[&mut [f32]; 7]]) {
     for row in groups.into_remainder() {
         fill_row(camera, j, row);
         j += 1;
+    }
+}
+
+/// Pixel `i` of the seven row slices `row` ← `vals`.
+#[inline(always)]
+fn put(row: &mut [&mut [f32]; 7], i: usize, vals: [f32; 7]) {
+    for (plane, x) in row.iter_mut().zip(vals) {
+        if let Some(p) = plane.get_mut(i) {
+            *p = x;
+        }
     }
 }
 
@@ -226,10 +432,13 @@ pub fn generate_uncertainty_cpu(
 mod tests {
     use super::*;
 
-    /// The seven planes of `camera`'s map made by `fill`, called on groups
+    type Fill = fn(&MapWalk<'_>, u32, &mut [[&mut [f32]; 7]]);
+
+    /// The seven planes of `walk`'s map made by `fill`, called on groups
     /// of ten rows.
-    fn map(camera: &Camera, fill: fn(&Camera, u32, &mut [[&mut [f32]; 7]])) -> Vec<Vec<f32>> {
-        let (w, h) = (camera.lens().width as usize, camera.lens().height as usize);
+    fn map(walk: &MapWalk<'_>, fill: Fill) -> Vec<Vec<f32>> {
+        let lens = walk.camera.lens();
+        let (w, h) = (lens.width as usize, lens.height as usize);
         let mut planes: Vec<Vec<f32>> = (0..7).map(|_| vec![0.0; w * h]).collect();
         let mut its: Vec<_> = planes.iter_mut().map(|p| p.chunks_exact_mut(w)).collect();
         let mut rows = Vec::new();
@@ -239,18 +448,26 @@ mod tests {
         }
         // Groups of 10 rows: full lane groups and a remainder.
         for (g, chunk) in rows.chunks_mut(10).enumerate() {
-            fill(camera, (g * 10) as u32, chunk);
+            fill(walk, (g * 10) as u32, chunk);
         }
         drop(rows);
         planes
     }
 
-    /// Every instruction-set version of the lanes walk is the row-by-row
-    /// walk (`locate_near`), bit for bit, on a strong lens with refraction
-    /// (sea, sky and the horizon) — on this machine's CPU, so where it has
-    /// AVX2 the AVX2 build is what is checked against the baseline build.
+    fn bit_equal(a: &[f32], b: &[f32]) -> bool {
+        a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+    }
+
+    /// The map walks on a strong lens with refraction (sea, sky and the
+    /// horizon): every instruction-set version of a lane walk is the same
+    /// bits (on this machine's CPU, so where it has AVX2 the AVX2 build is
+    /// what is checked against the baseline build); the walk with the core's
+    /// latitude and longitude ([`Camera::locate_lanes`]) is the row-by-row
+    /// walk (`locate_near`) bit for bit; the map's own walk
+    /// ([`Camera::locate_lanes_local`], latitude and longitude from the fit)
+    /// is it but for a last-bit rounding of a few values, and has a fit.
     #[test]
-    fn lane_walks_are_the_row_walk_bit_for_bit() {
+    fn lane_walks_are_the_row_walk() {
         let camera = shorefix_config::load_str(
             "[camera]\nwidth = 321\nheight = 183\nfx = 176.0\nfy = 175.9\ncx = 160.4\ncy = 91.1\n\
              distortion = [-0.28, 0.09, 0.0006, -0.0004, -0.012]\n\
@@ -258,25 +475,71 @@ mod tests {
              [surface]\nheight = 48.2\nrefraction = 0.13\n",
         )
         .expect("camera");
-        let rows = map(&camera, |c, j0, rows| {
+        let walk = MapWalk::new(&camera);
+        assert!(walk.fit.is_some(), "the map's surface is fitted");
+        let rows = map(&walk, |w, j0, rows| {
             for (k, row) in rows.iter_mut().enumerate() {
-                fill_row(c, j0 + k as u32, row);
+                fill_row(w.camera, j0 + k as u32, row);
             }
         });
         let valid = rows[4].iter().filter(|r| !r.is_nan()).count();
         assert!(valid > 0 && valid < rows[4].len(), "sea and sky: {valid}");
-        for (name, fill) in [
-            (
-                "dispatched",
-                fill_rows as fn(&Camera, u32, &mut [[&mut [f32]; 7]]),
-            ),
-            ("baseline", fill_rows_baseline),
-        ] {
-            let got = map(&camera, fill);
-            for (c, (a, b)) in got.iter().zip(&rows).enumerate() {
-                let same = a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
-                assert!(same, "{name}: plane {c} differs from the row walk");
+        let exact = map(&walk, fill_rows_baseline::<false>);
+        let local = map(&walk, fill_rows_baseline::<true>);
+        for (c, (a, b)) in exact.iter().zip(&rows).enumerate() {
+            assert!(
+                bit_equal(a, b),
+                "exact lanes: plane {c} differs from the row walk"
+            );
+        }
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            for (name, fill, want) in [
+                (
+                    "exact",
+                    (|w, j, r| unsafe { fill_rows_avx2::<false>(w, j, r) }) as Fill,
+                    &exact,
+                ),
+                (
+                    "local",
+                    |w, j, r| unsafe { fill_rows_avx2::<true>(w, j, r) },
+                    &local,
+                ),
+            ] {
+                let got = map(&walk, fill);
+                for (c, (a, b)) in got.iter().zip(want).enumerate() {
+                    assert!(
+                        bit_equal(a, b),
+                        "AVX2 {name}: plane {c} differs from the baseline build"
+                    );
+                }
             }
         }
+        let got = map(&walk, fill_rows);
+        for (c, (a, b)) in got.iter().zip(&local).enumerate() {
+            assert!(
+                bit_equal(a, b),
+                "dispatched: plane {c} differs from the local walk"
+            );
+        }
+        let (mut values, mut differ) = (0usize, 0usize);
+        for (c, (a, b)) in local.iter().zip(&rows).enumerate() {
+            for (k, (x, y)) in a.iter().zip(b).enumerate() {
+                assert_eq!(x.is_nan(), y.is_nan(), "plane {c} pixel {k}: mask");
+                if y.is_nan() {
+                    continue;
+                }
+                values += 1;
+                if x.to_bits() != y.to_bits() {
+                    differ += 1;
+                    let step = (f32::from_bits(y.to_bits() + 1) - y).abs();
+                    assert!((x - y).abs() <= step, "plane {c} pixel {k}: {x} vs {y}");
+                }
+            }
+        }
+        assert!(
+            differ * 1000 <= values,
+            "{differ} of {values} values differ in the last bit"
+        );
     }
 }

@@ -165,6 +165,16 @@ impl SurfaceFit {
         self.checked_error_m
     }
 
+    /// Latitude and longitude margins (degrees) around the fitted values
+    /// that hold [`Camera::surface_point`]'s: four times the check's largest
+    /// disagreement (at least a nanometre), in the check's own measure of
+    /// degrees as metres.
+    pub(crate) fn margin_deg(&self) -> [f64; 2] {
+        let m = 4.0 * self.checked_error_m.max(1e-9);
+        let lat = m / M_PER_DEG;
+        [lat, lat / self.lat0.to_radians().cos()]
+    }
+
     /// The fitted position of (east, north) (metres), or `None` outside the
     /// box (where the fit was not checked).
     #[inline(always)]
