@@ -465,6 +465,9 @@ pub fn write_cpu_exr(
     })
 }
 
+/// How often a map being written is pushed to the disk ([`write_atomic`]).
+const WRITEBACK_EVERY: std::time::Duration = std::time::Duration::from_millis(100);
+
 /// Runs `body` on a buffered temporary file beside `path`, then fsyncs and
 /// renames it to `path`. On any error the temporary file is removed (the
 /// `tempfile` guard deletes it on drop) and `path` is not touched.
@@ -498,11 +501,30 @@ pub(crate) fn write_atomic(
             .set_permissions(std::fs::Permissions::from_mode(mode))
             .map_err(|e| io("setting permissions", e))?;
     }
-    {
+    // While the body writes, a second handle pushes what is written so far
+    // to the disk every WRITEBACK_EVERY, so that the closing fsync finds
+    // little left to do (its errors are the closing fsync's to report).
+    let early = tmp.as_file().try_clone().ok();
+    let (stop, stopped) = std::sync::mpsc::channel::<()>();
+    let writeback = early.map(|f| {
+        std::thread::spawn(move || {
+            while let Err(std::sync::mpsc::RecvTimeoutError::Timeout) =
+                stopped.recv_timeout(WRITEBACK_EVERY)
+            {
+                let _ = f.sync_data();
+            }
+        })
+    });
+    let written = (|| {
         let mut w = BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
         body(&mut w)?;
-        w.flush().map_err(|e| io("writing", e))?;
+        w.flush().map_err(|e| io("writing", e))
+    })();
+    drop(stop);
+    if let Some(t) = writeback {
+        let _ = t.join();
     }
+    written?;
     tmp.as_file().sync_all().map_err(|e| io("fsync", e))?;
     tmp.persist(path)
         .map_err(|e| io("renaming into place", e.error))?;
