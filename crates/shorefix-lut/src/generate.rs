@@ -5,7 +5,7 @@
 //! from east/north through the fitted surface ([`MapWalk`]).
 
 use rayon::prelude::*;
-use shorefix_core::{Camera, Fix, LocalFix, LocateError, ScanHint, Sigmas, LANES};
+use shorefix_core::{Camera, Fix, Lanes, LocalFix, LocateError, ScanHint, Sigmas, LANES};
 
 use crate::channels::{check_slices, pixel_count};
 use crate::surface_fit::SurfaceFit;
@@ -165,17 +165,13 @@ impl<'a> MapWalk<'a> {
     }
 
     /// The f32 latitude and longitude of the surface point at (east, north)
-    /// (metres); `None` when it has none.
+    /// (metres) from its fitted latitude and longitude `fitted` (degrees;
+    /// `None` outside the fit's box); `None` when it has no surface point.
     #[inline(always)]
-    fn lat_lon(&self, east_m: f64, north_m: f64) -> Option<(f32, f32)> {
-        if let Some((fit, [m_lat, m_lon])) = &self.fit {
-            if let Some(g) = fit.eval(east_m, north_m) {
-                if let (Some(lat), Some(lon)) = (
-                    round_within(g.lat_deg, *m_lat),
-                    round_within(g.lon_deg, *m_lon),
-                ) {
-                    return Some((lat, lon));
-                }
+    fn lat_lon(&self, east_m: f64, north_m: f64, fitted: Option<(f64, f64)>) -> Option<(f32, f32)> {
+        if let (Some((_, [m_lat, m_lon])), Some((lat, lon))) = (&self.fit, fitted) {
+            if let (Some(lat), Some(lon)) = (round_within(lat, *m_lat), round_within(lon, *m_lon)) {
+                return Some((lat, lon));
             }
         }
         self.solve_lat_lon(east_m, north_m)
@@ -189,12 +185,33 @@ impl<'a> MapWalk<'a> {
         Some((g.lat_deg as f32, g.lon_deg as f32))
     }
 
-    /// The seven values of a [`Camera::locate_lanes_local`] fix of pixel
-    /// (u, v).
+    /// The seven values of each of [`Camera::locate_lanes_local`]'s fixes of
+    /// pixels (u[k], v[k]), the fit evaluated for all of them at once
+    /// ([`SurfaceFit::eval_lanes`]; plain loops, no closures: those are not
+    /// inlined into the AVX2 build).
     #[inline(always)]
-    fn values(&self, fix: Result<LocalFix, LocateError>, u: f64, v: f64) -> [f32; 7] {
-        match fix {
-            Ok(f) => match self.lat_lon(f.east_m, f.north_m) {
+    fn values_lanes(
+        &self,
+        fixes: [Result<LocalFix, LocateError>; LANES],
+        u: [f64; LANES],
+        v: [f64; LANES],
+    ) -> [[f32; 7]; LANES] {
+        let (mut east, mut north) = ([0.0; LANES], [0.0; LANES]);
+        for ((e, n), f) in east.iter_mut().zip(north.iter_mut()).zip(&fixes) {
+            if let Ok(f) = f {
+                (*e, *n) = (f.east_m, f.north_m);
+            }
+        }
+        let fitted = match &self.fit {
+            Some((fit, _)) => fit.eval_lanes(Lanes(east), Lanes(north)),
+            None => [None; LANES],
+        };
+        let mut out = [[f32::NAN; 7]; LANES];
+        for (((o, f), ll), (&uk, &vk)) in
+            out.iter_mut().zip(&fixes).zip(fitted).zip(u.iter().zip(&v))
+        {
+            let Ok(f) = f else { continue };
+            *o = match self.lat_lon(f.east_m, f.north_m, ll) {
                 Some((lat, lon)) => [
                     lat,
                     lon,
@@ -204,10 +221,10 @@ impl<'a> MapWalk<'a> {
                     f.footprint_along_m as f32,
                     f.footprint_cross_m as f32,
                 ],
-                None => values(self.camera.locate(u, v)),
-            },
-            Err(_) => [f32::NAN; 7],
+                None => values(self.camera.locate(uk, vk)),
+            };
         }
+        out
     }
 }
 
@@ -338,8 +355,8 @@ fn walk_rows<const LOCAL: bool>(walk: &MapWalk<'_>, j0: u32, rows: &mut [[&mut [
             let u = [i as f64; LANES];
             if LOCAL {
                 let fixes = camera.locate_lanes_local(u, v, &mut hints);
-                for ((row, fix), &vk) in group.iter_mut().zip(fixes).zip(&v) {
-                    put(row, i, walk.values(fix, i as f64, vk));
+                for (row, vals) in group.iter_mut().zip(walk.values_lanes(fixes, u, v)) {
+                    put(row, i, vals);
                 }
             } else {
                 let fixes = camera.locate_lanes(u, v, &mut hints);

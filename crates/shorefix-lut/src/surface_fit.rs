@@ -21,7 +21,7 @@
 //! not exist) the sampler keeps calling `surface_point`.
 
 use shorefix_core::surface::Surface;
-use shorefix_core::{Camera, Geodetic};
+use shorefix_core::{Camera, Geodetic, Lanes, LANES};
 
 /// Total degree of the fitted polynomial.
 pub(crate) const DEGREE: usize = 5;
@@ -197,6 +197,56 @@ impl SurfaceFit {
     }
 }
 
+impl SurfaceFit {
+    /// [`SurfaceFit::eval`]'s latitude and longitude (degrees) at [`LANES`]
+    /// points at once — lane by lane the same operations in the same order,
+    /// so the same bits — or `None` in a lane outside the box.
+    #[inline(always)]
+    pub(crate) fn eval_lanes(&self, east: Lanes, north: Lanes) -> [Option<(f64, f64)>; LANES] {
+        let x = (east - self.centre[0]) * self.inv_half[0];
+        let y = (north - self.centre[1]) * self.inv_half[1];
+        let (xp, yp) = (powers(x), powers(y));
+        let mut out = [None; LANES];
+        let lat = poly_lanes(&self.latlon, 0, &xp, &yp);
+        let lon = poly_lanes(&self.latlon, 1, &xp, &yp);
+        for (k, o) in out.iter_mut().enumerate() {
+            let (Some(&xk), Some(&yk), Some(&a), Some(&b)) =
+                (x.0.get(k), y.0.get(k), lat.0.get(k), lon.0.get(k))
+            else {
+                continue;
+            };
+            if xk.abs() <= 1.0 && yk.abs() <= 1.0 {
+                *o = Some((self.lat0 + a, wrap180(self.lon0 + b)));
+            }
+        }
+        out
+    }
+}
+
+/// Component `which` of [`poly2`] for [`LANES`] points, in its order.
+#[inline(always)]
+fn poly_lanes(
+    c: &[[f64; 2]; TERMS],
+    which: usize,
+    xp: &[Lanes; DEGREE + 1],
+    yp: &[Lanes; DEGREE + 1],
+) -> Lanes {
+    let zero = Lanes([0.0; LANES]);
+    let mut rows = [zero; DEGREE + 1];
+    let mut t = 0;
+    for (i, row) in rows.iter_mut().enumerate() {
+        let len = DEGREE + 1 - i;
+        let mut terms = [zero; DEGREE + 1];
+        for (j, term) in terms.iter_mut().enumerate().take(len) {
+            let cij = c.get(t + j).map_or(0.0, |p| p[which & 1]);
+            *term = yp[j] * cij;
+        }
+        t += len;
+        *row = tree_sum(&terms, len) * xp[i];
+    }
+    tree_sum(&rows, DEGREE + 1)
+}
+
 /// Σ_{i+j ≤ DEGREE} c_ij x^i y^j for two polynomials at once, from the
 /// powers `xp`, `yp`: every product is independent and the sums are pairwise
 /// trees, so the dependency chain is a few operations long (a Horner or
@@ -221,25 +271,58 @@ fn poly2(c: &[[f64; 2]; TERMS], xp: &[f64; DEGREE + 1], yp: &[f64; DEGREE + 1]) 
 /// The sum of the first `len` (1 ≤ len ≤ 6) of `a`, pairwise:
 /// ((a0 + a1) + (a2 + a3)) + (a4 + a5) for six.
 #[inline(always)]
-fn tree_sum(a: &[[f64; 2]; DEGREE + 1], len: usize) -> [f64; 2] {
-    let add = |p: [f64; 2], q: [f64; 2]| [p[0] + q[0], p[1] + q[1]];
-    let head = || add(add(a[0], a[1]), add(a[2], a[3]));
+fn tree_sum<T: Sum2>(a: &[T; DEGREE + 1], len: usize) -> T {
+    let head = || a[0].add2(a[1]).add2(a[2].add2(a[3]));
     match len {
         1 => a[0],
-        2 => add(a[0], a[1]),
-        3 => add(add(a[0], a[1]), a[2]),
+        2 => a[0].add2(a[1]),
+        3 => a[0].add2(a[1]).add2(a[2]),
         4 => head(),
-        5 => add(head(), a[4]),
-        _ => add(head(), add(a[4], a[5])),
+        5 => head().add2(a[4]),
+        _ => head().add2(a[4].add2(a[5])),
+    }
+}
+
+/// What [`tree_sum`] adds: a latitude/longitude pair, or [`LANES`] values.
+trait Sum2: Copy {
+    fn add2(self, o: Self) -> Self;
+}
+impl Sum2 for [f64; 2] {
+    #[inline(always)]
+    fn add2(self, o: Self) -> Self {
+        [self[0] + o[0], self[1] + o[1]]
+    }
+}
+impl Sum2 for Lanes {
+    #[inline(always)]
+    fn add2(self, o: Self) -> Self {
+        self + o
     }
 }
 
 /// 1, x, …, x^DEGREE with the shortest chain (x⁴ = (x²)², x⁵ = x⁴ x).
 #[inline(always)]
-fn powers(x: f64) -> [f64; DEGREE + 1] {
+fn powers<T: Copy + core::ops::Mul<Output = T> + From1>(x: T) -> [T; DEGREE + 1] {
     let x2 = x * x;
     let x4 = x2 * x2;
-    [1.0, x, x2, x2 * x, x4, x4 * x]
+    [T::one(), x, x2, x2 * x, x4, x4 * x]
+}
+
+/// The 1 of [`powers`].
+trait From1 {
+    fn one() -> Self;
+}
+impl From1 for f64 {
+    #[inline(always)]
+    fn one() -> Self {
+        1.0
+    }
+}
+impl From1 for Lanes {
+    #[inline(always)]
+    fn one() -> Self {
+        Lanes([1.0; LANES])
+    }
 }
 
 /// Chebyshev coefficients (T_i(x) T_j(y), i + j ≤ DEGREE, in the order of
@@ -280,5 +363,41 @@ fn wrap180(d: f64) -> f64 {
         d + 360.0
     } else {
         d
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::expect_used, clippy::panic)]
+mod tests {
+    use super::*;
+
+    /// The fit for four points at once is the fit one point at a time, bit
+    /// for bit, inside the box; and nothing outside it.
+    #[test]
+    fn lanes_evaluate_the_fit_bit_for_bit() {
+        let camera = shorefix_config::load_str(
+            "[camera]\nwidth = 320\nheight = 180\nfx = 175.0\nfy = 174.9\ncx = 160.1\ncy = 89.8\n\
+             [pose]\ncamera = { lat = 50.7361, lon = -1.9792, h = 248.0 }\nyaw = 215.0\npitch = -4.5\nroll = 0.3\n\
+             [surface]\nheight = 48.2\nrefraction = 0.13\n",
+        )
+        .expect("camera");
+        let fit = SurfaceFit::new(&camera, (-30e3, 2e3), (-40e3, 1e3)).expect("a fit");
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..500 {
+            let east: [f64; LANES] = core::array::from_fn(|_| -31e3 + 34e3 * rnd());
+            let north: [f64; LANES] = core::array::from_fn(|_| -41e3 + 43e3 * rnd());
+            let got = fit.eval_lanes(Lanes(east), Lanes(north));
+            for (k, g) in got.iter().enumerate() {
+                let want = fit.eval(east[k], north[k]).map(|p| (p.lat_deg, p.lon_deg));
+                let bits = |x: Option<(f64, f64)>| x.map(|(a, b)| (a.to_bits(), b.to_bits()));
+                assert_eq!(bits(*g), bits(want), "({}, {})", east[k], north[k]);
+            }
+        }
     }
 }
