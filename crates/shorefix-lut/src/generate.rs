@@ -202,10 +202,17 @@ impl<'a> MapWalk<'a> {
                 (*e, *n) = (f.east_m, f.north_m);
             }
         }
-        let fitted = match &self.fit {
-            Some((fit, _)) => fit.eval_lanes(Lanes(east), Lanes(north)),
-            None => [None; LANES],
-        };
+        let mut fitted = [None; LANES];
+        if let Some((fit, _)) = &self.fit {
+            for (f, g) in fitted
+                .iter_mut()
+                .zip(fit.eval_lanes(Lanes(east), Lanes(north)))
+            {
+                if let Some(g) = g {
+                    *f = Some((g.lat_deg, g.lon_deg));
+                }
+            }
+        }
         let mut out = [[f32::NAN; 7]; LANES];
         for (((o, f), ll), (&uk, &vk)) in
             out.iter_mut().zip(&fixes).zip(fitted).zip(u.iter().zip(&v))

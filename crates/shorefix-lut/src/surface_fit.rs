@@ -198,25 +198,36 @@ impl SurfaceFit {
 }
 
 impl SurfaceFit {
-    /// [`SurfaceFit::eval`]'s latitude and longitude (degrees) at [`LANES`]
-    /// points at once — lane by lane the same operations in the same order,
-    /// so the same bits — or `None` in a lane outside the box.
+    /// [`SurfaceFit::eval`] at [`LANES`] points at once — lane by lane the
+    /// same operations in the same order, so the same bits — `None` in a
+    /// lane outside the box.
     #[inline(always)]
-    pub(crate) fn eval_lanes(&self, east: Lanes, north: Lanes) -> [Option<(f64, f64)>; LANES] {
+    pub(crate) fn eval_lanes(&self, east: Lanes, north: Lanes) -> [Option<Geodetic>; LANES] {
         let x = (east - self.centre[0]) * self.inv_half[0];
         let y = (north - self.centre[1]) * self.inv_half[1];
         let (xp, yp) = (powers(x), powers(y));
         let mut out = [None; LANES];
         let lat = poly_lanes(&self.latlon, 0, &xp, &yp);
         let lon = poly_lanes(&self.latlon, 1, &xp, &yp);
+        let h = match &self.h {
+            Height::Constant(h) => Lanes([*h; LANES]),
+            Height::Fitted(c) => {
+                let c2: [[f64; 2]; TERMS] = core::array::from_fn(|t| [c[t], 0.0]);
+                poly_lanes(&c2, 0, &xp, &yp)
+            }
+        };
         for (k, o) in out.iter_mut().enumerate() {
-            let (Some(&xk), Some(&yk), Some(&a), Some(&b)) =
-                (x.0.get(k), y.0.get(k), lat.0.get(k), lon.0.get(k))
-            else {
+            let (Some(&xk), Some(&yk), Some(&a), Some(&b), Some(&hk)) = (
+                x.0.get(k),
+                y.0.get(k),
+                lat.0.get(k),
+                lon.0.get(k),
+                h.0.get(k),
+            ) else {
                 continue;
             };
             if xk.abs() <= 1.0 && yk.abs() <= 1.0 {
-                *o = Some((self.lat0 + a, wrap180(self.lon0 + b)));
+                *o = Some(Geodetic::new(self.lat0 + a, wrap180(self.lon0 + b), hk));
             }
         }
         out
@@ -394,8 +405,10 @@ mod tests {
             let north: [f64; LANES] = core::array::from_fn(|_| -41e3 + 43e3 * rnd());
             let got = fit.eval_lanes(Lanes(east), Lanes(north));
             for (k, g) in got.iter().enumerate() {
-                let want = fit.eval(east[k], north[k]).map(|p| (p.lat_deg, p.lon_deg));
-                let bits = |x: Option<(f64, f64)>| x.map(|(a, b)| (a.to_bits(), b.to_bits()));
+                let want = fit.eval(east[k], north[k]);
+                let bits = |x: Option<Geodetic>| {
+                    x.map(|p| (p.lat_deg.to_bits(), p.lon_deg.to_bits(), p.h_m.to_bits()))
+                };
                 assert_eq!(bits(*g), bits(want), "({}, {})", east[k], north[k]);
             }
         }
