@@ -10,12 +10,19 @@
 //!   whose ray reaches no water (or whose distortion inverse does not
 //!   converge) holds NaN in every channel.
 //! * [`generate_cpu`] — the CPU generator: the f64 core at every pixel
-//!   centre, rows spread over all cores with rayon, each row walked with
-//!   [`shorefix_core::Camera::locate_near`] (the distortion inverse started
-//!   from the previous pixels' answers; `locate`'s tolerances, so the f32
-//!   channels equal `locate`'s to within one f32 step). It is also the
-//!   reference the GPU generator is tested against; any backend fills the
-//!   same buffers through [`Channels::as_mut_slices`].
+//!   centre, rows spread over all cores with rayon, four rows walked side by
+//!   side with [`shorefix_core::Camera::locate_lanes_local`] (the distortion
+//!   inverse started from the previous pixels' answers, the crossing to
+//!   `locate`'s height tolerance with one height evaluation, pixels off the
+//!   common path by [`shorefix_core::Camera::locate_near`]; so the f32
+//!   channels equal `locate`'s to within one f32 step, nearly all bit for
+//!   bit). `lat` and `lon` come from east/north through a checked fit of
+//!   the surface over the box the image covers, found by a survey of every
+//!   32nd pixel before the walk: the f32 nearest to the fit wherever that
+//!   rounding is unambiguous within the fit's margin, else the f32 of
+//!   [`shorefix_core::Camera::surface_point`] (no per-pixel arctangents).
+//!   It is also the reference the GPU generator is tested against; any
+//!   backend fills the same buffers through [`Channels::as_mut_slices`].
 //! * [`write_cpu_exr`] — the CPU generator and the writer in one pass: each
 //!   thread computes a block of scanlines and compresses it while it is in
 //!   its cache, the calling thread writes the blocks in order; no barrier
@@ -28,12 +35,14 @@
 //!   are streamed from the channel buffers into exr's per-block encoder, so no
 //!   second full copy of the map is made. ZIP/ZIPS blocks are OpenEXR's
 //!   standard ZIP blocks (its predictor, then one zlib stream) made here:
-//!   zlib level 1 (exr's own encoder uses level 4 and is ~4× slower), and in
-//!   a block that is mostly numbers the predicted low-byte half is stored
-//!   rather than deflated — it is close to noise (level 1 saved an eighth of
-//!   it) and took three fifths of the deflate time; the map grows by about
-//!   8 %. exr writes the header, offset table and chunks, and any OpenEXR
-//!   reader inflates them.
+//!   zlib level 1 (exr's own encoder uses level 4 and is ~4× slower), one
+//!   deflate segment per run of row segments (one row of one channel in one
+//!   half of the predictor's output) that are deflated — where at least one
+//!   byte in eight repeats the byte two before: latitude, longitude, the
+//!   sky's NaN — or stored: the precise channels' noise-like rows, which
+//!   level 1 shrank by 1–17 % at most of the deflate time; the 4K map of
+//!   `cliff200` is 112 MB instead of 98 MB all deflated. exr writes the
+//!   header, offset table and chunks, and any OpenEXR reader inflates them.
 //! * [`read_exr`] / [`Lut::open`] — validate and load a map; [`Lut::sample`]
 //!   interpolates it at any sub-pixel (u, v), the f64 position from a
 //!   polynomial fit of [`shorefix_core::Camera::surface_point`] over the
