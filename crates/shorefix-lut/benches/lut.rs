@@ -208,7 +208,9 @@ fn bench(c: &mut Criterion) {
     g.finish();
 
     // The map's walk: whole rows with `locate_near` one row at a time, and
-    // LANES rows side by side with `locate_lanes` (bit-identical answers);
+    // LANES rows side by side with `locate_lanes` (bit-identical answers)
+    // and with `locate_lanes_local` (the map's: one height evaluation, no
+    // geodetic position);
     // rows 1400.. are all sea, 10.. all sky.
     let w = cam.lens().width;
     let mut g = c.benchmark_group("core_walk_cliff200");
@@ -235,6 +237,19 @@ fn bench(c: &mut Criterion) {
                 let v: [f64; LANES] = std::array::from_fn(|k| j0 + k as f64);
                 for i in 0..w {
                     let fixes = cam.locate_lanes([f64::from(i); LANES], black_box(v), &mut hints);
+                    n += fixes.iter().filter(|f| f.is_ok()).count();
+                }
+                n
+            })
+        });
+        g.bench_function(format!("lanes_local_{name}"), |b| {
+            b.iter(|| {
+                let mut n = 0;
+                let mut hints = [shorefix_core::ScanHint::default(); LANES];
+                let v: [f64; LANES] = std::array::from_fn(|k| j0 + k as f64);
+                for i in 0..w {
+                    let fixes =
+                        cam.locate_lanes_local([f64::from(i); LANES], black_box(v), &mut hints);
                     n += fixes.iter().filter(|f| f.is_ok()).count();
                 }
                 n
