@@ -6,7 +6,8 @@
 //! ray (k = 0), a lens without distortion and the paper's plane (both handed
 //! whole to `locate_near`), a rational lens, a camera looking nearly straight
 //! down, the antimeridian and 70° N. The hints must move on identically too:
-//! the walks continue from them.
+//! the walks continue from them. `Camera::locate_lanes_local` (the map's
+//! walk) is checked over the same frames to the refinement's tolerance.
 
 mod support;
 
@@ -103,43 +104,36 @@ fn cameras() -> Vec<(&'static str, Camera)> {
         .collect()
 }
 
-#[test]
-fn lanes_are_locate_near_bit_for_bit_over_whole_frames() {
+/// Walks every frame of [`cameras`] both ways — LANES rows side by side with
+/// `lanes` and one hint each, each row alone with `locate_near` — and hands
+/// each pixel's two answers to `same` (camera name, pixel, lanes, row); the
+/// two must agree on which pixels reach the water and on the errors of the
+/// others, and every camera must have water.
+fn walk_both_ways<T: std::fmt::Debug>(
+    lanes: impl Fn(
+        &Camera,
+        [f64; LANES],
+        [f64; LANES],
+        &mut [ScanHint; LANES],
+    ) -> [Result<T, LocateError>; LANES],
+    mut same: impl FnMut(&str, (f64, f64), &T, &shorefix_core::Fix),
+) {
     for (name, cam) in cameras() {
         let (w, h) = (cam.lens().width, cam.lens().height);
         let (mut sea, mut sky) = (0u32, 0u32);
         for j0 in (0..h - LANES as u32 + 1).step_by(LANES) {
-            let mut lanes = [ScanHint::default(); LANES];
+            let mut hints = [ScanHint::default(); LANES];
             let mut rows = [ScanHint::default(); LANES];
             let v: [f64; LANES] = std::array::from_fn(|k| f64::from(j0) + k as f64);
             for i in 0..w {
                 let u = [f64::from(i); LANES];
-                let got = cam.locate_lanes(u, v, &mut lanes);
+                let got = lanes(&cam, u, v, &mut hints);
                 for (k, (g, hint)) in got.iter().zip(rows.iter_mut()).enumerate() {
                     let want = cam.locate_near(u[k], v[k], hint);
                     match (g, &want) {
                         (Ok(a), Ok(b)) => {
                             sea += 1;
-                            for (what, x, y) in [
-                                ("lat", a.lat_deg, b.lat_deg),
-                                ("lon", a.lon_deg, b.lon_deg),
-                                ("h", a.h_m, b.h_m),
-                                ("range", a.range_m, b.range_m),
-                                ("east", a.east_m, b.east_m),
-                                ("north", a.north_m, b.north_m),
-                                ("along", a.footprint_along_m, b.footprint_along_m),
-                                ("cross", a.footprint_cross_m, b.footprint_cross_m),
-                                ("d_east", a.d_east_d_level, b.d_east_d_level),
-                                ("d_north", a.d_north_d_level, b.d_north_d_level),
-                            ] {
-                                assert_eq!(
-                                    x.to_bits(),
-                                    y.to_bits(),
-                                    "{name} ({}, {}) {what}: {x} vs {y}",
-                                    u[k],
-                                    v[k]
-                                );
-                            }
+                            same(name, (u[k], v[k]), a, b);
                         }
                         (Err(a), Err(b)) => {
                             sky += 1;
@@ -155,6 +149,33 @@ fn lanes_are_locate_near_bit_for_bit_over_whole_frames() {
     }
 }
 
+#[test]
+fn lanes_are_locate_near_bit_for_bit_over_whole_frames() {
+    walk_both_ways(
+        |cam, u, v, hints| cam.locate_lanes(u, v, hints),
+        |name, (u, v), a, b| {
+            for (what, x, y) in [
+                ("lat", a.lat_deg, b.lat_deg),
+                ("lon", a.lon_deg, b.lon_deg),
+                ("h", a.h_m, b.h_m),
+                ("range", a.range_m, b.range_m),
+                ("east", a.east_m, b.east_m),
+                ("north", a.north_m, b.north_m),
+                ("along", a.footprint_along_m, b.footprint_along_m),
+                ("cross", a.footprint_cross_m, b.footprint_cross_m),
+                ("d_east", a.d_east_d_level, b.d_east_d_level),
+                ("d_north", a.d_north_d_level, b.d_north_d_level),
+            ] {
+                assert_eq!(
+                    x.to_bits(),
+                    y.to_bits(),
+                    "{name} ({u}, {v}) {what}: {x} vs {y}"
+                );
+            }
+        },
+    );
+}
+
 /// `Camera::locate_lanes_local` over the same frames: the same pixels on
 /// the water (and the same errors elsewhere), each within a millionth of its
 /// along-range footprint of `locate_near`'s crossing (both meet the surface
@@ -163,52 +184,29 @@ fn lanes_are_locate_near_bit_for_bit_over_whole_frames() {
 /// relative.
 #[test]
 fn local_lanes_are_locate_near_to_the_refinements_tolerance_over_whole_frames() {
-    for (name, cam) in cameras() {
-        let (w, h) = (cam.lens().width, cam.lens().height);
-        let (mut sea, mut worst) = (0u32, 0.0f64);
-        for j0 in (0..h - LANES as u32 + 1).step_by(LANES) {
-            let mut lanes = [ScanHint::default(); LANES];
-            let mut rows = [ScanHint::default(); LANES];
-            let v: [f64; LANES] = std::array::from_fn(|k| f64::from(j0) + k as f64);
-            for i in 0..w {
-                let u = [f64::from(i); LANES];
-                let got = cam.locate_lanes_local(u, v, &mut lanes);
-                for (k, (g, hint)) in got.iter().zip(rows.iter_mut()).enumerate() {
-                    let want = cam.locate_near(u[k], v[k], hint);
-                    match (g, &want) {
-                        (Ok(a), Ok(b)) => {
-                            sea += 1;
-                            let along = b.footprint_along_m;
-                            for (what, x, y, tol) in [
-                                ("east", a.east_m, b.east_m, 1e-6 * along + 1e-9),
-                                ("north", a.north_m, b.north_m, 1e-6 * along + 1e-9),
-                                ("range", a.range_m, b.range_m, 1e-6 * along + 1e-9),
-                                ("along", a.footprint_along_m, along, 1e-6 * along),
-                                (
-                                    "cross",
-                                    a.footprint_cross_m,
-                                    b.footprint_cross_m,
-                                    1e-6 * b.footprint_cross_m,
-                                ),
-                            ] {
-                                assert!(
-                                    (x - y).abs() <= tol,
-                                    "{name} ({}, {}) {what}: {x} vs {y}",
-                                    u[k],
-                                    v[k]
-                                );
-                            }
-                            worst = worst.max((a.east_m - b.east_m).hypot(a.north_m - b.north_m));
-                        }
-                        (Err(a), Err(b)) => assert_eq!(a, b, "{name} ({}, {})", u[k], v[k]),
-                        _ => panic!("{name} ({}, {}): lanes {g:?}, row {want:?}", u[k], v[k]),
-                    }
-                }
+    let mut worst = 0.0f64;
+    walk_both_ways(
+        |cam, u, v, hints| cam.locate_lanes_local(u, v, hints),
+        |name, (u, v), a, b| {
+            let along = b.footprint_along_m;
+            for (what, x, y, tol) in [
+                ("east", a.east_m, b.east_m, 1e-6 * along + 1e-9),
+                ("north", a.north_m, b.north_m, 1e-6 * along + 1e-9),
+                ("range", a.range_m, b.range_m, 1e-6 * along + 1e-9),
+                ("along", a.footprint_along_m, along, 1e-6 * along),
+                (
+                    "cross",
+                    a.footprint_cross_m,
+                    b.footprint_cross_m,
+                    1e-6 * b.footprint_cross_m,
+                ),
+            ] {
+                assert!((x - y).abs() <= tol, "{name} ({u}, {v}) {what}: {x} vs {y}");
             }
-        }
-        eprintln!("{name}: {sea} on the water, worst horizontal difference {worst:.2e} m");
-        assert!(sea > 0, "{name}: no pixel reached the water");
-    }
+            worst = worst.max((a.east_m - b.east_m).hypot(a.north_m - b.north_m));
+        },
+    );
+    eprintln!("worst horizontal difference {worst:.2e} m");
 }
 
 #[test]
