@@ -949,8 +949,9 @@ fn differences(bytes: &[u8], before: u8, out: &mut [u8]) -> u8 {
 /// delta in the same byte of the previous sample).
 ///
 /// The precise channels' low bytes are noise and their high bytes a slow
-/// drift: level 1 saves 1–17 % of such a row at ~10 ns a byte (measured on
-/// the `cliff200` 4K map), and one byte in 200 repeats. Rows of a channel
+/// drift: level 1 shrinks such a row by at most 18 %, the low-byte half not
+/// at all (measured on the `cliff200` 4K map), and in the median row at most
+/// one byte in twenty repeats. Rows of a channel
 /// that hardly changes from pixel to pixel (latitude quantised to f32, the
 /// NaN of the sky) repeat in most bytes and deflate to a few per cent.
 #[inline]

@@ -40,7 +40,7 @@
 //!   half of the predictor's output) that are deflated — where at least one
 //!   byte in eight repeats the byte two before: latitude, longitude, the
 //!   sky's NaN — or stored: the precise channels' noise-like rows, which
-//!   level 1 shrank by 1–17 % at most of the deflate time; the 4K map of
+//!   level 1 shrank by at most 18 % at most of the deflate time; the 4K map of
 //!   `cliff200` is 112 MB instead of 98 MB all deflated. exr writes the
 //!   header, offset table and chunks, and any OpenEXR reader inflates them.
 //! * [`read_exr`] / [`Lut::open`] — validate and load a map; [`Lut::sample`]
