@@ -312,7 +312,7 @@ impl Camera {
     /// [`Camera::locate_lanes`] for a lookup map: the fixes in the ENU frame
     /// alone, with a crossing taken from a Newton step of the height
     /// refinement once that step's error bound is below
-    /// [`HEIGHT_TOL_M`](crate::surface::HEIGHT_TOL_M) — the Taylor remainder
+    /// [`HEIGHT_TOL_M`] — the Taylor remainder
     /// |g(s₁)| ≤ ½ max|g″| (g/g′)² of the height g along the ray, with
     /// |g″| ≤ 1/(b²/a + h) + |κ| (the surface's sharpest curvature plus the
     /// ray's), taken twice over — instead of from a second height
