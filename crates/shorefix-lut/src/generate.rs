@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use shorefix_core::{Camera, Fix, Lanes, LocalFix, LocateError, ScanHint, Sigmas, LANES};
 
 use crate::channels::{check_slices, pixel_count};
-use crate::surface_fit::SurfaceFit;
+use crate::surface_fit::{Extent, SurfaceFit};
 use crate::{Channel, Channels, LutError};
 
 /// Rows per progress report. Rows inside a band are spread over the rayon
@@ -99,64 +99,49 @@ impl<'a> MapWalk<'a> {
                 }
             }
         };
-        type Box2 = ((f64, f64), (f64, f64));
-        const EMPTY: Box2 = (
-            (f64::INFINITY, f64::NEG_INFINITY),
-            (f64::INFINITY, f64::NEG_INFINITY),
-        );
-        let grow = |((e0, e1), (n0, n1)): Box2, f: &Fix| {
-            (
-                (e0.min(f.east_m), e1.max(f.east_m)),
-                (n0.min(f.north_m), n1.max(f.north_m)),
-            )
+        // Each survey pixel located once; then each pair of neighbours (to
+        // the right, below) with one on the water and one not bisected.
+        let grid: Vec<Vec<Option<Fix>>> = rows
+            .par_iter()
+            .map(|&j| cols.iter().map(|&i| fix(i, j)).collect())
+            .collect();
+        let at = |r: usize, c: usize| -> Option<(u32, u32, bool)> {
+            let on = grid.get(r)?.get(c)?.is_some();
+            Some((*cols.get(c)?, *rows.get(r)?, on))
         };
-        let union = |(ae, an): Box2, (be, bn): Box2| {
-            (
-                (ae.0.min(be.0), ae.1.max(be.1)),
-                (an.0.min(bn.0), an.1.max(bn.1)),
-            )
-        };
-        let (e, n) = rows
+        let extent = grid
             .par_iter()
             .enumerate()
-            .map(|(r, &j)| {
-                let mut b = EMPTY;
-                for (c, &i) in cols.iter().enumerate() {
-                    let here = fix(i, j);
-                    if let Some(f) = &here {
-                        b = grow(b, f);
+            .map(|(r, line)| {
+                let mut b = Extent::EMPTY;
+                for (c, here) in line.iter().enumerate() {
+                    if let Some(f) = here {
+                        b = b.with(f.east_m, f.north_m);
                     }
-                    // Neighbours to the right and below.
-                    for next in [
-                        cols.get(c + 1).map(|&i2| (i2, j)),
-                        rows.get(r + 1).map(|&j2| (i, j2)),
-                    ]
-                    .into_iter()
-                    .flatten()
-                    {
-                        let there = fix(next.0, next.1).is_some();
-                        let far = match (&here, there) {
-                            (Some(_), false) => edge((i, j), next),
-                            (None, true) => edge(next, (i, j)),
+                    let Some((i, j, on)) = at(r, c) else { continue };
+                    for (i2, j2, there) in [at(r, c + 1), at(r + 1, c)].into_iter().flatten() {
+                        let far = match (on, there) {
+                            (true, false) => edge((i, j), (i2, j2)),
+                            (false, true) => edge((i2, j2), (i, j)),
                             _ => None,
                         };
                         if let Some(f) = far {
-                            b = grow(b, &f);
+                            b = b.with(f.east_m, f.north_m);
                         }
                     }
                 }
                 b
             })
-            .reduce(|| EMPTY, union);
-        let fit = (e.0 <= e.1 && n.0 <= n.1)
-            .then(|| {
+            .reduce(|| Extent::EMPTY, Extent::union);
+        let fit = extent
+            .bounds()
+            .and_then(|(e, n)| {
                 let widen = |(lo, hi): (f64, f64)| {
                     let m = 0.02 * (hi - lo) + 1.0;
                     (lo - m, hi + m)
                 };
                 SurfaceFit::new(camera, widen(e), widen(n))
             })
-            .flatten()
             .map(|f| {
                 let margin = f.margin_deg();
                 (f, margin)

@@ -6,7 +6,7 @@ use std::path::Path;
 use rayon::prelude::*;
 use shorefix_core::Camera;
 
-use crate::surface_fit::SurfaceFit;
+use crate::surface_fit::{Extent, SurfaceFit};
 use crate::{
     read_exr_layers, Channel, Channels, LutError, MapCompression, MapHeader, MapLayer, MapLevel,
     SigmaChannel,
@@ -66,38 +66,20 @@ impl LayerGrid {
     }
 }
 
-/// (min, max) of east and of north.
-type Box2 = ((f64, f64), (f64, f64));
-
 /// The fit of `camera`'s surface over the east/north box of the valid cells.
 fn fit_surface(camera: &Camera, grid: &[Cell]) -> Option<SurfaceFit> {
-    const EMPTY: Box2 = (
-        (f64::INFINITY, f64::NEG_INFINITY),
-        (f64::INFINITY, f64::NEG_INFINITY),
-    );
     let (e, n) = grid
         .par_chunks(1 << 16)
         .map(|chunk| {
             chunk
                 .iter()
                 .filter(|c| !c[0].is_nan())
-                .fold(EMPTY, |((e0, e1), (n0, n1)), c| {
-                    let (e, n) = (f64::from(c[0]), f64::from(c[1]));
-                    ((e0.min(e), e1.max(e)), (n0.min(n), n1.max(n)))
+                .fold(Extent::EMPTY, |b, c| {
+                    b.with(f64::from(c[0]), f64::from(c[1]))
                 })
         })
-        .reduce(
-            || EMPTY,
-            |(ae, an), (be, bn)| {
-                (
-                    (ae.0.min(be.0), ae.1.max(be.1)),
-                    (an.0.min(bn.0), an.1.max(bn.1)),
-                )
-            },
-        );
-    if !(e.0 <= e.1 && n.0 <= n.1) {
-        return None;
-    }
+        .reduce(|| Extent::EMPTY, Extent::union)
+        .bounds()?;
     SurfaceFit::new(camera, e, n)
 }
 

@@ -41,6 +41,46 @@ pub(crate) const FIT_TOL_M: f64 = 1e-4;
 /// 0.7 % of the ellipsoid's own radii).
 const M_PER_DEG: f64 = 6_378_137.0 * core::f64::consts::PI / 180.0;
 
+/// The east/north box of a set of points in a map's ENU frame (metres):
+/// (min, max) of east and of north, empty until a point is added.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Extent {
+    east: (f64, f64),
+    north: (f64, f64),
+}
+
+impl Extent {
+    /// No point yet.
+    pub(crate) const EMPTY: Extent = Extent {
+        east: (f64::INFINITY, f64::NEG_INFINITY),
+        north: (f64::INFINITY, f64::NEG_INFINITY),
+    };
+
+    /// This box grown to hold (east, north).
+    #[inline]
+    pub(crate) fn with(self, east: f64, north: f64) -> Self {
+        Extent {
+            east: (self.east.0.min(east), self.east.1.max(east)),
+            north: (self.north.0.min(north), self.north.1.max(north)),
+        }
+    }
+
+    /// The box holding both.
+    pub(crate) fn union(self, o: Self) -> Self {
+        Extent {
+            east: (self.east.0.min(o.east.0), self.east.1.max(o.east.1)),
+            north: (self.north.0.min(o.north.0), self.north.1.max(o.north.1)),
+        }
+    }
+
+    /// ((min, max) of east, (min, max) of north), or `None` when no point
+    /// was added.
+    pub(crate) fn bounds(self) -> Option<((f64, f64), (f64, f64))> {
+        (self.east.0 <= self.east.1 && self.north.0 <= self.north.1)
+            .then_some((self.east, self.north))
+    }
+}
+
 /// The height of the surface points: the surface's own height for the
 /// ellipsoid of constant height, a fit for the paper's plane.
 #[derive(Clone, Debug)]
