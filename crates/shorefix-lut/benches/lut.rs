@@ -95,7 +95,7 @@ fn bench(c: &mut Criterion) {
                 let mut acc = 0.0;
                 for &(u, v) in pts.iter() {
                     if let Ok(x) = lut.sample_local(black_box(u), black_box(v)) {
-                        acc += x.east_m;
+                        acc += black_box(x).east_m;
                     }
                 }
                 acc
@@ -109,10 +109,20 @@ fn bench(c: &mut Criterion) {
                 let mut acc = 0.0;
                 for &(u, v) in pts.iter() {
                     if let Ok(x) = lut.sample(black_box(u), black_box(v)) {
-                        acc += x.lat_deg;
+                        acc += black_box(x).lat_deg;
                     }
                 }
                 acc
+            })
+        });
+    }
+    for (name, pts) in [("random", &random), ("track", &track)] {
+        g.throughput(Throughput::Elements(pts.len() as u64));
+        let mut out = Vec::with_capacity(pts.len());
+        g.bench_function(format!("sample_into_f64_latlon_{name}"), |b| {
+            b.iter(|| {
+                lut.sample_into(black_box(pts), &mut out);
+                out.iter().flatten().map(|x| x.lat_deg).sum::<f64>()
             })
         });
     }
@@ -155,7 +165,7 @@ fn bench(c: &mut Criterion) {
                 let mut acc = 0.0;
                 for &(u, v) in pts.iter() {
                     if let Ok(x) = layered.sample_local_at_level(black_box(u), black_box(v), at) {
-                        acc += x.east_m;
+                        acc += black_box(x).east_m;
                     }
                 }
                 acc
@@ -168,7 +178,7 @@ fn bench(c: &mut Criterion) {
             let mut acc = 0.0;
             for &(u, v) in track.iter() {
                 if let Ok(x) = layered.sample_at_level(black_box(u), black_box(v), at) {
-                    acc += x.lat_deg;
+                    acc += black_box(x).lat_deg;
                 }
             }
             acc

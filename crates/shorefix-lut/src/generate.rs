@@ -5,7 +5,7 @@
 //! from east/north through the fitted surface ([`MapWalk`]).
 
 use rayon::prelude::*;
-use shorefix_core::{Camera, Fix, Lanes, LocalFix, LocateError, ScanHint, Sigmas, LANES};
+use shorefix_core::{Camera, Fix, LocalFix, LocateError, ScanHint, Sigmas, LANES};
 
 use crate::channels::{check_slices, pixel_count};
 use crate::surface_fit::{Extent, SurfaceFit};
@@ -171,9 +171,8 @@ impl<'a> MapWalk<'a> {
     }
 
     /// The seven values of each of [`Camera::locate_lanes_local`]'s fixes of
-    /// pixels (u[k], v[k]), the fit evaluated for all of them at once
-    /// ([`SurfaceFit::eval_lanes`]; plain loops, no closures: those are not
-    /// inlined into the AVX2 build).
+    /// pixels (u[k], v[k]), the fit evaluated for each ([`SurfaceFit::eval`];
+    /// plain loops, no closures: those are not inlined into the AVX2 build).
     #[inline(always)]
     fn values_lanes(
         &self,
@@ -189,11 +188,8 @@ impl<'a> MapWalk<'a> {
         }
         let mut fitted = [None; LANES];
         if let Some((fit, _)) = &self.fit {
-            for (f, g) in fitted
-                .iter_mut()
-                .zip(fit.eval_lanes(Lanes(east), Lanes(north)))
-            {
-                if let Some(g) = g {
+            for ((f, &e), &n) in fitted.iter_mut().zip(&east).zip(&north) {
+                if let Some(g) = fit.eval::<false>(e, n) {
                     *f = Some((g.lat_deg, g.lon_deg));
                 }
             }

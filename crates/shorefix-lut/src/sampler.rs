@@ -6,7 +6,7 @@ use std::path::Path;
 use rayon::prelude::*;
 use shorefix_core::Camera;
 
-use crate::surface_fit::{Extent, SurfaceFit};
+use crate::surface_fit::{mad, Extent, SurfaceFit};
 use crate::{
     read_exr_layers, Channel, Channels, LutError, MapCompression, MapHeader, MapLayer, MapLevel,
     SigmaChannel,
@@ -30,7 +30,66 @@ type Cell = [f32; 5];
 pub struct Lut {
     width: u32,
     height: u32,
+    /// The sampler's view of the columns and of the rows.
+    axes: [Axis; 2],
     layers: Vec<LayerGrid>,
+}
+
+/// One image axis of n pixels as the sampler walks it: the coordinates it
+/// accepts, [−0.5, n − 0.5], and the cells [i, i + step] it interpolates in
+/// (i ≤ n − 2; one cell [0, 0] when n = 1), computed once.
+#[derive(Clone, Copy, Debug)]
+struct Axis {
+    /// n − 0.5: the largest coordinate in the image.
+    hi: f64,
+    /// n − 2 (0 when n = 1): the first pixel of the last cell.
+    last_cell: u32,
+    /// 1, or 0 when n = 1: the second pixel of a cell minus the first.
+    step: usize,
+}
+
+impl Axis {
+    fn new(n: u32) -> Self {
+        Axis {
+            hi: f64::from(n) - 0.5,
+            last_cell: n.saturating_sub(2),
+            step: usize::from(n > 1),
+        }
+    }
+
+    /// The first pixel of the cell around coordinate `x` and the weight of
+    /// its second pixel; an error outside [−0.5, n − 0.5] (and for NaN or
+    /// infinite `x`).
+    #[inline(always)]
+    fn cell(self, x: f64) -> Result<(usize, f64), SampleError> {
+        if !(x >= -0.5 && x <= self.hi) {
+            return Err(outside(x));
+        }
+        // x ≥ −0.5: truncation is floor for x ≥ 0 and gives 0 on [−0.5, 0),
+        // which is floor clamped to the first cell; clamp to the last full
+        // cell (no libm floor call on the hot path).
+        let i0 = (x.max(0.0) as u32).min(self.last_cell);
+        Ok((i0 as usize, x - f64::from(i0)))
+    }
+
+    /// [`Axis::cell`] without a branch: whether `x` is in the image, and the
+    /// cell's first pixel and weight (clamped into the image when not).
+    #[inline(always)]
+    fn cell_lane(self, x: f64) -> (bool, usize, f64) {
+        let inside = (x >= -0.5) & (x <= self.hi);
+        let i0 = (x.max(0.0) as u32).min(self.last_cell);
+        (inside, i0 as usize, x - f64::from(i0))
+    }
+}
+
+/// Why coordinate `x` is not in the image.
+#[cold]
+fn outside(x: f64) -> SampleError {
+    if x.is_finite() {
+        SampleError::OutsideImage
+    } else {
+        SampleError::NotFinite
+    }
 }
 
 /// One layer: its interleaved cells, header (camera at the layer's level)
@@ -51,9 +110,15 @@ impl LayerGrid {
     /// The geodetic position of (east, north) on this layer's surface: the
     /// checked fit inside its box, else [`Camera::surface_point`].
     #[inline(always)]
-    fn surface_point(&self, east_m: f64, north_m: f64) -> Option<shorefix_core::Geodetic> {
-        if let Some(g) = self.fit.as_ref().and_then(|f| f.eval(east_m, north_m)) {
-            return Some(g);
+    fn surface_point<const FMA: bool>(
+        &self,
+        east_m: f64,
+        north_m: f64,
+    ) -> Option<shorefix_core::Geodetic> {
+        if let Some(fit) = &self.fit {
+            if let Some(g) = fit.eval::<FMA>(east_m, north_m) {
+                return Some(g);
+            }
         }
         self.solve_surface_point(east_m, north_m)
     }
@@ -148,7 +213,7 @@ impl From<SampleError> for LevelSampleError {
 /// An interpolated sample at a sub-pixel (u, v) with the f64 position
 /// rebuilt on the surface (SPEC §4: "Readers get f64 lat/lon back from
 /// east/north + origin").
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Sample {
     /// Geodetic latitude, degrees (f64, from east/north).
     pub lat_deg: f64,
@@ -186,7 +251,7 @@ impl Sample {
 
 /// [`Sample`] without the geodetic position: the interpolation alone, for
 /// callers that work in the map's ENU frame (the fast path).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LocalSample {
     /// East of the frame origin, metres.
     pub east_m: f64,
@@ -321,6 +386,7 @@ impl Lut {
         Ok(Self {
             width,
             height,
+            axes: [Axis::new(width), Axis::new(height)],
             layers: out,
         })
     }
@@ -404,51 +470,76 @@ impl Lut {
     /// valid map pixel samples to its stored values exactly.
     #[inline]
     pub fn sample_local(&self, u: f64, v: f64) -> Result<LocalSample, SampleError> {
-        self.sample_layer(0, u, v)
+        #[cfg(target_arch = "x86_64")]
+        if has_fma() {
+            // SAFETY: the CPU has AVX2 and FMA, checked just above.
+            return unsafe { self.sample_local_fma(u, v) };
+        }
+        self.sample_layer::<NATIVE_FMA>(0, u, v)
     }
 
-    /// [`Lut::sample_local`] in layer `layer` (< the layer count).
+    /// [`Lut::sample_local`] compiled for AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn sample_local_fma(&self, u: f64, v: f64) -> Result<LocalSample, SampleError> {
+        self.sample_layer::<true>(0, u, v)
+    }
+
+    /// [`Lut::sample_local`] in layer `layer` (< the layer count), with
+    /// fused multiply–adds when `FMA` (see [`has_fma`]).
     #[inline(always)]
-    fn sample_layer(&self, layer: usize, u: f64, v: f64) -> Result<LocalSample, SampleError> {
+    fn sample_layer<const FMA: bool>(
+        &self,
+        layer: usize,
+        u: f64,
+        v: f64,
+    ) -> Result<LocalSample, SampleError> {
         let Some(grid) = self.layers.get(layer).map(|l| &l.grid) else {
             return Err(SampleError::OutsideImage);
         };
-        let (i0, i1, tu) = axis(u, self.width)?;
-        let (j0, j1, tv) = axis(v, self.height)?;
+        let [cols, rows] = self.axes;
+        let (i0, tu) = cols.cell(u)?;
+        let (j0, tv) = rows.cell(v)?;
+        // The cell's two rows of two pixels: k0, k0 + du and k1, k1 + du,
+        // k1 + du the largest (du, dv ≥ 0; at most w h − 1 by the axes'
+        // construction, checked anyway).
         let w = self.width as usize;
-        let (k00, k01, k10, k11) = (j0 * w + i0, j0 * w + i1, j1 * w + i0, j1 * w + i1);
-        let (Some(c00), Some(c01), Some(c10), Some(c11)) =
-            (grid.get(k00), grid.get(k01), grid.get(k10), grid.get(k11))
-        else {
+        let du = cols.step;
+        let k0 = j0 * w + i0;
+        let k1 = k0 + rows.step * w;
+        if k1 + du >= grid.len() {
             return Err(SampleError::OutsideImage);
+        }
+        // SAFETY: k0 ≤ k0 + du ≤ k1 + du and k1 ≤ k1 + du < grid.len(),
+        // checked just above (no sum overflows: all are below the length).
+        let (c00, c01, c10, c11) = unsafe {
+            (
+                grid.get_unchecked(k0),
+                grid.get_unchecked(k0 + du),
+                grid.get_unchecked(k1),
+                grid.get_unchecked(k1 + du),
+            )
         };
         // The generator writes NaN into every channel together; east stands
         // for all five. Fast path: all four neighbours valid, two lerps
         // along u and one along v per channel (exact at a pixel centre:
-        // c + 0 · (c′ − c) = c, and the f32 differences are exact in f64).
+        // c + 0 · (c′ − c) = c, fused or not, and the f32 differences are
+        // exact in f64). Plain loops over the channels, no closures, for the
+        // AVX2 build to keep them in one register.
         if !(c00[0].is_nan() | c01[0].is_nan() | c10[0].is_nan() | c11[0].is_nan()) {
-            // Channels k and k + 1 side by side (the same operations as one
-            // at a time, in pairs the compiler keeps in one register).
-            let pair = |c: &Cell, k: usize| [f64::from(c[k]), f64::from(c[k + 1])];
-            let lerp = |a: [f64; 2], b: [f64; 2], t: f64| {
-                [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
-            };
-            let ch = |k: usize| {
-                let top = lerp(pair(c00, k), pair(c01, k), tu);
-                let bottom = lerp(pair(c10, k), pair(c11, k), tu);
-                lerp(top, bottom, tv)
-            };
-            let ([east_m, north_m], [range_m, footprint_along_m]) = (ch(0), ch(2));
-            // The fifth channel alone.
-            let lerp1 = |a: f64, b: f64, t: f64| a + t * (b - a);
-            let top = lerp1(f64::from(c00[4]), f64::from(c01[4]), tu);
-            let bottom = lerp1(f64::from(c10[4]), f64::from(c11[4]), tu);
+            let mut x = [0.0f64; 5];
+            for (k, x) in x.iter_mut().enumerate() {
+                let top = lerp::<FMA>(c00[k], c01[k], tu);
+                let bottom = lerp::<FMA>(c10[k], c11[k], tu);
+                *x = mad::<FMA>(tv, bottom - top, top);
+            }
+            let [east_m, north_m, range_m, footprint_along_m, footprint_cross_m] = x;
             return Ok(LocalSample {
                 east_m,
                 north_m,
                 range_m,
                 footprint_along_m,
-                footprint_cross_m: lerp1(top, bottom, tv),
+                footprint_cross_m,
             });
         }
         sample_near_nan([c00, c01, c10, c11], tu, tv)
@@ -463,15 +554,158 @@ impl Lut {
     ///
     /// The position comes from a polynomial fit of `surface_point` over the
     /// map's east/north box, made and checked against `surface_point` to
-    /// 0.1 mm when the map is opened ([`Lut::surface_fit_error_m`]): a few
-    /// tens of multiplications instead of a Newton solve. Where the fit was
-    /// refused, or outside its box, `surface_point` itself.
+    /// 0.1 mm when the map is opened ([`Lut::surface_fit_error_m`]): two
+    /// dozen multiply–adds instead of a Newton solve. Where the fit was
+    /// refused, or outside its box, `surface_point` itself. For many
+    /// sub-pixels at once, [`Lut::sample_into`].
+    ///
+    /// On an x86-64 CPU with AVX2 and FMA (checked at run time) this, like
+    /// [`Lut::sample_local`], runs a build for them with fused multiply–adds:
+    /// the same formulas with one rounding less per product and sum, so the
+    /// last bits may differ from the portable build's (still exact at a pixel
+    /// centre for the interpolated channels).
+    #[inline]
     pub fn sample(&self, u: f64, v: f64) -> Result<Sample, SampleError> {
-        let l = self.sample_local(u, v)?;
-        let g = self.layers[0]
-            .surface_point(l.east_m, l.north_m)
+        #[cfg(target_arch = "x86_64")]
+        if has_fma() {
+            // SAFETY: the CPU has AVX2 and FMA, checked just above.
+            return unsafe { self.sample_fma(u, v) };
+        }
+        self.sample_with::<NATIVE_FMA>(u, v)
+    }
+
+    /// [`Lut::sample`] compiled for AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn sample_fma(&self, u: f64, v: f64) -> Result<Sample, SampleError> {
+        self.sample_with::<true>(u, v)
+    }
+
+    /// [`Lut::sample`], with fused multiply–adds when `FMA`.
+    #[inline(always)]
+    fn sample_with<const FMA: bool>(&self, u: f64, v: f64) -> Result<Sample, SampleError> {
+        let l = self.sample_layer::<FMA>(0, u, v)?;
+        let Some(layer) = self.layers.first() else {
+            return Err(SampleError::OutsideImage);
+        };
+        let g = layer
+            .surface_point::<FMA>(l.east_m, l.north_m)
             .ok_or(SampleError::NoSurfacePoint)?;
         Ok(Sample::at(g, l))
+    }
+
+    /// [`Lut::sample`] at every sub-pixel of `uv` (u, v pairs), into `out`
+    /// (cleared first; one result a pair, in order) — the same results as
+    /// one [`Lut::sample`] call a pair. Four at a time where all four are
+    /// on the water inside the fitted box (the usual case): each step for
+    /// the four together, without a branch on any of them, so the four
+    /// dependency chains run side by side; any other four one by one.
+    pub fn sample_into(&self, uv: &[(f64, f64)], out: &mut Vec<Result<Sample, SampleError>>) {
+        out.clear();
+        out.reserve(uv.len());
+        #[cfg(target_arch = "x86_64")]
+        if has_fma() {
+            // SAFETY: the CPU has AVX2 and FMA, checked just above.
+            unsafe { self.sample_into_fma(uv, out) };
+            return;
+        }
+        self.sample_into_with::<NATIVE_FMA>(uv, out);
+    }
+
+    /// [`Lut::sample_into`] compiled for AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn sample_into_fma(&self, uv: &[(f64, f64)], out: &mut Vec<Result<Sample, SampleError>>) {
+        self.sample_into_with::<true>(uv, out);
+    }
+
+    /// [`Lut::sample_into`], with fused multiply–adds when `FMA`.
+    #[inline(always)]
+    fn sample_into_with<const FMA: bool>(
+        &self,
+        uv: &[(f64, f64)],
+        out: &mut Vec<Result<Sample, SampleError>>,
+    ) {
+        let mut fours = uv.chunks_exact(4);
+        for four in &mut fours {
+            let pts = [four[0], four[1], four[2], four[3]];
+            if let Some(samples) = self.four_on_water::<FMA>(pts) {
+                for s in samples {
+                    out.push(Ok(s));
+                }
+            } else {
+                for (u, v) in pts {
+                    out.push(self.sample_with::<FMA>(u, v));
+                }
+            }
+        }
+        for &(u, v) in fours.remainder() {
+            out.push(self.sample_with::<FMA>(u, v));
+        }
+    }
+
+    /// Four samples of the first layer when all four sub-pixels are in the
+    /// image, their four map pixels valid and their east/north in the
+    /// fitted box: [`Lut::sample_with`]'s fast path step by step for the
+    /// four, the same operations, so the same bits; `None` otherwise.
+    #[inline(always)]
+    fn four_on_water<const FMA: bool>(&self, pts: [(f64, f64); 4]) -> Option<[Sample; 4]> {
+        let layer = self.layers.first()?;
+        let fit = layer.fit.as_ref()?;
+        let grid = &layer.grid;
+        let [cols, rows] = self.axes;
+        let w = self.width as usize;
+        let (du, dv) = (cols.step, rows.step * w);
+        let mut ok = true;
+        let (mut k0, mut tu, mut tv) = ([0usize; 4], [0.0f64; 4], [0.0f64; 4]);
+        for (l, &(u, v)) in pts.iter().enumerate() {
+            let (a, i0, t) = cols.cell_lane(u);
+            let (b, j0, s) = rows.cell_lane(v);
+            ok &= a & b;
+            (k0[l], tu[l], tv[l]) = (j0 * w + i0, t, s);
+        }
+        for &k in &k0 {
+            ok &= k + dv + du < grid.len();
+        }
+        if !ok {
+            return None;
+        }
+        let mut x = [[0.0f64; 5]; 4];
+        for l in 0..4 {
+            // SAFETY: k0 ≤ k0 + du ≤ k0 + dv + du and k0 + dv ≤ k0 + dv + du
+            // < grid.len(), checked just above for every lane.
+            let (c00, c01, c10, c11) = unsafe {
+                (
+                    grid.get_unchecked(k0[l]),
+                    grid.get_unchecked(k0[l] + du),
+                    grid.get_unchecked(k0[l] + dv),
+                    grid.get_unchecked(k0[l] + dv + du),
+                )
+            };
+            ok &= !(c00[0].is_nan() | c01[0].is_nan() | c10[0].is_nan() | c11[0].is_nan());
+            for (k, x) in x[l].iter_mut().enumerate() {
+                let top = lerp::<FMA>(c00[k], c01[k], tu[l]);
+                let bottom = lerp::<FMA>(c10[k], c11[k], tu[l]);
+                *x = mad::<FMA>(tv[l], bottom - top, top);
+            }
+        }
+        let mut out = [Sample::default(); 4];
+        for (o, x) in out.iter_mut().zip(&x) {
+            let (g, inside) = fit.eval_lane::<FMA>(x[0], x[1]);
+            ok &= inside;
+            let [east_m, north_m, range_m, footprint_along_m, footprint_cross_m] = *x;
+            *o = Sample::at(
+                g,
+                LocalSample {
+                    east_m,
+                    north_m,
+                    range_m,
+                    footprint_along_m,
+                    footprint_cross_m,
+                },
+            );
+        }
+        ok.then_some(out)
     }
 
     /// The largest disagreement (metres, position and height) between the
@@ -562,11 +796,11 @@ impl Lut {
         level: f64,
     ) -> Result<(LocalSample, usize, usize, f64, f64), LevelSampleError> {
         let (a, b, t) = self.bracket(level)?;
-        let sa = self.sample_layer(a, u, v)?;
+        let sa = self.sample_layer::<NATIVE_FMA>(a, u, v)?;
         if t == 0.0 {
             return Ok((sa, a, b, 0.0, 0.0));
         }
-        let sb = self.sample_layer(b, u, v)?;
+        let sb = self.sample_layer::<NATIVE_FMA>(b, u, v)?;
         let (ha, hb) = (self.layers[a].level.level_h, self.layers[b].level.level_h);
         let h = ha + t * (hb - ha);
         let w = along_ray(
@@ -602,7 +836,7 @@ impl Lut {
         let (l, a, b, w, t) = self.interpolate(u, v, level)?;
         let point = |k: usize| {
             self.layers[k]
-                .surface_point(l.east_m, l.north_m)
+                .surface_point::<NATIVE_FMA>(l.east_m, l.north_m)
                 .ok_or(LevelSampleError::Sample(SampleError::NoSurfacePoint))
         };
         let mut g = point(a)?;
@@ -648,6 +882,25 @@ fn along_ray(cam_h: f64, (s0, h0): (f64, f64), (s1, h1): (f64, f64), h: f64) -> 
     (w.is_finite() && (0.0..=1.0).contains(&w)).then_some(w)
 }
 
+/// Whether this CPU runs the sampler's AVX2 + FMA build (std caches the
+/// answer: a load and a test a call).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn has_fma() -> bool {
+    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+}
+
+/// Whether the build itself may fuse multiply–adds (the target has the
+/// instruction whatever the CPU: aarch64, or x86-64 built for FMA).
+const NATIVE_FMA: bool = cfg!(any(target_arch = "aarch64", target_feature = "fma"));
+
+/// a + t (b − a) for two f32 map values, in f64 (the difference is exact).
+#[inline(always)]
+fn lerp<const FMA: bool>(a: f32, b: f32, t: f64) -> f64 {
+    let (a, b) = (f64::from(a), f64::from(b));
+    mad::<FMA>(t, b - a, a)
+}
+
 /// The bilinear sample of four cells of which at least one is NaN: only a
 /// NaN that carries weight matters (at a pixel centre, or on the edge of a
 /// cell, the zero-weight neighbours are ignored).
@@ -681,27 +934,6 @@ fn sample_near_nan(cells: [&Cell; 4], tu: f64, tv: f64) -> Result<LocalSample, S
         footprint_along_m: acc[3],
         footprint_cross_m: acc[4],
     })
-}
-
-/// The two grid indices around coordinate `x` on an axis of `n` pixels and
-/// the weight of the second; errors outside [−0.5, n − 0.5].
-#[inline]
-fn axis(x: f64, n: u32) -> Result<(usize, usize, f64), SampleError> {
-    if !x.is_finite() {
-        return Err(SampleError::NotFinite);
-    }
-    let last = f64::from(n) - 1.0;
-    if !(-0.5..=last + 0.5).contains(&x) {
-        return Err(SampleError::OutsideImage);
-    }
-    if n == 1 {
-        return Ok((0, 0, 0.0));
-    }
-    // x ≥ −0.5: truncation is floor for x ≥ 0 and gives 0 on [−0.5, 0),
-    // which is floor clamped to the first cell; clamp to the last full cell
-    // [n−2, n−1] (no libm floor call on the hot path).
-    let i0 = (x.max(0.0) as usize).min(n as usize - 2);
-    Ok((i0, i0 + 1, x - i0 as f64))
 }
 
 /// The five sampled channels of a layer, interleaved per pixel (checked

@@ -1,40 +1,51 @@
 //! The f64 geodetic position of a map's east/north without a Newton solve
-//! per sample: a Chebyshev fit of [`Camera::surface_point`] over the east/north
-//! box of the map's valid pixels, checked against it when the map is opened.
+//! per sample: a tiled polynomial fit of [`Camera::surface_point`] over the
+//! east/north box of the map's valid pixels, checked against it when the map
+//! is opened.
 //!
 //! On the water surface, latitude, longitude and height are analytic
 //! functions of (east, north) in the map's ENU frame that vary on the scale
-//! of the earth's radius R, so over a box of half-size L their Chebyshev
-//! coefficients fall off like (L/R)ⁿ: at L = 50 km a total degree of
-//! [`DEGREE`] leaves well below a micrometre (measured: 8e-8 m over the
-//! 53 km of the bundled `cliff200` camera's 4K map). The fit is the discrete
-//! Chebyshev projection on [`NODES`] × [`NODES`] first-kind nodes (exact
-//! for degrees below [`NODES`] in each variable; no linear solve),
-//! truncated to total degree [`DEGREE`], then rewritten in monomials
-//! x^i y^j (exact arithmetic apart, the same polynomial), which evaluate
-//! for latitude and longitude side by side with independent products and
-//! pairwise sums: a chain of a dozen operations instead of the Chebyshev
-//! recurrences' and Clenshaw's dozens. It is kept only when, on a
-//! [`CHECK`] × [`CHECK`] grid over the box (edges included) and at the nodes,
-//! it agrees with [`Camera::surface_point`] to [`FIT_TOL_M`] in position and
-//! height; otherwise (a box reaching near a pole, a surface point that does
-//! not exist) the sampler keeps calling `surface_point`.
+//! of the earth's radius R, so on a tile of half-size L the error of a
+//! polynomial of total degree n falls off like L (L/R)ⁿ: at degree
+//! [`DEGREE`] one tile over the 53 km of the bundled `cliff200` camera's 4K
+//! map leaves 4e-8 m (measured with pymap3d), so one tile is the usual case;
+//! a box ~4 × larger needs 2 × 2. The box is cut into a uniform grid of
+//! tiles, the coarsest of 1, 2, 4, …, [`MAX_SPLIT`] along its longer side
+//! whose check is within [`FIT_AIM_M`] (else the finest within
+//! [`FIT_TOL_M`]). Each tile's fit is the discrete Chebyshev projection on
+//! [`NODES`] × [`NODES`] first-kind nodes (exact for degrees below [`NODES`]
+//! in each variable; no linear solve), truncated to total degree [`DEGREE`]
+//! and rewritten in monomials of the tile's normalised coordinates (exact
+//! arithmetic apart, the same polynomial), evaluated for latitude and
+//! longitude side by side by Estrin's scheme ([`poly2`]). A grid is kept
+//! only when, on a [`CHECK`] × [`CHECK`] grid over every tile (edges
+//! included) and at its nodes, it agrees with [`Camera::surface_point`] to
+//! [`FIT_TOL_M`] in position and height; otherwise (a box reaching near a
+//! pole, a surface point that does not exist) the sampler keeps calling
+//! `surface_point`.
 
+use rayon::prelude::*;
 use shorefix_core::surface::Surface;
-use shorefix_core::{Camera, Geodetic, Lanes, LANES};
+use shorefix_core::{Camera, Geodetic};
 
-/// Total degree of the fitted polynomial.
+/// Total degree of each tile's polynomial.
 pub(crate) const DEGREE: usize = 5;
-/// Terms T_i(x) T_j(y) with i + j ≤ DEGREE.
+/// Terms x^i y^j with i + j ≤ DEGREE.
 const TERMS: usize = (DEGREE + 1) * (DEGREE + 2) / 2;
-/// First-kind Chebyshev nodes per axis.
-pub(crate) const NODES: usize = 12;
-/// Points per axis of the acceptance check (uniform, edges included).
-pub(crate) const CHECK: usize = 33;
+/// First-kind Chebyshev nodes per axis of a tile.
+pub(crate) const NODES: usize = 8;
+/// Points per axis of a tile's acceptance check (uniform, edges included).
+pub(crate) const CHECK: usize = 17;
 /// The largest disagreement with [`Camera::surface_point`] accepted: 0.1 mm
 /// horizontally (latitude and longitude as metres on the ellipsoid's
 /// radii) and in height; SPEC §4 asks the readers for the millimetre.
 pub(crate) const FIT_TOL_M: f64 = 1e-4;
+/// The disagreement the tiling aims at: a tenth of a micrometre, small
+/// enough that the map walk's f32 rounding almost never needs
+/// `surface_point` ([`SurfaceFit::margin_deg`]).
+pub(crate) const FIT_AIM_M: f64 = 1e-7;
+/// Tiles along the box's longer side at most.
+pub(crate) const MAX_SPLIT: usize = 32;
 
 /// Metres per degree of arc on a sphere of the equatorial radius, used to
 /// express latitude/longitude errors as distances (an upper bound within
@@ -81,128 +92,177 @@ impl Extent {
     }
 }
 
+/// One tile's polynomial of a pair of values in the tile's normalised
+/// coordinates (s, t) ∈ [−1, 1]²: the coefficient of s^i t^j for i = 0…DEGREE,
+/// j = 0…DEGREE − i, in that order.
+type Poly = [[f64; 2]; TERMS];
+
 /// The height of the surface points: the surface's own height for the
-/// ellipsoid of constant height, a fit for the paper's plane.
+/// ellipsoid of constant height, a fit per tile (the first of each pair)
+/// for the paper's plane.
 #[derive(Clone, Debug)]
 enum Height {
     Constant(f64),
-    Fitted([f64; TERMS]),
+    Fitted(Vec<Poly>),
 }
 
 /// The fitted position of one layer's surface over an east/north box.
 #[derive(Clone, Debug)]
 pub(crate) struct SurfaceFit {
-    /// Box centre (east, north), metres.
-    centre: [f64; 2],
-    /// 1 / half-size of the box (east, north), 1/metres.
-    inv_half: [f64; 2],
+    /// The box's (east, north) minimum, metres.
+    corner: [f64; 2],
+    /// Tiles per metre (east, north).
+    inv_tile: [f64; 2],
+    /// Half the tiles along east and north: a point of the box is within
+    /// this many tiles of the box's centre line.
+    half_limit: [f64; 2],
+    /// The last tile's column and row, as f64.
+    last: [f64; 2],
+    /// Tiles per row of the grid.
+    cols: usize,
+    /// (lat − lat0, lon − lon0) in degrees, per tile, rows of tiles from
+    /// south to north, west to east within a row.
+    latlon: Vec<Poly>,
+    h: Height,
     /// The frame origin's latitude and longitude, degrees: the fits are of
     /// the offsets from them.
     lat0: f64,
     lon0: f64,
-    /// Monomial coefficients of (lat − lat0, lon − lon0) (degrees) in the
-    /// box's normalised coordinates, term x^i y^j in the order i = 0…DEGREE,
-    /// j = 0…DEGREE − i; the pair is evaluated side by side.
-    latlon: [[f64; 2]; TERMS],
-    h: Height,
     /// The largest disagreement found by the check, metres.
     checked_error_m: f64,
 }
 
+/// A tile's fit before the grid is assembled: lat/lon, height, and the
+/// coefficients are exactly what [`SurfaceFit`] stores.
+struct TileFit {
+    latlon: Poly,
+    h: Poly,
+}
+
 impl SurfaceFit {
     /// Fits `camera`'s surface over east ∈ `east`, north ∈ `north` (metres,
-    /// min ≤ max), or `None` when any node or check point has no surface
-    /// point or the check finds more than [`FIT_TOL_M`].
+    /// min ≤ max): the coarsest tiling within [`FIT_AIM_M`], else the finest
+    /// within [`FIT_TOL_M`], else `None` (some node or check point has no
+    /// surface point, or every tiling is off by more than [`FIT_TOL_M`]).
     pub(crate) fn new(camera: &Camera, east: (f64, f64), north: (f64, f64)) -> Option<Self> {
-        let origin = camera.frame_origin();
-        let (lat0, lon0) = (origin.lat_deg, origin.lon_deg);
         // A box at least 1 m across, so a single valid pixel fits too.
-        let half = |(lo, hi): (f64, f64)| (0.5 * (hi - lo)).max(0.5);
-        let centre = [0.5 * (east.0 + east.1), 0.5 * (north.0 + north.1)];
-        let halves = [half(east), half(north)];
-        if !(centre.iter().chain(&halves).all(|x| x.is_finite())) {
+        let span = |(lo, hi): (f64, f64)| {
+            let c = 0.5 * (lo + hi);
+            let half = (0.5 * (hi - lo)).max(0.5);
+            (c - half, 2.0 * half)
+        };
+        let ((e0, we), (n0, wn)) = (span(east), span(north));
+        if ![e0, we, n0, wn].iter().all(|x| x.is_finite()) {
             return None;
         }
-        let offsets = |g: Geodetic| [g.lat_deg - lat0, wrap180(g.lon_deg - lon0), g.h_m];
-        // Node k: x_k = cos(π (k + ½) / NODES); T_i(x_k) = cos(i π (k + ½) / NODES).
-        let angle = |i: usize, k: usize| {
-            core::f64::consts::PI * (i as f64) * (k as f64 + 0.5) / NODES as f64
-        };
-        let nodes: [f64; NODES] = core::array::from_fn(|k| angle(1, k).cos());
-        let mut values = [[[0.0f64; 3]; NODES]; NODES];
-        for (k, &x) in nodes.iter().enumerate() {
-            for (l, &y) in nodes.iter().enumerate() {
-                let g =
-                    camera.surface_point(centre[0] + halves[0] * x, centre[1] + halves[1] * y)?;
-                values[k][l] = offsets(g);
-            }
-        }
-        let mut coeff = [[0.0f64; TERMS]; 3];
-        let mut t = 0;
-        for i in 0..=DEGREE {
-            for j in 0..=DEGREE - i {
-                let norm = |d: usize| if d == 0 { 1.0 } else { 2.0 } / NODES as f64;
-                let mut sum = [0.0f64; 3];
-                for (k, row) in values.iter().enumerate() {
-                    let ti = angle(i, k).cos();
-                    for (l, v) in row.iter().enumerate() {
-                        let w = ti * angle(j, l).cos();
-                        for (s, x) in sum.iter_mut().zip(v) {
-                            *s += w * x;
-                        }
-                    }
+        let mut finest = None;
+        let mut split = 1;
+        while split <= MAX_SPLIT {
+            // Tiles as square as the box allows, `split` along its longer side.
+            let across = |w: f64, other: f64| {
+                if w >= other {
+                    split
+                } else {
+                    ((split as f64 * w / other).round() as usize).clamp(1, split)
                 }
-                for (c, s) in coeff.iter_mut().zip(sum) {
-                    c[t] = s * norm(i) * norm(j);
+            };
+            let tiles = [across(we, wn), across(wn, we)];
+            if let Some(fit) = Self::tiled(camera, [e0, n0], [we, wn], tiles) {
+                if fit.checked_error_m <= FIT_AIM_M {
+                    return Some(fit);
                 }
-                t += 1;
+                finest = Some(fit);
             }
+            split *= 2;
         }
-        let [lat, lon, h] = coeff.map(|c| monomial(&c));
+        finest
+    }
+
+    /// The fit on `tiles` (columns, rows) over the box from `corner`
+    /// (metres) of size `size` (metres), if every tile passes its check.
+    fn tiled(camera: &Camera, corner: [f64; 2], size: [f64; 2], tiles: [usize; 2]) -> Option<Self> {
+        let origin = camera.frame_origin();
+        let tile_m = [size[0] / tiles[0] as f64, size[1] / tiles[1] as f64];
         let mut fit = SurfaceFit {
-            centre,
-            inv_half: [1.0 / halves[0], 1.0 / halves[1]],
-            lat0,
-            lon0,
-            latlon: core::array::from_fn(|t| [lat[t], lon[t]]),
-            h: match camera.surface() {
-                Surface::Ellipsoid { height_m } => Height::Constant(*height_m),
-                Surface::Plane { .. } => Height::Fitted(h),
-            },
+            corner,
+            inv_tile: [1.0 / tile_m[0], 1.0 / tile_m[1]],
+            half_limit: [0.5 * tiles[0] as f64, 0.5 * tiles[1] as f64],
+            last: [(tiles[0] - 1) as f64, (tiles[1] - 1) as f64],
+            cols: tiles[0],
+            latlon: Vec::new(),
+            h: Height::Constant(0.0),
+            lat0: origin.lat_deg,
+            lon0: origin.lon_deg,
             checked_error_m: 0.0,
         };
-        // The check: a uniform grid over the box, edges included, and the nodes.
-        let cos_lat = lat0.to_radians().cos();
-        let mut worst = 0.0f64;
-        let mut check = |e: f64, n: f64| -> Option<()> {
-            let want = camera.surface_point(e, n)?;
-            let got = fit.eval(e, n)?;
-            let d_lat = (got.lat_deg - want.lat_deg) * M_PER_DEG;
-            let d_lon = wrap180(got.lon_deg - want.lon_deg) * M_PER_DEG * cos_lat;
-            let err = d_lat.hypot(d_lon).max((got.h_m - want.h_m).abs());
-            worst = worst.max(err);
-            (err <= FIT_TOL_M).then_some(())
+        // Tile (c, r) covers east ∈ corner + [c, c + 1] tile_m, and so on.
+        let tile_box = |k: usize| {
+            let (c, r) = (k % tiles[0], k / tiles[0]);
+            let centre = [
+                corner[0] + (c as f64 + 0.5) * tile_m[0],
+                corner[1] + (r as f64 + 0.5) * tile_m[1],
+            ];
+            (centre, [0.5 * tile_m[0], 0.5 * tile_m[1]])
         };
-        for a in 0..CHECK {
-            for b in 0..CHECK {
-                let x = -1.0 + 2.0 * a as f64 / (CHECK - 1) as f64;
-                let y = -1.0 + 2.0 * b as f64 / (CHECK - 1) as f64;
-                check(centre[0] + halves[0] * x, centre[1] + halves[1] * y)?;
-            }
-        }
-        for &x in &nodes {
-            for &y in &nodes {
-                check(centre[0] + halves[0] * x, centre[1] + halves[1] * y)?;
-            }
-        }
+        let fits: Vec<TileFit> = (0..tiles[0] * tiles[1])
+            .into_par_iter()
+            .map(|k| {
+                let (centre, half) = tile_box(k);
+                fit_tile(camera, fit.lat0, fit.lon0, centre, half)
+            })
+            .collect::<Option<_>>()?;
+        let (latlon, h): (Vec<Poly>, Vec<Poly>) = fits.into_iter().map(|t| (t.latlon, t.h)).unzip();
+        fit.latlon = latlon;
+        fit.h = match camera.surface() {
+            Surface::Ellipsoid { height_m } => Height::Constant(*height_m),
+            Surface::Plane { .. } => Height::Fitted(h),
+        };
+        // The check, through `eval` itself: a uniform grid over every tile,
+        // edges included, and its nodes.
+        let nodes = nodes();
+        let cos_lat = fit.lat0.to_radians().cos();
+        let worst = (0..tiles[0] * tiles[1])
+            .into_par_iter()
+            .map(|k| {
+                let (centre, half) = tile_box(k);
+                let at = |x: f64, y: f64| (centre[0] + half[0] * x, centre[1] + half[1] * y);
+                let grid = (0..CHECK * CHECK).map(|g| {
+                    let step = |i: usize| -1.0 + 2.0 * i as f64 / (CHECK - 1) as f64;
+                    at(step(g % CHECK), step(g / CHECK))
+                });
+                let at_nodes = (0..NODES * NODES).map(|g| at(nodes[g % NODES], nodes[g / NODES]));
+                grid.chain(at_nodes).try_fold(0.0f64, |worst, (e, n)| {
+                    let err = fit.error_m(camera, cos_lat, e, n)?;
+                    (err <= FIT_TOL_M).then_some(worst.max(err))
+                })
+            })
+            .collect::<Option<Vec<f64>>>()?
+            .into_iter()
+            .fold(0.0, f64::max);
         fit.checked_error_m = worst;
         Some(fit)
+    }
+
+    /// The disagreement (metres) of the fit with [`Camera::surface_point`]
+    /// at (east, north): latitude and longitude as metres, and height.
+    fn error_m(&self, camera: &Camera, cos_lat: f64, east: f64, north: f64) -> Option<f64> {
+        let want = camera.surface_point(east, north)?;
+        let got = self.eval::<false>(east, north)?;
+        let d_lat = (got.lat_deg - want.lat_deg) * M_PER_DEG;
+        let d_lon = wrap180(got.lon_deg - want.lon_deg) * M_PER_DEG * cos_lat;
+        Some(d_lat.hypot(d_lon).max((got.h_m - want.h_m).abs()))
     }
 
     /// The largest disagreement with [`Camera::surface_point`] the check
     /// found, metres.
     pub(crate) fn checked_error_m(&self) -> f64 {
         self.checked_error_m
+    }
+
+    /// Tiles (columns, rows) of the grid the fit kept.
+    #[cfg(test)]
+    pub(crate) fn tiles(&self) -> [usize; 2] {
+        [self.cols, self.latlon.len() / self.cols]
     }
 
     /// Latitude and longitude margins (degrees) around the fitted values
@@ -216,163 +276,213 @@ impl SurfaceFit {
     }
 
     /// The fitted position of (east, north) (metres), or `None` outside the
-    /// box (where the fit was not checked).
+    /// box (where the fit was not checked): the tile holding the point (the
+    /// lower one on a tile edge) and its polynomial at the point.
+    ///
+    /// `FMA`: with fused multiply–adds ([`mad`]; the check is of the plain
+    /// build, from which this differs by rounding alone: ~1e-16 of the
+    /// offsets, 1e-11 m).
     #[inline(always)]
-    pub(crate) fn eval(&self, east: f64, north: f64) -> Option<Geodetic> {
-        let x = (east - self.centre[0]) * self.inv_half[0];
-        let y = (north - self.centre[1]) * self.inv_half[1];
-        if !(x.abs() <= 1.0 && y.abs() <= 1.0) {
-            return None;
-        }
-        let (xp, yp) = (powers(x), powers(y));
-        let [lat, lon] = poly2(&self.latlon, &xp, &yp);
+    pub(crate) fn eval<const FMA: bool>(&self, east: f64, north: f64) -> Option<Geodetic> {
+        let (g, inside) = self.eval_lane::<FMA>(east, north);
+        inside.then_some(g)
+    }
+
+    /// [`SurfaceFit::eval`] without a branch on the point (for the
+    /// sampler's four-at-a-time path): the fitted position and whether
+    /// (east, north) is in the box — the position means nothing when not
+    /// (outside, or NaN, the tile is clamped into the grid).
+    #[inline(always)]
+    pub(crate) fn eval_lane<const FMA: bool>(&self, east: f64, north: f64) -> (Geodetic, bool) {
+        // In tiles from the corner; in the box when |x − limit/2| ≤ limit/2
+        // (false for NaN).
+        let x = (east - self.corner[0]) * self.inv_tile[0];
+        let y = (north - self.corner[1]) * self.inv_tile[1];
+        let [hx, hy] = self.half_limit;
+        let inside = ((x - hx).abs() <= hx) & ((y - hy).abs() <= hy);
+        // The tile's column c, row r and index k: small non-negative
+        // integers, exact in f64 (≤ the last tile's, so k is in the grid). One
+        // tile (the usual case): all 0, without waiting on x and y.
+        let (k, c, r) = if self.latlon.len() == 1 {
+            (0, 0.0, 0.0)
+        } else {
+            let (c, r) = (
+                tile_of::<FMA>(x, self.last[0]),
+                tile_of::<FMA>(y, self.last[1]),
+            );
+            (mad::<FMA>(r, self.cols as f64, c) as u32 as usize, c, r)
+        };
+        let nowhere = (Geodetic::new(f64::NAN, f64::NAN, f64::NAN), false);
+        let Some(tile) = self.latlon.get(k) else {
+            return nowhere;
+        };
+        // 2 (x − c) is exact: the same s fused or not.
+        let s = mad::<FMA>(2.0, x - c, -1.0);
+        let t = mad::<FMA>(2.0, y - r, -1.0);
+        let [lat, lon] = poly2::<FMA>(tile, s, t);
         let h = match &self.h {
             Height::Constant(h) => *h,
-            Height::Fitted(c) => {
-                let c2: [[f64; 2]; TERMS] = core::array::from_fn(|t| [c[t], 0.0]);
-                poly2(&c2, &xp, &yp)[0]
-            }
+            Height::Fitted(tiles) => match tiles.get(k) {
+                Some(p) => poly2::<FMA>(p, s, t)[0],
+                None => return nowhere,
+            },
         };
-        Some(Geodetic::new(self.lat0 + lat, wrap180(self.lon0 + lon), h))
+        (
+            Geodetic::new(self.lat0 + lat, wrap180(self.lon0 + lon), h),
+            inside,
+        )
     }
 }
 
-impl SurfaceFit {
-    /// [`SurfaceFit::eval`] at [`LANES`] points at once — lane by lane the
-    /// same operations in the same order, so the same bits — `None` in a
-    /// lane outside the box.
-    #[inline(always)]
-    pub(crate) fn eval_lanes(&self, east: Lanes, north: Lanes) -> [Option<Geodetic>; LANES] {
-        let x = (east - self.centre[0]) * self.inv_half[0];
-        let y = (north - self.centre[1]) * self.inv_half[1];
-        let (xp, yp) = (powers(x), powers(y));
-        let mut out = [None; LANES];
-        let lat = poly_lanes(&self.latlon, 0, &xp, &yp);
-        let lon = poly_lanes(&self.latlon, 1, &xp, &yp);
-        let h = match &self.h {
-            Height::Constant(h) => Lanes([*h; LANES]),
-            Height::Fitted(c) => {
-                let c2: [[f64; 2]; TERMS] = core::array::from_fn(|t| [c[t], 0.0]);
-                poly_lanes(&c2, 0, &xp, &yp)
-            }
-        };
-        for (k, o) in out.iter_mut().enumerate() {
-            let (Some(&xk), Some(&yk), Some(&a), Some(&b), Some(&hk)) = (
-                x.0.get(k),
-                y.0.get(k),
-                lat.0.get(k),
-                lon.0.get(k),
-                h.0.get(k),
-            ) else {
-                continue;
-            };
-            if xk.abs() <= 1.0 && yk.abs() <= 1.0 {
-                *o = Some(Geodetic::new(self.lat0 + a, wrap180(self.lon0 + b), hk));
-            }
-        }
-        out
-    }
-}
-
-/// Component `which` of [`poly2`] for [`LANES`] points, in its order.
+/// The tile (as f64) holding coordinate `x` ∈ [0, last + 1] (in tiles):
+/// ⌊x⌋, the last tile at the far edge. With `FMA` (a build that also has
+/// the rounding instructions) a rounding, else a conversion there and back.
 #[inline(always)]
-fn poly_lanes(
-    c: &[[f64; 2]; TERMS],
-    which: usize,
-    xp: &[Lanes; DEGREE + 1],
-    yp: &[Lanes; DEGREE + 1],
-) -> Lanes {
-    let zero = Lanes([0.0; LANES]);
-    let mut rows = [zero; DEGREE + 1];
+fn tile_of<const FMA: bool>(x: f64, last: f64) -> f64 {
+    if FMA {
+        x.floor().min(last)
+    } else {
+        f64::from(x as u32).min(last)
+    }
+}
+
+/// The NODES first-kind Chebyshev nodes x_k = cos(π (k + ½) / NODES).
+fn nodes() -> [f64; NODES] {
+    core::array::from_fn(|k| angle(1, k).cos())
+}
+
+/// π i (k + ½) / NODES: T_i at node k is its cosine.
+fn angle(i: usize, k: usize) -> f64 {
+    core::f64::consts::PI * (i as f64) * (k as f64 + 0.5) / NODES as f64
+}
+
+/// The fit of one tile of centre `centre` and half-size `half` (metres):
+/// the Chebyshev projection of (lat − lat0, lon − lon0, h) on the tile's
+/// nodes, truncated to total degree [`DEGREE`], in monomials; `None` when a
+/// node has no surface point.
+fn fit_tile(
+    camera: &Camera,
+    lat0: f64,
+    lon0: f64,
+    centre: [f64; 2],
+    half: [f64; 2],
+) -> Option<TileFit> {
+    let nodes = nodes();
+    let mut values = [[[0.0f64; 3]; NODES]; NODES];
+    for (k, &x) in nodes.iter().enumerate() {
+        for (l, &y) in nodes.iter().enumerate() {
+            let g = camera.surface_point(centre[0] + half[0] * x, centre[1] + half[1] * y)?;
+            values[k][l] = [g.lat_deg - lat0, wrap180(g.lon_deg - lon0), g.h_m];
+        }
+    }
+    let mut coeff = [[0.0f64; TERMS]; 3];
     let mut t = 0;
-    for (i, row) in rows.iter_mut().enumerate() {
-        let len = DEGREE + 1 - i;
-        let mut terms = [zero; DEGREE + 1];
-        for (j, term) in terms.iter_mut().enumerate().take(len) {
-            let cij = c.get(t + j).map_or(0.0, |p| p[which & 1]);
-            *term = yp[j] * cij;
+    for i in 0..=DEGREE {
+        for j in 0..=DEGREE - i {
+            let norm = |d: usize| if d == 0 { 1.0 } else { 2.0 } / NODES as f64;
+            let mut sum = [0.0f64; 3];
+            for (k, row) in values.iter().enumerate() {
+                let ti = angle(i, k).cos();
+                for (l, v) in row.iter().enumerate() {
+                    let w = ti * angle(j, l).cos();
+                    for (s, x) in sum.iter_mut().zip(v) {
+                        *s += w * x;
+                    }
+                }
+            }
+            for (c, s) in coeff.iter_mut().zip(sum) {
+                c[t] = s * norm(i) * norm(j);
+            }
+            t += 1;
         }
-        t += len;
-        *row = tree_sum(&terms, len) * xp[i];
     }
-    tree_sum(&rows, DEGREE + 1)
+    let [lat, lon, h] = coeff.map(|c| monomial(&c));
+    Some(TileFit {
+        latlon: core::array::from_fn(|t| [lat[t], lon[t]]),
+        h: core::array::from_fn(|t| [h[t], 0.0]),
+    })
 }
 
-/// Σ_{i+j ≤ DEGREE} c_ij x^i y^j for two polynomials at once, from the
-/// powers `xp`, `yp`: every product is independent and the sums are pairwise
-/// trees, so the dependency chain is a few operations long (a Horner or
-/// Clenshaw scheme chains all 21 terms).
+/// Σ_{i+j ≤ DEGREE} c_ij s^i t^j for a pair of polynomials by Estrin's
+/// scheme: each row Σ_j c_ij t^j as (c0 + c1 t) + t² (c2 + c3 t) + t⁴ (c4 +
+/// c5 t), then the rows the same way in s — a chain of six multiply–adds
+/// instead of Horner's ten (the sampler waits on it); fused multiply–adds
+/// when `FMA` ([`mad`]). (Loops over constants and `#[inline(always)]`
+/// helpers, no closures: it is inlined into the map walk's and the
+/// sampler's builds for AVX2.)
 #[inline(always)]
-fn poly2(c: &[[f64; 2]; TERMS], xp: &[f64; DEGREE + 1], yp: &[f64; DEGREE + 1]) -> [f64; 2] {
+fn poly2<const FMA: bool>(c: &Poly, s: f64, t: f64) -> [f64; 2] {
+    const { assert!(DEGREE <= 5, "three pairs a row") };
+    let (t2, s2) = (t * t, s * s);
+    let (t4, s4) = (t2 * t2, s2 * s2);
     let mut rows = [[0.0f64; 2]; DEGREE + 1];
-    let mut t = 0;
-    for (i, row) in rows.iter_mut().enumerate() {
-        let len = DEGREE + 1 - i;
-        let mut terms = [[0.0f64; 2]; DEGREE + 1];
-        for (j, term) in terms.iter_mut().enumerate().take(len) {
-            *term = [c[t + j][0] * yp[j], c[t + j][1] * yp[j]];
-        }
-        t += len;
-        let s = tree_sum(&terms, len);
-        *row = [s[0] * xp[i], s[1] * xp[i]];
+    let mut i = 0;
+    while i <= DEGREE {
+        rows[i] = estrin::<FMA>(c, row_start(i), DEGREE + 1 - i, [t, t2, t4]);
+        i += 1;
     }
-    tree_sum(&rows, DEGREE + 1)
+    estrin::<FMA>(&rows, 0, DEGREE + 1, [s, s2, s4])
 }
 
-/// The sum of the first `len` (1 ≤ len ≤ 6) of `a`, pairwise:
-/// ((a0 + a1) + (a2 + a3)) + (a4 + a5) for six.
+/// Σ_{j < len} a[start + j] x^j (len ≤ 6) from x, x², x⁴ (see [`poly2`]).
 #[inline(always)]
-fn tree_sum<T: Sum2>(a: &[T; DEGREE + 1], len: usize) -> T {
-    let head = || a[0].add2(a[1]).add2(a[2].add2(a[3]));
-    match len {
-        1 => a[0],
-        2 => a[0].add2(a[1]),
-        3 => a[0].add2(a[1]).add2(a[2]),
-        4 => head(),
-        5 => head().add2(a[4]),
-        _ => head().add2(a[4].add2(a[5])),
+fn estrin<const FMA: bool>(
+    a: &[[f64; 2]],
+    start: usize,
+    len: usize,
+    [x, x2, x4]: [f64; 3],
+) -> [f64; 2] {
+    let mut r = pair::<FMA>(a, start, len, 0, x).unwrap_or([0.0; 2]);
+    if let Some(p) = pair::<FMA>(a, start, len, 1, x) {
+        r = mad2::<FMA>(p, x2, r);
     }
+    if let Some(p) = pair::<FMA>(a, start, len, 2, x) {
+        r = mad2::<FMA>(p, x4, r);
+    }
+    r
 }
 
-/// What [`tree_sum`] adds: a latitude/longitude pair, or [`LANES`] values.
-trait Sum2: Copy {
-    fn add2(self, o: Self) -> Self;
-}
-impl Sum2 for [f64; 2] {
-    #[inline(always)]
-    fn add2(self, o: Self) -> Self {
-        [self[0] + o[0], self[1] + o[1]]
-    }
-}
-impl Sum2 for Lanes {
-    #[inline(always)]
-    fn add2(self, o: Self) -> Self {
-        self + o
-    }
-}
-
-/// 1, x, …, x^DEGREE with the shortest chain (x⁴ = (x²)², x⁵ = x⁴ x).
+/// Pair m of [`estrin`]: a_2m + a_2m+1 x (a_2m alone at an odd end), over
+/// the terms a[start + j], j < len.
 #[inline(always)]
-fn powers<T: Copy + core::ops::Mul<Output = T> + From1>(x: T) -> [T; DEGREE + 1] {
-    let x2 = x * x;
-    let x4 = x2 * x2;
-    [T::one(), x, x2, x2 * x, x4, x4 * x]
-}
-
-/// The 1 of [`powers`].
-trait From1 {
-    fn one() -> Self;
-}
-impl From1 for f64 {
-    #[inline(always)]
-    fn one() -> Self {
-        1.0
+fn pair<const FMA: bool>(
+    a: &[[f64; 2]],
+    start: usize,
+    len: usize,
+    m: usize,
+    x: f64,
+) -> Option<[f64; 2]> {
+    let j = 2 * m;
+    if j + 1 < len {
+        Some(mad2::<FMA>(a[start + j + 1], x, a[start + j]))
+    } else if j < len {
+        Some(a[start + j])
+    } else {
+        None
     }
 }
-impl From1 for Lanes {
-    #[inline(always)]
-    fn one() -> Self {
-        Lanes([1.0; LANES])
+
+/// The index of term (i, 0) in a [`Poly`].
+#[inline(always)]
+const fn row_start(i: usize) -> usize {
+    i * (DEGREE + 1) - i * (i.saturating_sub(1)) / 2
+}
+
+/// a x + b for a pair.
+#[inline(always)]
+fn mad2<const FMA: bool>(a: [f64; 2], x: f64, b: [f64; 2]) -> [f64; 2] {
+    [mad::<FMA>(a[0], x, b[0]), mad::<FMA>(a[1], x, b[1])]
+}
+
+/// a b + c: one fused multiply–add (a single rounding) when `FMA` — for
+/// builds whose CPU has the instruction; `f64::mul_add` elsewhere is a
+/// slow library call — else a product and a sum.
+#[inline(always)]
+pub(crate) fn mad<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FMA {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
     }
 }
 
@@ -422,35 +532,56 @@ fn wrap180(d: f64) -> f64 {
 mod tests {
     use super::*;
 
-    /// The fit for four points at once is the fit one point at a time, bit
-    /// for bit, inside the box; and nothing outside it.
+    /// Estrin's scheme is the sum of the terms, fused or not.
     #[test]
-    fn lanes_evaluate_the_fit_bit_for_bit() {
+    fn estrin_is_the_sum_of_the_terms() {
+        let c: Poly = core::array::from_fn(|k| [0.5 + k as f64, -(k as f64) * 0.25]);
+        for &(s, t) in &[(0.3, -0.7), (-1.0, 1.0), (0.99, 0.01)] {
+            let mut want = [0.0f64; 2];
+            let mut k = 0;
+            for i in 0..=DEGREE {
+                for j in 0..=DEGREE - i {
+                    let w = f64::powi(s, i as i32) * f64::powi(t, j as i32);
+                    want = [want[0] + c[k][0] * w, want[1] + c[k][1] * w];
+                    k += 1;
+                }
+            }
+            let got = poly2::<false>(&c, s, t);
+            let fused = poly2::<true>(&c, s, t);
+            for (g, w) in got.iter().chain(&fused).zip(want.iter().cycle()) {
+                assert!(
+                    (g - w).abs() <= 1e-12 * w.abs().max(1.0),
+                    "({s}, {t}): {g} vs {w}"
+                );
+            }
+        }
+    }
+
+    /// A box too large for one tile is tiled, and each tile is within the
+    /// aim; a small box is one tile.
+    #[test]
+    fn large_boxes_are_tiled_to_the_aim() {
         let camera = shorefix_config::load_str(
             "[camera]\nwidth = 320\nheight = 180\nfx = 175.0\nfy = 174.9\ncx = 160.1\ncy = 89.8\n\
              [pose]\ncamera = { lat = 50.7361, lon = -1.9792, h = 248.0 }\nyaw = 215.0\npitch = -4.5\nroll = 0.3\n\
              [surface]\nheight = 48.2\nrefraction = 0.13\n",
         )
         .expect("camera");
-        let fit = SurfaceFit::new(&camera, (-30e3, 2e3), (-40e3, 1e3)).expect("a fit");
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        for _ in 0..500 {
-            let east: [f64; LANES] = core::array::from_fn(|_| -31e3 + 34e3 * rnd());
-            let north: [f64; LANES] = core::array::from_fn(|_| -41e3 + 43e3 * rnd());
-            let got = fit.eval_lanes(Lanes(east), Lanes(north));
-            for (k, g) in got.iter().enumerate() {
-                let want = fit.eval(east[k], north[k]);
-                let bits = |x: Option<Geodetic>| {
-                    x.map(|p| (p.lat_deg.to_bits(), p.lon_deg.to_bits(), p.h_m.to_bits()))
-                };
-                assert_eq!(bits(*g), bits(want), "({}, {})", east[k], north[k]);
-            }
-        }
+        // The bundled cliff200 camera's 4K map box: one tile.
+        let small = SurfaceFit::new(&camera, (-45e3, 8e3), (-48e3, 3e3)).expect("a fit");
+        assert_eq!(small.tiles(), [1, 1]);
+        let large = SurfaceFit::new(&camera, (-150e3, 50e3), (-160e3, 30e3)).expect("a fit");
+        let [c, r] = large.tiles();
+        assert!(c > 1 && r > 1, "{c} x {r} tiles");
+        assert!(
+            large.checked_error_m() <= FIT_AIM_M,
+            "{}",
+            large.checked_error_m()
+        );
+        assert!(
+            small.checked_error_m() <= FIT_AIM_M,
+            "{}",
+            small.checked_error_m()
+        );
     }
 }

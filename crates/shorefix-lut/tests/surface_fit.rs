@@ -144,3 +144,59 @@ height = 0.0
     }
     assert!(n > 1000, "only {n} samples on the water");
 }
+
+/// `sample_into` is `sample` pair by pair, bit for bit, whatever the pairs:
+/// on the water, at the horizon, outside the image, NaN, in groups of four
+/// mixing them, and a remainder.
+#[test]
+fn sampling_many_is_sampling_one_by_one() {
+    for (name, text) in CAMERAS {
+        let camera = shorefix_config::load_str(text).expect(name);
+        let mut ch = Channels::for_camera(&camera);
+        generate_cpu(&camera, ch.as_mut_slices(), &mut |_| {}).expect(name);
+        let lut = Lut::new(ch, text).expect(name);
+        let mut s = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rnd = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut uv: Vec<(f64, f64)> = (0..4001)
+            .map(|_| (rnd() * 481.0 - 1.0, rnd() * 271.0 - 1.0))
+            .collect();
+        // Whole fours on the water, and odd ones out.
+        uv.extend((0..400).map(|k| (100.0 + f64::from(k) * 0.37, 200.0 + f64::from(k % 7))));
+        uv.extend([
+            (f64::NAN, 10.0),
+            (10.0, f64::INFINITY),
+            (-0.5, 269.5),
+            (479.5, -0.5),
+        ]);
+        let mut out = Vec::new();
+        lut.sample_into(&uv, &mut out);
+        assert_eq!(out.len(), uv.len(), "{name}");
+        let bits = |r: &Result<shorefix_lut::Sample, shorefix_lut::SampleError>| {
+            r.map(|x| {
+                [
+                    x.lat_deg,
+                    x.lon_deg,
+                    x.h_m,
+                    x.east_m,
+                    x.north_m,
+                    x.range_m,
+                    x.footprint_along_m,
+                    x.footprint_cross_m,
+                ]
+                .map(f64::to_bits)
+            })
+        };
+        let mut ok = 0;
+        for (&(u, v), got) in uv.iter().zip(&out) {
+            let want = lut.sample(u, v);
+            assert_eq!(bits(got), bits(&want), "{name}: ({u}, {v})");
+            ok += usize::from(want.is_ok());
+        }
+        assert!(ok > 1000, "{name}: only {ok} samples on the water");
+    }
+}
