@@ -55,6 +55,16 @@ model = "plane"
     ),
 ];
 
+/// Uniform numbers in [0, 1) from a xorshift generator seeded with `seed`.
+fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 /// Metres per degree on the equatorial radius (an upper bound).
 const M_PER_DEG: f64 = 6_378_137.0 * std::f64::consts::PI / 180.0;
 
@@ -69,13 +79,7 @@ fn fitted_positions_are_surface_point_to_a_tenth_of_a_millimetre() {
             .surface_fit_error_m(0)
             .unwrap_or_else(|| panic!("{name}: the fit was refused"));
         assert!(checked <= 1e-4, "{name}: check found {checked} m");
-        let mut s = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = uniform(0x2545_f491_4f6c_dd1d);
         let (mut n, mut worst) = (0, 0.0f64);
         while n < 2000 {
             let (u, v) = (rnd() * 479.0, rnd() * 269.0);
@@ -155,13 +159,7 @@ fn sampling_many_is_sampling_one_by_one() {
         let mut ch = Channels::for_camera(&camera);
         generate_cpu(&camera, ch.as_mut_slices(), &mut |_| {}).expect(name);
         let lut = Lut::new(ch, text).expect(name);
-        let mut s = 0x9e37_79b9_7f4a_7c15u64;
-        let mut rnd = move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = uniform(0x9e37_79b9_7f4a_7c15);
         let mut uv: Vec<(f64, f64)> = (0..4001)
             .map(|_| (rnd() * 481.0 - 1.0, rnd() * 271.0 - 1.0))
             .collect();
