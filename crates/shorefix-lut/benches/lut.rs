@@ -116,16 +116,6 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
-    for (name, pts) in [("random", &random), ("track", &track)] {
-        g.throughput(Throughput::Elements(pts.len() as u64));
-        let mut out = Vec::with_capacity(pts.len());
-        g.bench_function(format!("sample_into_f64_latlon_{name}"), |b| {
-            b.iter(|| {
-                lut.sample_into(black_box(pts), &mut out);
-                out.iter().flatten().map(|x| x.lat_deg).sum::<f64>()
-            })
-        });
-    }
     g.finish();
 
     // Tide layers (issue 6): the same map and a second layer 0.5 m higher,

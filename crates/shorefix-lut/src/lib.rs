@@ -48,10 +48,9 @@
 //!   polynomial fit of [`shorefix_core::Camera::surface_point`] over the
 //!   map's east/north box that is checked to 0.1 mm when the map is opened
 //!   ([`Lut::surface_fit_error_m`]; `surface_point` itself where it is not);
-//!   [`Lut::sample_into`] samples many sub-pixels, four at a time side by
-//!   side. On x86-64 CPUs with AVX2 and FMA the sampler runs a build for
-//!   them (runtime check; fused multiply–adds, so last-bit differences from
-//!   the portable build).
+//!   on x86-64 CPUs with AVX2 and FMA the sampler runs a build for them
+//!   (runtime check; fused multiply–adds, so last-bit differences from the
+//!   portable build).
 //!
 //! ## Uncertainty channels (issue 5)
 //!

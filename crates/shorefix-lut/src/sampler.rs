@@ -71,15 +71,6 @@ impl Axis {
         let i0 = (x.max(0.0) as u32).min(self.last_cell);
         Ok((i0 as usize, x - f64::from(i0)))
     }
-
-    /// [`Axis::cell`] without a branch: whether `x` is in the image, and the
-    /// cell's first pixel and weight (clamped into the image when not).
-    #[inline(always)]
-    fn cell_lane(self, x: f64) -> (bool, usize, f64) {
-        let inside = (x >= -0.5) & (x <= self.hi);
-        let i0 = (x.max(0.0) as u32).min(self.last_cell);
-        (inside, i0 as usize, x - f64::from(i0))
-    }
 }
 
 /// Why coordinate `x` is not in the image.
@@ -213,7 +204,7 @@ impl From<SampleError> for LevelSampleError {
 /// An interpolated sample at a sub-pixel (u, v) with the f64 position
 /// rebuilt on the surface (SPEC §4: "Readers get f64 lat/lon back from
 /// east/north + origin").
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
     /// Geodetic latitude, degrees (f64, from east/north).
     pub lat_deg: f64,
@@ -251,7 +242,7 @@ impl Sample {
 
 /// [`Sample`] without the geodetic position: the interpolation alone, for
 /// callers that work in the map's ENU frame (the fast path).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LocalSample {
     /// East of the frame origin, metres.
     pub east_m: f64,
@@ -556,8 +547,7 @@ impl Lut {
     /// map's east/north box, made and checked against `surface_point` to
     /// 0.1 mm when the map is opened ([`Lut::surface_fit_error_m`]): two
     /// dozen multiply–adds instead of a Newton solve. Where the fit was
-    /// refused, or outside its box, `surface_point` itself. For many
-    /// sub-pixels at once, [`Lut::sample_into`].
+    /// refused, or outside its box, `surface_point` itself.
     ///
     /// On an x86-64 CPU with AVX2 and FMA (checked at run time) this, like
     /// [`Lut::sample_local`], runs a build for them with fused multiply–adds:
@@ -592,120 +582,6 @@ impl Lut {
             .surface_point::<FMA>(l.east_m, l.north_m)
             .ok_or(SampleError::NoSurfacePoint)?;
         Ok(Sample::at(g, l))
-    }
-
-    /// [`Lut::sample`] at every sub-pixel of `uv` (u, v pairs), into `out`
-    /// (cleared first; one result a pair, in order) — the same results as
-    /// one [`Lut::sample`] call a pair. Four at a time where all four are
-    /// on the water inside the fitted box (the usual case): each step for
-    /// the four together, without a branch on any of them, so the four
-    /// dependency chains run side by side; any other four one by one.
-    pub fn sample_into(&self, uv: &[(f64, f64)], out: &mut Vec<Result<Sample, SampleError>>) {
-        out.clear();
-        out.reserve(uv.len());
-        #[cfg(target_arch = "x86_64")]
-        if has_fma() {
-            // SAFETY: the CPU has AVX2 and FMA, checked just above.
-            unsafe { self.sample_into_fma(uv, out) };
-            return;
-        }
-        self.sample_into_with::<NATIVE_FMA>(uv, out);
-    }
-
-    /// [`Lut::sample_into`] compiled for AVX2 and FMA.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    fn sample_into_fma(&self, uv: &[(f64, f64)], out: &mut Vec<Result<Sample, SampleError>>) {
-        self.sample_into_with::<true>(uv, out);
-    }
-
-    /// [`Lut::sample_into`], with fused multiply–adds when `FMA`.
-    #[inline(always)]
-    fn sample_into_with<const FMA: bool>(
-        &self,
-        uv: &[(f64, f64)],
-        out: &mut Vec<Result<Sample, SampleError>>,
-    ) {
-        let mut fours = uv.chunks_exact(4);
-        for four in &mut fours {
-            let pts = [four[0], four[1], four[2], four[3]];
-            if let Some(samples) = self.four_on_water::<FMA>(pts) {
-                for s in samples {
-                    out.push(Ok(s));
-                }
-            } else {
-                for (u, v) in pts {
-                    out.push(self.sample_with::<FMA>(u, v));
-                }
-            }
-        }
-        for &(u, v) in fours.remainder() {
-            out.push(self.sample_with::<FMA>(u, v));
-        }
-    }
-
-    /// Four samples of the first layer when all four sub-pixels are in the
-    /// image, their four map pixels valid and their east/north in the
-    /// fitted box: [`Lut::sample_with`]'s fast path step by step for the
-    /// four, the same operations, so the same bits; `None` otherwise.
-    #[inline(always)]
-    fn four_on_water<const FMA: bool>(&self, pts: [(f64, f64); 4]) -> Option<[Sample; 4]> {
-        let layer = self.layers.first()?;
-        let fit = layer.fit.as_ref()?;
-        let grid = &layer.grid;
-        let [cols, rows] = self.axes;
-        let w = self.width as usize;
-        let (du, dv) = (cols.step, rows.step * w);
-        let mut ok = true;
-        let (mut k0, mut tu, mut tv) = ([0usize; 4], [0.0f64; 4], [0.0f64; 4]);
-        for (l, &(u, v)) in pts.iter().enumerate() {
-            let (a, i0, t) = cols.cell_lane(u);
-            let (b, j0, s) = rows.cell_lane(v);
-            ok &= a & b;
-            (k0[l], tu[l], tv[l]) = (j0 * w + i0, t, s);
-        }
-        for &k in &k0 {
-            ok &= k + dv + du < grid.len();
-        }
-        if !ok {
-            return None;
-        }
-        let mut x = [[0.0f64; 5]; 4];
-        for l in 0..4 {
-            // SAFETY: k0 ≤ k0 + du ≤ k0 + dv + du and k0 + dv ≤ k0 + dv + du
-            // < grid.len(), checked just above for every lane.
-            let (c00, c01, c10, c11) = unsafe {
-                (
-                    grid.get_unchecked(k0[l]),
-                    grid.get_unchecked(k0[l] + du),
-                    grid.get_unchecked(k0[l] + dv),
-                    grid.get_unchecked(k0[l] + dv + du),
-                )
-            };
-            ok &= !(c00[0].is_nan() | c01[0].is_nan() | c10[0].is_nan() | c11[0].is_nan());
-            for (k, x) in x[l].iter_mut().enumerate() {
-                let top = lerp::<FMA>(c00[k], c01[k], tu[l]);
-                let bottom = lerp::<FMA>(c10[k], c11[k], tu[l]);
-                *x = mad::<FMA>(tv[l], bottom - top, top);
-            }
-        }
-        let mut out = [Sample::default(); 4];
-        for (o, x) in out.iter_mut().zip(&x) {
-            let (g, inside) = fit.eval_lane::<FMA>(x[0], x[1]);
-            ok &= inside;
-            let [east_m, north_m, range_m, footprint_along_m, footprint_cross_m] = *x;
-            *o = Sample::at(
-                g,
-                LocalSample {
-                    east_m,
-                    north_m,
-                    range_m,
-                    footprint_along_m,
-                    footprint_cross_m,
-                },
-            );
-        }
-        ok.then_some(out)
     }
 
     /// The largest disagreement (metres, position and height) between the

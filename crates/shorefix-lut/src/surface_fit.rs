@@ -284,25 +284,17 @@ impl SurfaceFit {
     /// offsets, 1e-11 m).
     #[inline(always)]
     pub(crate) fn eval<const FMA: bool>(&self, east: f64, north: f64) -> Option<Geodetic> {
-        let (g, inside) = self.eval_lane::<FMA>(east, north);
-        inside.then_some(g)
-    }
-
-    /// [`SurfaceFit::eval`] without a branch on the point (for the
-    /// sampler's four-at-a-time path): the fitted position and whether
-    /// (east, north) is in the box — the position means nothing when not
-    /// (outside, or NaN, the tile is clamped into the grid).
-    #[inline(always)]
-    pub(crate) fn eval_lane<const FMA: bool>(&self, east: f64, north: f64) -> (Geodetic, bool) {
         // In tiles from the corner; in the box when |x − limit/2| ≤ limit/2
         // (false for NaN).
         let x = (east - self.corner[0]) * self.inv_tile[0];
         let y = (north - self.corner[1]) * self.inv_tile[1];
         let [hx, hy] = self.half_limit;
-        let inside = ((x - hx).abs() <= hx) & ((y - hy).abs() <= hy);
+        if !((x - hx).abs() <= hx && (y - hy).abs() <= hy) {
+            return None;
+        }
         // The tile's column c, row r and index k: small non-negative
-        // integers, exact in f64 (≤ the last tile's, so k is in the grid). One
-        // tile (the usual case): all 0, without waiting on x and y.
+        // integers, exact in f64. One tile (the usual case): all 0, without
+        // waiting on x and y.
         let (k, c, r) = if self.latlon.len() == 1 {
             (0, 0.0, 0.0)
         } else {
@@ -312,25 +304,16 @@ impl SurfaceFit {
             );
             (mad::<FMA>(r, self.cols as f64, c) as u32 as usize, c, r)
         };
-        let nowhere = (Geodetic::new(f64::NAN, f64::NAN, f64::NAN), false);
-        let Some(tile) = self.latlon.get(k) else {
-            return nowhere;
-        };
+        let tile = self.latlon.get(k)?;
         // 2 (x − c) is exact: the same s fused or not.
         let s = mad::<FMA>(2.0, x - c, -1.0);
         let t = mad::<FMA>(2.0, y - r, -1.0);
         let [lat, lon] = poly2::<FMA>(tile, s, t);
         let h = match &self.h {
             Height::Constant(h) => *h,
-            Height::Fitted(tiles) => match tiles.get(k) {
-                Some(p) => poly2::<FMA>(p, s, t)[0],
-                None => return nowhere,
-            },
+            Height::Fitted(tiles) => poly2::<FMA>(tiles.get(k)?, s, t)[0],
         };
-        (
-            Geodetic::new(self.lat0 + lat, wrap180(self.lon0 + lon), h),
-            inside,
-        )
+        Some(Geodetic::new(self.lat0 + lat, wrap180(self.lon0 + lon), h))
     }
 }
 
