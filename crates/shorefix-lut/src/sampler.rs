@@ -491,9 +491,9 @@ impl Lut {
         let [cols, rows] = self.axes;
         let (i0, tu) = cols.cell(u)?;
         let (j0, tv) = rows.cell(v)?;
-        // The cell's two rows of two pixels: k0, k0 + du and k1, k1 + du,
-        // k1 + du the largest (du, dv ≥ 0; at most w h − 1 by the axes'
-        // construction, checked anyway).
+        // The cell's two rows of two pixels: k0, k0 + du and k1 = k0 + dv,
+        // k1 + du; k1 + du is the largest (du, dv ≥ 0) and at most w h − 1
+        // by the axes' construction (checked anyway).
         let w = self.width as usize;
         let du = cols.step;
         let k0 = j0 * w + i0;

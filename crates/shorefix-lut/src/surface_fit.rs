@@ -8,8 +8,8 @@
 //! of the earth's radius R, so on a tile of half-size L the error of a
 //! polynomial of total degree n falls off like L (L/R)ⁿ: at degree
 //! [`DEGREE`] one tile over the 53 km of the bundled `cliff200` camera's 4K
-//! map leaves 4e-8 m (measured with pymap3d), so one tile is the usual case;
-//! a box ~4 × larger needs 2 × 2. The box is cut into a uniform grid of
+//! map leaves 4e-8 m (measured with pymap3d, and by the check), so one tile
+//! is the usual case; a box 4 × larger (200 km) takes 4 × 4. The box is cut into a uniform grid of
 //! tiles, the coarsest of 1, 2, 4, …, [`MAX_SPLIT`] along its longer side
 //! whose check is within [`FIT_AIM_M`] (else the finest within
 //! [`FIT_TOL_M`]). Each tile's fit is the discrete Chebyshev projection on
@@ -132,13 +132,6 @@ pub(crate) struct SurfaceFit {
     checked_error_m: f64,
 }
 
-/// A tile's fit before the grid is assembled: lat/lon, height, and the
-/// coefficients are exactly what [`SurfaceFit`] stores.
-struct TileFit {
-    latlon: Poly,
-    h: Poly,
-}
-
 impl SurfaceFit {
     /// Fits `camera`'s surface over east ∈ `east`, north ∈ `north` (metres,
     /// min ≤ max): the coarsest tiling within [`FIT_AIM_M`], else the finest
@@ -204,14 +197,14 @@ impl SurfaceFit {
             ];
             (centre, [0.5 * tile_m[0], 0.5 * tile_m[1]])
         };
-        let fits: Vec<TileFit> = (0..tiles[0] * tiles[1])
+        let fits: Vec<(Poly, Poly)> = (0..tiles[0] * tiles[1])
             .into_par_iter()
             .map(|k| {
                 let (centre, half) = tile_box(k);
                 fit_tile(camera, fit.lat0, fit.lon0, centre, half)
             })
             .collect::<Option<_>>()?;
-        let (latlon, h): (Vec<Poly>, Vec<Poly>) = fits.into_iter().map(|t| (t.latlon, t.h)).unzip();
+        let (latlon, h): (Vec<Poly>, Vec<Poly>) = fits.into_iter().unzip();
         fit.latlon = latlon;
         fit.h = match camera.surface() {
             Surface::Ellipsoid { height_m } => Height::Constant(*height_m),
@@ -341,15 +334,15 @@ fn angle(i: usize, k: usize) -> f64 {
 
 /// The fit of one tile of centre `centre` and half-size `half` (metres):
 /// the Chebyshev projection of (lat − lat0, lon − lon0, h) on the tile's
-/// nodes, truncated to total degree [`DEGREE`], in monomials; `None` when a
-/// node has no surface point.
+/// nodes, truncated to total degree [`DEGREE`], in monomials: (lat, lon)
+/// pairs and (h, 0) pairs; `None` when a node has no surface point.
 fn fit_tile(
     camera: &Camera,
     lat0: f64,
     lon0: f64,
     centre: [f64; 2],
     half: [f64; 2],
-) -> Option<TileFit> {
+) -> Option<(Poly, Poly)> {
     let nodes = nodes();
     let mut values = [[[0.0f64; 3]; NODES]; NODES];
     for (k, &x) in nodes.iter().enumerate() {
@@ -380,10 +373,10 @@ fn fit_tile(
         }
     }
     let [lat, lon, h] = coeff.map(|c| monomial(&c));
-    Some(TileFit {
-        latlon: core::array::from_fn(|t| [lat[t], lon[t]]),
-        h: core::array::from_fn(|t| [h[t], 0.0]),
-    })
+    Some((
+        core::array::from_fn(|t| [lat[t], lon[t]]),
+        core::array::from_fn(|t| [h[t], 0.0]),
+    ))
 }
 
 /// Σ_{i+j ≤ DEGREE} c_ij s^i t^j for a pair of polynomials by Estrin's
