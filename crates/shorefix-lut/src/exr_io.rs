@@ -1394,7 +1394,7 @@ mod tests {
         let refs: Vec<&[f32]> = planes.iter().map(Vec::as_slice).collect();
         // Even blocks take longer, so odd ones finish first.
         let make = |b: usize| {
-            if b % 2 == 0 {
+            if b.is_multiple_of(2) {
                 std::thread::sleep(std::time::Duration::from_millis(5));
             }
             zip_block(&refs, 4, 0..16)

@@ -49,8 +49,9 @@
 //!   map's east/north box that is checked to 0.1 mm when the map is opened
 //!   ([`Lut::surface_fit_error_m`]; `surface_point` itself where it is not);
 //!   on x86-64 CPUs with AVX2 and FMA the sampler runs a build for them
-//!   (runtime check; fused multiply–adds, so last-bit differences from the
-//!   portable build).
+//!   (runtime check; intrinsics, four-wide): the portable code with fused
+//!   multiply–adds bit for bit, so last-bit differences only from a build
+//!   without them.
 //!
 //! ## Uncertainty channels (issue 5)
 //!

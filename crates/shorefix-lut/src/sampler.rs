@@ -33,10 +33,19 @@ pub struct Lut {
     /// The sampler's view of the columns and of the rows.
     axes: [Axis; 2],
     layers: Vec<LayerGrid>,
+    /// [`has_fma`], asked once (and a size whose pixel indices are i32):
+    /// whether [`Lut::sample`] and [`Lut::sample_local`] call their AVX2 +
+    /// FMA build.
+    #[cfg(target_arch = "x86_64")]
+    fma: bool,
+    /// The axes' limits as [`Lut::corners_avx2`] reads them, lanes (u, v):
+    /// [`Axis::hi`] and [`Axis::last_cell`].
+    #[cfg(target_arch = "x86_64")]
+    limits: ([f64; 2], [i32; 2]),
 }
 
 /// One image axis of n pixels as the sampler walks it: the coordinates it
-/// accepts, [−0.5, n − 0.5], and the cells [i, i + step] it interpolates in
+/// accepts, [−0.5, n − 0.5], and the cells [i, i + 1] it interpolates in
 /// (i ≤ n − 2; one cell [0, 0] when n = 1), computed once.
 #[derive(Clone, Copy, Debug)]
 struct Axis {
@@ -44,16 +53,18 @@ struct Axis {
     hi: f64,
     /// n − 2 (0 when n = 1): the first pixel of the last cell.
     last_cell: u32,
-    /// 1, or 0 when n = 1: the second pixel of a cell minus the first.
+    /// The second pixel of a cell less the first, in the grid's pixels:
+    /// `stride` (1 for columns, the width for rows), or 0 when n = 1.
     step: usize,
 }
 
 impl Axis {
-    fn new(n: u32) -> Self {
+    /// The axis of `n` pixels `stride` grid pixels apart.
+    fn new(n: u32, stride: usize) -> Self {
         Axis {
             hi: f64::from(n) - 0.5,
             last_cell: n.saturating_sub(2),
-            step: usize::from(n > 1),
+            step: if n > 1 { stride } else { 0 },
         }
     }
 
@@ -377,8 +388,17 @@ impl Lut {
         Ok(Self {
             width,
             height,
-            axes: [Axis::new(width), Axis::new(height)],
+            axes: [Axis::new(width, 1), Axis::new(height, width as usize)],
             layers: out,
+            // The AVX2 build's cell indices are i32 (a map read from a file
+            // always fits: OpenEXR sizes are i32).
+            #[cfg(target_arch = "x86_64")]
+            fma: has_fma() && i32::try_from(width.max(height)).is_ok(),
+            #[cfg(target_arch = "x86_64")]
+            limits: (
+                [f64::from(width) - 0.5, f64::from(height) - 0.5],
+                [width, height].map(|n| i32::try_from(n.saturating_sub(2)).unwrap_or(0)),
+            ),
         })
     }
 
@@ -459,13 +479,20 @@ impl Lut {
     /// the truth dressed as a good fix: a tracker is better told "at the
     /// horizon". At a pixel centre only that pixel carries weight, so every
     /// valid map pixel samples to its stored values exactly.
-    #[inline]
+    #[inline(always)]
     pub fn sample_local(&self, u: f64, v: f64) -> Result<LocalSample, SampleError> {
         #[cfg(target_arch = "x86_64")]
-        if has_fma() {
-            // SAFETY: the CPU has AVX2 and FMA, checked just above.
+        if self.fma {
+            // SAFETY: `fma` is `has_fma()`: the CPU has AVX2 and FMA.
             return unsafe { self.sample_local_fma(u, v) };
         }
+        self.sample_local_portable(u, v)
+    }
+
+    /// [`Lut::sample_local`] in the portable build (one call below the
+    /// dispatch, as the AVX2 build is).
+    #[inline(never)]
+    fn sample_local_portable(&self, u: f64, v: f64) -> Result<LocalSample, SampleError> {
         self.sample_layer::<NATIVE_FMA>(0, u, v)
     }
 
@@ -473,7 +500,8 @@ impl Lut {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn sample_local_fma(&self, u: f64, v: f64) -> Result<LocalSample, SampleError> {
-        self.sample_layer::<true>(0, u, v)
+        let (cells, tu, tv) = self.corners_avx2(u, v)?;
+        bilinear_avx2(cells, tu, tv)
     }
 
     /// [`Lut::sample_local`] in layer `layer` (< the layer count), with
@@ -485,6 +513,15 @@ impl Lut {
         u: f64,
         v: f64,
     ) -> Result<LocalSample, SampleError> {
+        let (cells, tu, tv) = self.corners(layer, u, v)?;
+        bilinear::<FMA>(cells, tu, tv)
+    }
+
+    /// The four map pixels of layer `layer` around sub-pixel (u, v) — (⌊u⌋,
+    /// ⌊v⌋), the next column, the next row, both — and the weights of the
+    /// second column and the second row (see [`Lut::sample_local`]).
+    #[inline(always)]
+    fn corners(&self, layer: usize, u: f64, v: f64) -> Result<([&Cell; 4], f64, f64), SampleError> {
         let Some(grid) = self.layers.get(layer).map(|l| &l.grid) else {
             return Err(SampleError::OutsideImage);
         };
@@ -494,46 +531,23 @@ impl Lut {
         // The cell's two rows of two pixels: k0, k0 + du and k1 = k0 + dv,
         // k1 + du; k1 + du is the largest (du, dv ≥ 0) and at most w h − 1
         // by the axes' construction (checked anyway).
-        let w = self.width as usize;
-        let du = cols.step;
-        let k0 = j0 * w + i0;
-        let k1 = k0 + rows.step * w;
+        let (du, dv) = (cols.step, rows.step);
+        let k0 = j0 * self.width as usize + i0;
+        let k1 = k0 + dv;
         if k1 + du >= grid.len() {
             return Err(SampleError::OutsideImage);
         }
         // SAFETY: k0 ≤ k0 + du ≤ k1 + du and k1 ≤ k1 + du < grid.len(),
         // checked just above (no sum overflows: all are below the length).
-        let (c00, c01, c10, c11) = unsafe {
-            (
+        let cells = unsafe {
+            [
                 grid.get_unchecked(k0),
                 grid.get_unchecked(k0 + du),
                 grid.get_unchecked(k1),
                 grid.get_unchecked(k1 + du),
-            )
+            ]
         };
-        // The generator writes NaN into every channel together; east stands
-        // for all five. Fast path: all four neighbours valid, two lerps
-        // along u and one along v per channel (exact at a pixel centre:
-        // c + 0 · (c′ − c) = c, fused or not, and the f32 differences are
-        // exact in f64). Plain loops over the channels, no closures, for the
-        // AVX2 build to keep them in one register.
-        if !(c00[0].is_nan() | c01[0].is_nan() | c10[0].is_nan() | c11[0].is_nan()) {
-            let mut x = [0.0f64; 5];
-            for (k, x) in x.iter_mut().enumerate() {
-                let top = lerp::<FMA>(c00[k], c01[k], tu);
-                let bottom = lerp::<FMA>(c10[k], c11[k], tu);
-                *x = mad::<FMA>(tv, bottom - top, top);
-            }
-            let [east_m, north_m, range_m, footprint_along_m, footprint_cross_m] = x;
-            return Ok(LocalSample {
-                east_m,
-                north_m,
-                range_m,
-                footprint_along_m,
-                footprint_cross_m,
-            });
-        }
-        sample_near_nan([c00, c01, c10, c11], tu, tv)
+        Ok((cells, tu, tv))
     }
 
     /// [`Lut::sample_local`] plus the f64 geodetic position of the
@@ -549,26 +563,119 @@ impl Lut {
     /// dozen multiply–adds instead of a Newton solve. Where the fit was
     /// refused, or outside its box, `surface_point` itself.
     ///
-    /// On an x86-64 CPU with AVX2 and FMA (checked at run time) this, like
-    /// [`Lut::sample_local`], runs a build for them with fused multiply–adds:
-    /// the same formulas with one rounding less per product and sum, so the
-    /// last bits may differ from the portable build's (still exact at a pixel
-    /// centre for the interpolated channels).
-    #[inline]
+    /// On an x86-64 CPU with AVX2 and FMA (checked once, at open) this, like
+    /// [`Lut::sample_local`], runs a build for them: fused multiply–adds, u
+    /// and v side by side in one register, the four pixels' first four
+    /// channels and the fit's polynomial four-wide (intrinsics;
+    /// `corners_avx2`, `bilinear_avx2`, `SurfaceFit::eval_avx2`).
+    /// It is the portable code with fused multiply–adds bit for bit (a unit
+    /// test compares them on every kind of map and point); a build without
+    /// FMA differs in the last bits (one rounding more per product and sum;
+    /// still exact at a pixel centre for the interpolated channels).
+    #[inline(always)]
     pub fn sample(&self, u: f64, v: f64) -> Result<Sample, SampleError> {
         #[cfg(target_arch = "x86_64")]
-        if has_fma() {
-            // SAFETY: the CPU has AVX2 and FMA, checked just above.
+        if self.fma {
+            // SAFETY: `fma` is `has_fma()`: the CPU has AVX2 and FMA.
             return unsafe { self.sample_fma(u, v) };
         }
+        self.sample_portable(u, v)
+    }
+
+    /// [`Lut::sample`] in the portable build.
+    #[inline(never)]
+    fn sample_portable(&self, u: f64, v: f64) -> Result<Sample, SampleError> {
         self.sample_with::<NATIVE_FMA>(u, v)
     }
 
-    /// [`Lut::sample`] compiled for AVX2 and FMA.
+    /// Why (u, v) is not in the image, as [`Lut::corners`] says it: u first.
+    #[cold]
+    #[inline(never)]
+    fn outside(&self, u: f64, v: f64) -> SampleError {
+        let [cols, rows] = self.axes;
+        match cols.cell(u).and(rows.cell(v)) {
+            Err(e) => e,
+            Ok(_) => SampleError::OutsideImage,
+        }
+    }
+
+    /// [`Lut::corners`] of layer 0 with u and v side by side in one register
+    /// ([`Lut::limits`]): one test of both ranges, and both cell indices by
+    /// one truncating conversion and one integer minimum — a shorter chain
+    /// from (u, v) to the loads. The same cells, weights and errors as
+    /// `corners` (checked by `the_avx2_build_is_the_fused_portable_build`).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn corners_avx2(&self, u: f64, v: f64) -> Result<([&Cell; 4], f64, f64), SampleError> {
+        use std::arch::x86_64::{
+            _mm_and_pd, _mm_cmpge_pd, _mm_cmple_pd, _mm_cvtepi32_pd, _mm_cvtsd_f64,
+            _mm_cvtsi128_si32, _mm_cvttpd_epi32, _mm_extract_epi32, _mm_min_epi32, _mm_movemask_pd,
+            _mm_set1_pd, _mm_set_epi32, _mm_set_pd, _mm_sub_pd, _mm_unpackhi_pd,
+        };
+        let ([hi_u, hi_v], [last_u, last_v]) = self.limits;
+        let uv = _mm_set_pd(v, u);
+        let inside = _mm_and_pd(
+            _mm_cmpge_pd(uv, _mm_set1_pd(-0.5)),
+            _mm_cmple_pd(uv, _mm_set_pd(hi_v, hi_u)),
+        );
+        let Some(grid) = self.layers.first().map(|l| &l.grid) else {
+            return Err(SampleError::OutsideImage);
+        };
+        if _mm_movemask_pd(inside) != 0b11 {
+            return Err(self.outside(u, v));
+        }
+        // On [−0.5, n − 0.5] truncation is ⌊x⌋ for x ≥ 0 and 0 below: the
+        // cell's first pixel, clamped to the last cell (integers below
+        // 2^31: the map's size is an i32 in its file).
+        let first = _mm_min_epi32(_mm_cvttpd_epi32(uv), _mm_set_epi32(0, 0, last_v, last_u));
+        let t = _mm_sub_pd(uv, _mm_cvtepi32_pd(first));
+        let (tu, tv) = (_mm_cvtsd_f64(t), _mm_cvtsd_f64(_mm_unpackhi_pd(t, t)));
+        let (i0, j0) = (
+            _mm_cvtsi128_si32(first) as u32 as usize,
+            _mm_extract_epi32::<1>(first) as u32 as usize,
+        );
+        let k0 = j0 * self.width as usize + i0;
+        let [cols, rows] = self.axes;
+        let (du, dv) = (cols.step, rows.step);
+        let k1 = k0 + dv;
+        if k1 + du >= grid.len() {
+            return Err(SampleError::OutsideImage);
+        }
+        // SAFETY: as in `corners`: every index is at most k1 + du, checked.
+        let cells = unsafe {
+            [
+                grid.get_unchecked(k0),
+                grid.get_unchecked(k0 + du),
+                grid.get_unchecked(k1),
+                grid.get_unchecked(k1 + du),
+            ]
+        };
+        Ok((cells, tu, tv))
+    }
+
+    /// [`Lut::sample`] compiled for AVX2 and FMA, the interpolation and the
+    /// fit in four-wide registers ([`bilinear_avx2`],
+    /// [`SurfaceFit::eval_avx2`]; the same bits as `sample_with::<true>`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn sample_fma(&self, u: f64, v: f64) -> Result<Sample, SampleError> {
-        self.sample_with::<true>(u, v)
+        let (cells, tu, tv) = self.corners_avx2(u, v)?;
+        let l = bilinear_avx2(cells, tu, tv)?;
+        let Some(layer) = self.layers.first() else {
+            return Err(SampleError::OutsideImage);
+        };
+        let fitted = match &layer.fit {
+            Some(fit) => fit.eval_avx2(l.east_m, l.north_m),
+            None => None,
+        };
+        let g = match fitted {
+            Some(g) => g,
+            None => layer
+                .solve_surface_point(l.east_m, l.north_m)
+                .ok_or(SampleError::NoSurfacePoint)?,
+        };
+        Ok(Sample::at(g, l))
     }
 
     /// [`Lut::sample`], with fused multiply–adds when `FMA`.
@@ -758,8 +865,8 @@ fn along_ray(cam_h: f64, (s0, h0): (f64, f64), (s1, h1): (f64, f64), h: f64) -> 
     (w.is_finite() && (0.0..=1.0).contains(&w)).then_some(w)
 }
 
-/// Whether this CPU runs the sampler's AVX2 + FMA build (std caches the
-/// answer: a load and a test a call).
+/// Whether this CPU runs the sampler's AVX2 + FMA build (asked once per
+/// [`Lut`], kept in [`Lut::fma`]).
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn has_fma() -> bool {
@@ -777,11 +884,105 @@ fn lerp<const FMA: bool>(a: f32, b: f32, t: f64) -> f64 {
     mad::<FMA>(t, b - a, a)
 }
 
+/// The bilinear interpolation of four cells (c00, c01 along u, then c10,
+/// c11) at weights (tu, tv): two lerps along u and one along v per channel,
+/// exact at a pixel centre (c + 0 · (c′ − c) = c, fused or not, and the f32
+/// differences are exact in f64). Plain loops over the channels, no
+/// closures, for the AVX2 build to keep them in registers.
+///
+/// The generator writes NaN into every channel together, so east stands
+/// for all five; a NaN among the four easts makes the interpolated east NaN
+/// whatever its weight (NaN · 0 is NaN), and finite ones never do: one test
+/// after the arithmetic, then [`sample_near_nan`] for the careful answer.
+#[inline(always)]
+fn bilinear<const FMA: bool>(
+    cells: [&Cell; 4],
+    tu: f64,
+    tv: f64,
+) -> Result<LocalSample, SampleError> {
+    let [c00, c01, c10, c11] = cells;
+    let mut x = [0.0f64; 5];
+    for (k, x) in x.iter_mut().enumerate() {
+        let top = lerp::<FMA>(c00[k], c01[k], tu);
+        let bottom = lerp::<FMA>(c10[k], c11[k], tu);
+        *x = mad::<FMA>(tv, bottom - top, top);
+    }
+    if x[0].is_nan() {
+        return sample_near_nan(c00, c01, c10, c11, tu, tv);
+    }
+    let [east_m, north_m, range_m, footprint_along_m, footprint_cross_m] = x;
+    Ok(LocalSample {
+        east_m,
+        north_m,
+        range_m,
+        footprint_along_m,
+        footprint_cross_m,
+    })
+}
+
+/// [`bilinear::<true>`] with channels 0–3 in one four-wide register each
+/// step (the fifth as `bilinear` does it): the same fused multiply–adds
+/// in the same order, so the same bits (checked by
+/// `the_avx2_build_is_the_fused_portable_build`).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+fn bilinear_avx2(cells: [&Cell; 4], tu: f64, tv: f64) -> Result<LocalSample, SampleError> {
+    use std::arch::x86_64::{
+        __m256d, _mm256_cmp_pd, _mm256_cvtps_pd, _mm256_fmadd_pd, _mm256_movemask_pd,
+        _mm256_set1_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm_loadu_ps, _CMP_UNORD_Q,
+    };
+    let [c00, c01, c10, c11] = cells;
+    // Channels 0–3 of a cell in f64 (a macro, not a closure: the loads stay
+    // in this function's AVX build).
+    macro_rules! head {
+        ($c:expr) => {{
+            let cell: &Cell = $c;
+            // SAFETY: the pointer is to five f32; four are read, unaligned.
+            let v: __m256d = _mm256_cvtps_pd(unsafe { _mm_loadu_ps(cell.as_ptr()) });
+            v
+        }};
+    }
+    let (a, b, c, d) = (head!(c00), head!(c01), head!(c10), head!(c11));
+    let (vu, vv) = (_mm256_set1_pd(tu), _mm256_set1_pd(tv));
+    let top = _mm256_fmadd_pd(vu, _mm256_sub_pd(b, a), a);
+    let bottom = _mm256_fmadd_pd(vu, _mm256_sub_pd(d, c), c);
+    let head = _mm256_fmadd_pd(vv, _mm256_sub_pd(bottom, top), top);
+    // East is NaN (see `bilinear`): tested in the register.
+    if _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_UNORD_Q>(head, head)) & 1 != 0 {
+        return sample_near_nan(c00, c01, c10, c11, tu, tv);
+    }
+    let mut lanes = [0.0f64; 4];
+    // SAFETY: `lanes` holds four f64.
+    unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), head) };
+    let top = lerp::<true>(c00[4], c01[4], tu);
+    let bottom = lerp::<true>(c10[4], c11[4], tu);
+    let [east_m, north_m, range_m, footprint_along_m] = lanes;
+    Ok(LocalSample {
+        east_m,
+        north_m,
+        range_m,
+        footprint_along_m,
+        footprint_cross_m: mad::<true>(tv, bottom - top, top),
+    })
+}
+
 /// The bilinear sample of four cells of which at least one is NaN: only a
 /// NaN that carries weight matters (at a pixel centre, or on the edge of a
 /// cell, the zero-weight neighbours are ignored).
 #[cold]
-fn sample_near_nan(cells: [&Cell; 4], tu: f64, tv: f64) -> Result<LocalSample, SampleError> {
+///
+/// (The cells one by one, not as an array: passed in registers, so the
+/// fast path never writes them out for this call.)
+fn sample_near_nan(
+    c00: &Cell,
+    c01: &Cell,
+    c10: &Cell,
+    c11: &Cell,
+    tu: f64,
+    tv: f64,
+) -> Result<LocalSample, SampleError> {
+    let cells = [c00, c01, c10, c11];
     let weights = [
         (1.0 - tu) * (1.0 - tv),
         tu * (1.0 - tv),
@@ -836,4 +1037,168 @@ fn interleave(channels: Channels, header: &MapHeader) -> Result<Vec<Cell>, LutEr
             }
         });
     Ok(grid)
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+#[allow(clippy::expect_used, clippy::panic)]
+mod tests {
+    use super::*;
+    use crate::{generate_cpu, Channels};
+
+    /// A strong lens with refraction and a horizon (sea, sky and the NaN
+    /// border), the paper's plane (a fitted height), and maps one pixel
+    /// wide and one pixel high (cells of one column, one row).
+    fn cameras() -> Vec<String> {
+        let cliff = |w: u32, h: u32| {
+            format!(
+                "[camera]\nwidth = {w}\nheight = {h}\nfx = 176.0\nfy = 175.9\ncx = {:.1}\ncy = {:.1}\n\
+                 distortion = [-0.28, 0.09, 0.0006, -0.0004, -0.012]\n\
+                 [pose]\ncamera = {{ lat = 50.7361, lon = -1.9792, h = 248.0 }}\nyaw = 215.0\npitch = -9.0\nroll = 0.3\n\
+                 [surface]\nheight = 48.2\nrefraction = 0.13\n",
+                f64::from(w) / 2.0 - 0.4,
+                f64::from(h) / 2.0 - 0.3,
+            )
+        };
+        let plane =
+            "[camera]\nwidth = 200\nheight = 120\nfx = 170.0\nfy = 170.0\ncx = 99.5\ncy = 59.5\n\
+                     [pose]\ncamera = { lat = 54.5330, lon = 18.5630, h = 73.0 }\n\
+                     target = { lat = 54.5420, lon = 18.5900, h = 31.4 }\n\
+                     [surface]\nmodel = \"plane\"\n";
+        // 3 km up: a 200 km box, fitted on several tiles.
+        let mountain = "[camera]\nwidth = 240\nheight = 135\nfx = 300.0\nfy = 300.0\ncx = 119.5\ncy = 67.5\n\
+                        [pose]\ncamera = { lat = 43.0, lon = 7.0, h = 3000.0 }\nyaw = 180.0\npitch = -2.0\nroll = 0.0\n\
+                        [surface]\nheight = 0.0\n";
+        // Over the pole: the fit is refused, `surface_point` answers.
+        let pole = "[camera]\nwidth = 160\nheight = 90\nfx = 120.0\nfy = 120.0\ncx = 79.5\ncy = 44.5\n\
+                    [pose]\ncamera = { lat = 89.995, lon = 10.0, h = 300.0 }\nyaw = 0.0\npitch = -20.0\nroll = 0.0\n\
+                    [surface]\nheight = 0.0\n";
+        vec![
+            cliff(321, 183),
+            plane.to_owned(),
+            mountain.to_owned(),
+            pole.to_owned(),
+            cliff(1, 40),
+            cliff(40, 1),
+        ]
+    }
+
+    /// Uniform numbers in [0, 1) (xorshift).
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// Random sub-pixels over the image and half a pixel past it, every
+    /// pixel centre and corner of the border, the edges exactly, and
+    /// coordinates that are not numbers.
+    fn points(w: u32, h: u32) -> Vec<(f64, f64)> {
+        let (w, h) = (f64::from(w), f64::from(h));
+        let mut rnd = uniform(0x9e37_79b9_7f4a_7c15);
+        let mut pts: Vec<(f64, f64)> = (0..20_000)
+            .map(|_| (rnd() * (w + 1.0) - 1.0, rnd() * (h + 1.0) - 1.0))
+            .collect();
+        for j in 0..h as u32 {
+            for i in 0..w as u32 {
+                pts.push((f64::from(i), f64::from(j)));
+            }
+        }
+        let edges = [-0.5, -0.5 - 1e-12, 0.0, w - 0.5, w - 0.5 + 1e-12, w - 1.0];
+        for &u in &edges {
+            for &v in &[-0.5, 0.0, h - 0.5, h - 0.5 + 1e-12, h - 1.0, 0.5 * h] {
+                pts.push((u, v));
+            }
+        }
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            pts.extend([(bad, 1.0), (1.0, bad), (bad, bad), (1e300, bad)]);
+        }
+        pts
+    }
+
+    fn same<T: PartialEq + fmt::Debug>(
+        a: Result<T, SampleError>,
+        b: Result<T, SampleError>,
+        bits: impl Fn(&T) -> Vec<u64>,
+    ) -> bool {
+        match (&a, &b) {
+            (Ok(x), Ok(y)) => bits(x) == bits(y),
+            (Err(x), Err(y)) => x == y,
+            _ => false,
+        }
+    }
+
+    /// The AVX2 + FMA build of `sample` and `sample_local` (four-wide
+    /// registers, written with intrinsics) is the portable code with fused
+    /// multiply–adds, bit for bit and error for error, on every kind of
+    /// point and map.
+    #[test]
+    fn the_avx2_build_is_the_fused_portable_build() {
+        if !has_fma() {
+            eprintln!("this CPU has no AVX2 + FMA: nothing to compare");
+            return;
+        }
+        let (mut tiled, mut refused) = (false, false);
+        for text in cameras() {
+            let camera = shorefix_config::load_str(&text).expect("camera");
+            let mut ch = Channels::for_camera(&camera);
+            generate_cpu(&camera, ch.as_mut_slices(), &mut |_| {}).expect("generates");
+            let lut = Lut::new(ch, &text).expect("opens");
+            assert!(lut.fma, "the AVX2 build is chosen");
+            let (mut valid, mut near_nan) = (0, 0);
+            for (u, v) in points(lut.width(), lut.height()) {
+                // SAFETY: the CPU has AVX2 and FMA, checked above.
+                let wide = unsafe { lut.sample_fma(u, v) };
+                let plain = lut.sample_with::<true>(u, v);
+                let bits = |s: &Sample| {
+                    [
+                        s.lat_deg,
+                        s.lon_deg,
+                        s.h_m,
+                        s.east_m,
+                        s.north_m,
+                        s.range_m,
+                        s.footprint_along_m,
+                        s.footprint_cross_m,
+                    ]
+                    .map(f64::to_bits)
+                    .to_vec()
+                };
+                assert!(same(wide, plain, bits), "({u}, {v}): {wide:?} vs {plain:?}");
+                // SAFETY: as above.
+                let wide = unsafe { lut.sample_local_fma(u, v) };
+                let plain = lut.sample_layer::<true>(0, u, v);
+                let bits = |s: &LocalSample| {
+                    [
+                        s.east_m,
+                        s.north_m,
+                        s.range_m,
+                        s.footprint_along_m,
+                        s.footprint_cross_m,
+                    ]
+                    .map(f64::to_bits)
+                    .to_vec()
+                };
+                assert!(same(wide, plain, bits), "({u}, {v}): {wide:?} vs {plain:?}");
+                valid += usize::from(wide.is_ok());
+                near_nan += usize::from(wide == Err(SampleError::NoIntersection));
+            }
+            let tiles = lut.layers[0].fit.as_ref().map(SurfaceFit::tiles);
+            tiled |= tiles.is_some_and(|[c, r]| c * r > 1);
+            refused |= tiles.is_none();
+            eprintln!(
+                "{}x{}, fit tiles {tiles:?}: {valid} valid samples, {near_nan} at the horizon, \
+                 all the same bits",
+                lut.width(),
+                lut.height()
+            );
+            assert!(valid > 0, "some samples are valid");
+        }
+        assert!(
+            tiled && refused,
+            "a tiled fit and a refused one are among the maps"
+        );
+    }
 }

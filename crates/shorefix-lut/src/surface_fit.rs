@@ -17,7 +17,8 @@
 //! in each variable; no linear solve), truncated to total degree [`DEGREE`]
 //! and rewritten in monomials of the tile's normalised coordinates (exact
 //! arithmetic apart, the same polynomial), evaluated for latitude and
-//! longitude side by side by Estrin's scheme ([`poly2`]). A grid is kept
+//! longitude side by side, two rows of each at a time, in four lanes
+//! ([`poly2`]; [`poly2_avx2`] the same in AVX2 registers). A grid is kept
 //! only when, on a [`CHECK`] × [`CHECK`] grid over every tile (edges
 //! included) and at its nodes, it agrees with [`Camera::surface_point`] to
 //! [`FIT_TOL_M`] in position and height; otherwise (a box reaching near a
@@ -92,10 +93,26 @@ impl Extent {
     }
 }
 
-/// One tile's polynomial of a pair of values in the tile's normalised
-/// coordinates (s, t) ∈ [−1, 1]²: the coefficient of s^i t^j for i = 0…DEGREE,
-/// j = 0…DEGREE − i, in that order.
-type Poly = [[f64; 2]; TERMS];
+/// Row pairs of a [`Poly`]: rows (powers of s) 2p and 2p + 1, p < PAIRS.
+const PAIRS: usize = DEGREE / 2 + 1;
+/// The index of row pair p's first coefficient in a [`Poly`]: the pairs
+/// before it hold DEGREE + 1 − 2q coefficients each (their longer row's).
+#[inline(always)]
+const fn pair_start(p: usize) -> usize {
+    p * (DEGREE + 1) - p * p.saturating_sub(1)
+}
+/// Coefficients in a [`Poly`].
+const QUADS: usize = pair_start(PAIRS);
+
+/// One tile's polynomial of a pair of values (a, b) in the tile's normalised
+/// coordinates (s, t) ∈ [−1, 1]², Σ_{i+j ≤ DEGREE} c_ij s^i t^j, laid out for
+/// four-wide registers: row pair p (rows i = 2p and 2p + 1), then t^j, j =
+/// 0…DEGREE − 2p, as [a_2p,j, b_2p,j, a_2p+1,j, b_2p+1,j] (zero past the
+/// shorter row's end). See [`pack`] and [`poly2`].
+type Poly = [Quad; QUADS];
+
+/// Four lanes of a [`Poly`]'s evaluation.
+type Quad = [f64; 4];
 
 /// The height of the surface points: the surface's own height for the
 /// ellipsoid of constant height, a fit per tile (the first of each pair)
@@ -109,23 +126,26 @@ enum Height {
 /// The fitted position of one layer's surface over an east/north box.
 #[derive(Clone, Debug)]
 pub(crate) struct SurfaceFit {
-    /// The box's (east, north) minimum, metres.
-    corner: [f64; 2],
-    /// Tiles per metre (east, north).
-    inv_tile: [f64; 2],
-    /// Half the tiles along east and north: a point of the box is within
-    /// this many tiles of the box's centre line.
-    half_limit: [f64; 2],
+    /// X = scale · east + offset (and the same for Y and north): the box's
+    /// coordinates in half-tiles, −1 at its west (south) edge, tile c
+    /// spanning [2c − 1, 2c + 1], so that in a tile s = X − 2c.
+    scale: [f64; 2],
+    offset: [f64; 2],
+    /// The box's centre lines in X and Y (columns − 1, rows − 1) and its
+    /// half-widths there (columns, rows, grown by a 1e-12 part so that a
+    /// point on the edge rounded a few ulps out is still in).
+    mid: [f64; 2],
+    half: [f64; 2],
     /// The last tile's column and row, as f64.
     last: [f64; 2],
     /// Tiles per row of the grid.
     cols: usize,
-    /// (lat − lat0, lon − lon0) in degrees, per tile, rows of tiles from
-    /// south to north, west to east within a row.
+    /// (lat, lon) in degrees, per tile, rows of tiles from south to north,
+    /// west to east within a row: fits of the offsets from the frame
+    /// origin, the origin then added to their constant terms.
     latlon: Vec<Poly>,
     h: Height,
-    /// The frame origin's latitude and longitude, degrees: the fits are of
-    /// the offsets from them.
+    /// The frame origin's latitude and longitude, degrees.
     lat0: f64,
     lon0: f64,
     /// The largest disagreement found by the check, metres.
@@ -176,11 +196,14 @@ impl SurfaceFit {
     fn tiled(camera: &Camera, corner: [f64; 2], size: [f64; 2], tiles: [usize; 2]) -> Option<Self> {
         let origin = camera.frame_origin();
         let tile_m = [size[0] / tiles[0] as f64, size[1] / tiles[1] as f64];
+        let scale = [2.0 / tile_m[0], 2.0 / tile_m[1]];
+        let n = [tiles[0] as f64, tiles[1] as f64];
         let mut fit = SurfaceFit {
-            corner,
-            inv_tile: [1.0 / tile_m[0], 1.0 / tile_m[1]],
-            half_limit: [0.5 * tiles[0] as f64, 0.5 * tiles[1] as f64],
-            last: [(tiles[0] - 1) as f64, (tiles[1] - 1) as f64],
+            scale,
+            offset: [-(corner[0] * scale[0] + 1.0), -(corner[1] * scale[1] + 1.0)],
+            mid: [n[0] - 1.0, n[1] - 1.0],
+            half: [n[0] * (1.0 + 1e-12), n[1] * (1.0 + 1e-12)],
+            last: [n[0] - 1.0, n[1] - 1.0],
             cols: tiles[0],
             latlon: Vec::new(),
             h: Height::Constant(0.0),
@@ -277,46 +300,74 @@ impl SurfaceFit {
     /// offsets, 1e-11 m).
     #[inline(always)]
     pub(crate) fn eval<const FMA: bool>(&self, east: f64, north: f64) -> Option<Geodetic> {
-        // In tiles from the corner; in the box when |x − limit/2| ≤ limit/2
-        // (false for NaN).
-        let x = (east - self.corner[0]) * self.inv_tile[0];
-        let y = (north - self.corner[1]) * self.inv_tile[1];
-        let [hx, hy] = self.half_limit;
-        if !((x - hx).abs() <= hx && (y - hy).abs() <= hy) {
-            return None;
-        }
-        // The tile's column c, row r and index k: small non-negative
-        // integers, exact in f64. One tile (the usual case): all 0, without
-        // waiting on x and y.
-        let (k, c, r) = if self.latlon.len() == 1 {
-            (0, 0.0, 0.0)
-        } else {
-            let (c, r) = (
-                tile_of::<FMA>(x, self.last[0]),
-                tile_of::<FMA>(y, self.last[1]),
-            );
-            (mad::<FMA>(r, self.cols as f64, c) as u32 as usize, c, r)
-        };
-        let tile = self.latlon.get(k)?;
-        // 2 (x − c) is exact: the same s fused or not.
-        let s = mad::<FMA>(2.0, x - c, -1.0);
-        let t = mad::<FMA>(2.0, y - r, -1.0);
-        let [lat, lon] = poly2::<FMA>(tile, s, t);
+        let (k, s, t) = self.locate::<FMA>(east, north)?;
+        let [lat, lon] = poly2::<FMA>(self.latlon.get(k)?, s, t);
         let h = match &self.h {
             Height::Constant(h) => *h,
             Height::Fitted(tiles) => poly2::<FMA>(tiles.get(k)?, s, t)[0],
         };
-        Some(Geodetic::new(self.lat0 + lat, wrap180(self.lon0 + lon), h))
+        Some(self.geodetic(lat, lon, h))
+    }
+
+    /// [`SurfaceFit::eval`] with fused multiply–adds, the polynomials in
+    /// four-wide registers ([`poly2_avx2`]): the same bits as
+    /// `eval::<true>`, for the sampler's AVX2 + FMA build.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn eval_avx2(&self, east: f64, north: f64) -> Option<Geodetic> {
+        let (k, s, t) = self.locate::<true>(east, north)?;
+        let [lat, lon] = poly2_avx2(self.latlon.get(k)?, s, t);
+        let h = match &self.h {
+            Height::Constant(h) => *h,
+            Height::Fitted(tiles) => poly2_avx2(tiles.get(k)?, s, t)[0],
+        };
+        Some(self.geodetic(lat, lon, h))
+    }
+
+    /// The tile holding (east, north) (metres) and the point's normalised
+    /// coordinates (s, t) ∈ [−1, 1]² in it, or `None` outside the box.
+    #[inline(always)]
+    fn locate<const FMA: bool>(&self, east: f64, north: f64) -> Option<(usize, f64, f64)> {
+        // In half-tiles (one multiply–add: the sampler waits on it); in the
+        // box when |X − mid| ≤ half (false for NaN).
+        let x = mad::<FMA>(east, self.scale[0], self.offset[0]);
+        let y = mad::<FMA>(north, self.scale[1], self.offset[1]);
+        // Both tests, then one branch (`&`, not `&&`: two lanes of one
+        // comparison in the AVX2 build).
+        if !(((x - self.mid[0]).abs() <= self.half[0]) & ((y - self.mid[1]).abs() <= self.half[1]))
+        {
+            return None;
+        }
+        // One tile (the usual case): X and Y are s and t.
+        if self.latlon.len() == 1 {
+            return Some((0, x, y));
+        }
+        // The tile's column c, row r and index k: small non-negative
+        // integers, exact in f64; X − 2c is exact.
+        let (c, r) = (
+            tile_of::<FMA>((x + 1.0) * 0.5, self.last[0]),
+            tile_of::<FMA>((y + 1.0) * 0.5, self.last[1]),
+        );
+        let k = mad::<FMA>(r, self.cols as f64, c) as u32 as usize;
+        Some((k, mad::<FMA>(-2.0, c, x), mad::<FMA>(-2.0, r, y)))
+    }
+
+    /// The position of fitted (lat, lon) (degrees) at height `h` (metres).
+    #[inline(always)]
+    fn geodetic(&self, lat: f64, lon: f64, h: f64) -> Geodetic {
+        Geodetic::new(lat, wrap180(lon), h)
     }
 }
 
-/// The tile (as f64) holding coordinate `x` ∈ [0, last + 1] (in tiles):
-/// ⌊x⌋, the last tile at the far edge. With `FMA` (a build that also has
-/// the rounding instructions) a rounding, else a conversion there and back.
+/// The tile (as f64) holding coordinate `x` ∈ [0, last + 1] (in tiles, a
+/// rounding past either end allowed): ⌊x⌋ clamped to the tiles. With `FMA`
+/// (a build that also has the rounding instructions) a rounding, else a
+/// conversion there and back (which saturates below at 0).
 #[inline(always)]
 fn tile_of<const FMA: bool>(x: f64, last: f64) -> f64 {
     if FMA {
-        x.floor().min(last)
+        x.floor().max(0.0).min(last)
     } else {
         f64::from(x as u32).min(last)
     }
@@ -334,8 +385,9 @@ fn angle(i: usize, k: usize) -> f64 {
 
 /// The fit of one tile of centre `centre` and half-size `half` (metres):
 /// the Chebyshev projection of (lat − lat0, lon − lon0, h) on the tile's
-/// nodes, truncated to total degree [`DEGREE`], in monomials: (lat, lon)
-/// pairs and (h, 0) pairs; `None` when a node has no surface point.
+/// nodes, truncated to total degree [`DEGREE`], in monomials, lat0 and lon0
+/// then added to the constant terms: (lat, lon) pairs and (h, 0) pairs;
+/// `None` when a node has no surface point.
 fn fit_tile(
     camera: &Camera,
     lat0: f64,
@@ -372,48 +424,119 @@ fn fit_tile(
             t += 1;
         }
     }
-    let [lat, lon, h] = coeff.map(|c| monomial(&c));
-    Some((
-        core::array::from_fn(|t| [lat[t], lon[t]]),
-        core::array::from_fn(|t| [h[t], 0.0]),
-    ))
+    let [mut lat, mut lon, h] = coeff.map(|c| monomial(&c));
+    // The origin into the constant terms: one addition less per sample (the
+    // sums then round at the position's magnitude, ~1e-14 degrees).
+    lat[0] += lat0;
+    lon[0] += lon0;
+    Some((pack(&lat, &lon), pack(&h, &[0.0; TERMS])))
 }
 
-/// Σ_{i+j ≤ DEGREE} c_ij s^i t^j for a pair of polynomials by Estrin's
-/// scheme: each row Σ_j c_ij t^j as (c0 + c1 t) + t² (c2 + c3 t) + t⁴ (c4 +
-/// c5 t), then the rows the same way in s — a chain of six multiply–adds
-/// instead of Horner's ten (the sampler waits on it); fused multiply–adds
-/// when `FMA` ([`mad`]). (Loops over constants and `#[inline(always)]`
-/// helpers, no closures: it is inlined into the map walk's and the
-/// sampler's builds for AVX2.)
+/// Two polynomials' monomial coefficients (s^i t^j in the order of
+/// [`row_start`]) as a [`Poly`].
+fn pack(a: &[f64; TERMS], b: &[f64; TERMS]) -> Poly {
+    let mut poly = [[0.0f64; 4]; QUADS];
+    for p in 0..PAIRS {
+        let i = 2 * p;
+        for j in 0..=DEGREE - i {
+            let lower = [a[row_start(i) + j], b[row_start(i) + j]];
+            // Row i + 1 is one coefficient shorter (or absent).
+            let upper = if i < DEGREE && j < DEGREE - i {
+                [a[row_start(i + 1) + j], b[row_start(i + 1) + j]]
+            } else {
+                [0.0; 2]
+            };
+            poly[pair_start(p) + j] = [lower[0], lower[1], upper[0], upper[1]];
+        }
+    }
+    poly
+}
+
+/// Σ_{i+j ≤ DEGREE} c_ij s^i t^j for a pair of polynomials, four lanes at a
+/// time: each row pair (rows 2p and 2p + 1 side by side) in t by Estrin's
+/// scheme, (c0 + c1 t) + t² (c2 + c3 t) + t⁴ (c4 + c5 t); the pairs summed
+/// by Horner in s², R_0 + s² (R_1 + s² R_2), whose halves are then (even
+/// rows) + s (odd rows) — eleven four-wide multiply–adds and one two-wide
+/// for degree 5; fused when `FMA` ([`mad`]). The sampler waits on this
+/// chain, so it is kept short: the highest pair, ready first, is taken
+/// first. (Loops over constants and `#[inline(always)]` helpers, no
+/// closures: it is inlined into the map walk's and the sampler's builds
+/// for AVX2.)
 #[inline(always)]
 fn poly2<const FMA: bool>(c: &Poly, s: f64, t: f64) -> [f64; 2] {
     const { assert!(DEGREE <= 5, "three pairs a row") };
     let (t2, s2) = (t * t, s * s);
-    let (t4, s4) = (t2 * t2, s2 * s2);
-    let mut rows = [[0.0f64; 2]; DEGREE + 1];
-    let mut i = 0;
-    while i <= DEGREE {
-        rows[i] = estrin::<FMA>(c, row_start(i), DEGREE + 1 - i, [t, t2, t4]);
-        i += 1;
+    let t4 = t2 * t2;
+    let mut rows = [[0.0f64; 4]; PAIRS];
+    let mut p = 0;
+    while p < PAIRS {
+        rows[p] = estrin::<FMA>(c, pair_start(p), DEGREE + 1 - 2 * p, [t, t2, t4]);
+        p += 1;
     }
-    estrin::<FMA>(&rows, 0, DEGREE + 1, [s, s2, s4])
+    // Horner in s² from the highest pair: the shorter pairs are ready first.
+    let mut w = rows[PAIRS - 1];
+    let mut p = PAIRS - 1;
+    while p > 0 {
+        p -= 1;
+        w = mad4::<FMA>(w, s2, rows[p]);
+    }
+    [mad::<FMA>(w[2], s, w[0]), mad::<FMA>(w[3], s, w[1])]
+}
+
+/// [`poly2::<true>`] in four-wide registers: the same fused multiply–adds
+/// on the same lanes in the same order, so the same bits (checked by
+/// `poly2_avx2_is_poly2_fused`), in a dozen instructions fewer than the
+/// compiler makes of the portable loops.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+fn poly2_avx2(c: &Poly, s: f64, t: f64) -> [f64; 2] {
+    use std::arch::x86_64::{
+        __m256d, _mm256_castpd256_pd128, _mm256_extractf128_pd, _mm256_fmadd_pd, _mm256_loadu_pd,
+        _mm256_set1_pd, _mm_fmadd_pd, _mm_set1_pd, _mm_storeu_pd,
+    };
+    const { assert!(DEGREE == 5, "written out for three row pairs of 6, 4, 2") };
+    let (t2, s2) = (t * t, s * s);
+    let t4 = t2 * t2;
+    // Coefficient k (< QUADS) as a register (a macro, not a closure: the
+    // loads stay in this function's AVX build).
+    macro_rules! q {
+        ($k:expr) => {{
+            let lanes: &[f64; 4] = &c[$k];
+            // SAFETY: the pointer is to four f64, read unaligned.
+            let v: __m256d = unsafe { _mm256_loadu_pd(lanes.as_ptr()) };
+            v
+        }};
+    }
+    let (vt, vt2, vt4) = (_mm256_set1_pd(t), _mm256_set1_pd(t2), _mm256_set1_pd(t4));
+    // Row pairs in t, as `estrin`: (c0 + c1 t) + t² (c2 + c3 t) + t⁴ (c4 + c5 t).
+    let mut r0 = _mm256_fmadd_pd(q!(1), vt, q!(0));
+    r0 = _mm256_fmadd_pd(_mm256_fmadd_pd(q!(3), vt, q!(2)), vt2, r0);
+    r0 = _mm256_fmadd_pd(_mm256_fmadd_pd(q!(5), vt, q!(4)), vt4, r0);
+    let mut r1 = _mm256_fmadd_pd(q!(7), vt, q!(6));
+    r1 = _mm256_fmadd_pd(_mm256_fmadd_pd(q!(9), vt, q!(8)), vt2, r1);
+    let r2 = _mm256_fmadd_pd(q!(11), vt, q!(10));
+    // The pairs in s², as `poly2`: R_0 + s² (R_1 + s² R_2).
+    let vs2 = _mm256_set1_pd(s2);
+    let w = _mm256_fmadd_pd(_mm256_fmadd_pd(r2, vs2, r1), vs2, r0);
+    // Even rows + s · odd rows.
+    let even = _mm256_castpd256_pd128(w);
+    let odd = _mm256_extractf128_pd::<1>(w);
+    let mut out = [0.0f64; 2];
+    // SAFETY: `out` holds two f64.
+    unsafe { _mm_storeu_pd(out.as_mut_ptr(), _mm_fmadd_pd(odd, _mm_set1_pd(s), even)) };
+    out
 }
 
 /// Σ_{j < len} a[start + j] x^j (len ≤ 6) from x, x², x⁴ (see [`poly2`]).
 #[inline(always)]
-fn estrin<const FMA: bool>(
-    a: &[[f64; 2]],
-    start: usize,
-    len: usize,
-    [x, x2, x4]: [f64; 3],
-) -> [f64; 2] {
-    let mut r = pair::<FMA>(a, start, len, 0, x).unwrap_or([0.0; 2]);
+fn estrin<const FMA: bool>(a: &[Quad], start: usize, len: usize, [x, x2, x4]: [f64; 3]) -> Quad {
+    let mut r = pair::<FMA>(a, start, len, 0, x).unwrap_or([0.0; 4]);
     if let Some(p) = pair::<FMA>(a, start, len, 1, x) {
-        r = mad2::<FMA>(p, x2, r);
+        r = mad4::<FMA>(p, x2, r);
     }
     if let Some(p) = pair::<FMA>(a, start, len, 2, x) {
-        r = mad2::<FMA>(p, x4, r);
+        r = mad4::<FMA>(p, x4, r);
     }
     r
 }
@@ -421,16 +544,10 @@ fn estrin<const FMA: bool>(
 /// Pair m of [`estrin`]: a_2m + a_2m+1 x (a_2m alone at an odd end), over
 /// the terms a[start + j], j < len.
 #[inline(always)]
-fn pair<const FMA: bool>(
-    a: &[[f64; 2]],
-    start: usize,
-    len: usize,
-    m: usize,
-    x: f64,
-) -> Option<[f64; 2]> {
+fn pair<const FMA: bool>(a: &[Quad], start: usize, len: usize, m: usize, x: f64) -> Option<Quad> {
     let j = 2 * m;
     if j + 1 < len {
-        Some(mad2::<FMA>(a[start + j + 1], x, a[start + j]))
+        Some(mad4::<FMA>(a[start + j + 1], x, a[start + j]))
     } else if j < len {
         Some(a[start + j])
     } else {
@@ -438,16 +555,23 @@ fn pair<const FMA: bool>(
     }
 }
 
-/// The index of term (i, 0) in a [`Poly`].
+/// The index of term s^i t^0 in a list of monomial coefficients (rows of
+/// DEGREE + 1 − i terms).
 #[inline(always)]
 const fn row_start(i: usize) -> usize {
     i * (DEGREE + 1) - i * (i.saturating_sub(1)) / 2
 }
 
-/// a x + b for a pair.
+/// a x + b, lane by lane.
 #[inline(always)]
-fn mad2<const FMA: bool>(a: [f64; 2], x: f64, b: [f64; 2]) -> [f64; 2] {
-    [mad::<FMA>(a[0], x, b[0]), mad::<FMA>(a[1], x, b[1])]
+fn mad4<const FMA: bool>(a: Quad, x: f64, b: Quad) -> Quad {
+    let mut r = b;
+    let mut k = 0;
+    while k < 4 {
+        r[k] = mad::<FMA>(a[k], x, b[k]);
+        k += 1;
+    }
+    r
 }
 
 /// a b + c: one fused multiply–add (a single rounding) when `FMA` — for
@@ -511,14 +635,16 @@ mod tests {
     /// Estrin's scheme is the sum of the terms, fused or not.
     #[test]
     fn estrin_is_the_sum_of_the_terms() {
-        let c: Poly = core::array::from_fn(|k| [0.5 + k as f64, -(k as f64) * 0.25]);
+        let a: [f64; TERMS] = core::array::from_fn(|k| 0.5 + k as f64);
+        let b: [f64; TERMS] = core::array::from_fn(|k| -(k as f64) * 0.25);
+        let c = pack(&a, &b);
         for &(s, t) in &[(0.3, -0.7), (-1.0, 1.0), (0.99, 0.01)] {
             let mut want = [0.0f64; 2];
             let mut k = 0;
             for i in 0..=DEGREE {
                 for j in 0..=DEGREE - i {
                     let w = f64::powi(s, i as i32) * f64::powi(t, j as i32);
-                    want = [want[0] + c[k][0] * w, want[1] + c[k][1] * w];
+                    want = [want[0] + a[k] * w, want[1] + b[k] * w];
                     k += 1;
                 }
             }
@@ -530,6 +656,42 @@ mod tests {
                     "({s}, {t}): {g} vs {w}"
                 );
             }
+        }
+    }
+
+    /// The four-wide build of the polynomial is the fused portable one, bit
+    /// for bit, over random coefficients of every size and points inside
+    /// and outside [−1, 1]².
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn poly2_avx2_is_poly2_fused() {
+        if !(std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma"))
+        {
+            eprintln!("this CPU has no AVX2 + FMA: nothing to compare");
+            return;
+        }
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for k in 0..2000 {
+            let scale = 10f64.powi(k % 9 - 6);
+            let a: [f64; TERMS] = core::array::from_fn(|_| rnd() * scale);
+            let b: [f64; TERMS] = core::array::from_fn(|_| rnd() * scale);
+            let c = pack(&a, &b);
+            let (s, t) = (rnd() * 1.2, rnd() * 1.2);
+            // SAFETY: the CPU has AVX2 and FMA, checked above.
+            let wide = unsafe { poly2_avx2(&c, s, t) };
+            let plain = poly2::<true>(&c, s, t);
+            assert_eq!(
+                wide.map(f64::to_bits),
+                plain.map(f64::to_bits),
+                "({s}, {t})"
+            );
         }
     }
 
