@@ -12,13 +12,8 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use shorefix_core::LANES;
 use shorefix_lut::*;
 
-fn camera_text() -> String {
-    let p = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../examples/cameras/cliff200.toml"
-    );
-    std::fs::read_to_string(p).expect("examples/cameras/cliff200.toml")
-}
+mod common;
+use common::{camera_text, random_and_track};
 
 fn bench(c: &mut Criterion) {
     let text = camera_text();
@@ -53,29 +48,7 @@ fn bench(c: &mut Criterion) {
     g.finish();
 
     let lut = Lut::open(&path).expect("opens");
-    // Sub-pixel points on the sea (the lower half of the frame): random over
-    // the whole map (cache-cold) and a tracker's track (a few ships moving a
-    // fraction of a pixel per frame: cache-hot).
-    let mut s = 0x9e37_79b9_7f4a_7c15u64;
-    let mut rnd = || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let random: Vec<(f64, f64)> = (0..4096)
-        .map(|_| (rnd() * 3839.0, 1300.0 + rnd() * 859.0))
-        .collect();
-    let track: Vec<(f64, f64)> = (0..4096)
-        .map(|k| {
-            let ship = f64::from(k % 8);
-            let t = f64::from(k / 8);
-            (
-                400.0 + 400.0 * ship + 0.37 * t,
-                1500.0 + 60.0 * ship + 0.11 * t,
-            )
-        })
-        .collect();
+    let (random, track) = random_and_track();
     // Keep only points on the sea, so that the loops time real samples.
     let on_sea = |pts: Vec<(f64, f64)>| -> Vec<(f64, f64)> {
         let n = pts.len();

@@ -1130,6 +1130,45 @@ mod tests {
         }
     }
 
+    /// The portable build without fused multiply–adds (x86-64 CPUs without
+    /// FMA) is the fused one but for last-bit roundings: the same answers
+    /// and errors, positions within a micrometre (the fit's 0.1 µm aim, in
+    /// case a point on the fit's edge falls inside in one and outside in the
+    /// other), the interpolated channels within 1e-9 m.
+    #[test]
+    fn the_unfused_build_is_the_fused_build_to_the_last_bits() {
+        for text in cameras() {
+            let camera = shorefix_config::load_str(&text).expect("camera");
+            let mut ch = Channels::for_camera(&camera);
+            generate_cpu(&camera, ch.as_mut_slices(), &mut |_| {}).expect("generates");
+            let lut = Lut::new(ch, &text).expect("opens");
+            for (u, v) in points(lut.width(), lut.height()) {
+                match (
+                    lut.sample_with::<false>(u, v),
+                    lut.sample_with::<true>(u, v),
+                ) {
+                    (Ok(a), Ok(b)) => {
+                        let m = 1e-6 / 111_000.0 / b.lat_deg.to_radians().cos().max(1e-3);
+                        let near = |x: f64, y: f64, tol: f64| (x - y).abs() <= tol;
+                        assert!(
+                            near(a.lat_deg, b.lat_deg, m)
+                                && near(a.lon_deg, b.lon_deg, m)
+                                && near(a.h_m, b.h_m, 1e-6)
+                                && near(a.east_m, b.east_m, 1e-9)
+                                && near(a.north_m, b.north_m, 1e-9)
+                                && near(a.range_m, b.range_m, 1e-9)
+                                && near(a.footprint_along_m, b.footprint_along_m, 1e-9)
+                                && near(a.footprint_cross_m, b.footprint_cross_m, 1e-9),
+                            "({u}, {v}): {a:?} vs {b:?}"
+                        );
+                    }
+                    (Err(a), Err(b)) => assert_eq!(a, b, "({u}, {v})"),
+                    (a, b) => panic!("({u}, {v}): {a:?} vs {b:?}"),
+                }
+            }
+        }
+    }
+
     /// The AVX2 + FMA build of `sample` and `sample_local` (four-wide
     /// registers, written with intrinsics) is the portable code with fused
     /// multiply–adds, bit for bit and error for error, on every kind of
