@@ -528,26 +528,32 @@ impl Lut {
         let [cols, rows] = self.axes;
         let (i0, tu) = cols.cell(u)?;
         let (j0, tv) = rows.cell(v)?;
+        let cells = self.cell_at(grid, j0 * self.width as usize + i0)?;
+        Ok((cells, tu, tv))
+    }
+
+    /// The four pixels of the cell whose first pixel is `grid[k0]`.
+    #[inline(always)]
+    fn cell_at<'a>(&self, grid: &'a [Cell], k0: usize) -> Result<[&'a Cell; 4], SampleError> {
         // The cell's two rows of two pixels: k0, k0 + du and k1 = k0 + dv,
         // k1 + du; k1 + du is the largest (du, dv ≥ 0) and at most w h − 1
         // by the axes' construction (checked anyway).
+        let [cols, rows] = self.axes;
         let (du, dv) = (cols.step, rows.step);
-        let k0 = j0 * self.width as usize + i0;
         let k1 = k0 + dv;
         if k1 + du >= grid.len() {
             return Err(SampleError::OutsideImage);
         }
         // SAFETY: k0 ≤ k0 + du ≤ k1 + du and k1 ≤ k1 + du < grid.len(),
         // checked just above (no sum overflows: all are below the length).
-        let cells = unsafe {
+        Ok(unsafe {
             [
                 grid.get_unchecked(k0),
                 grid.get_unchecked(k0 + du),
                 grid.get_unchecked(k1),
                 grid.get_unchecked(k1 + du),
             ]
-        };
-        Ok((cells, tu, tv))
+        })
     }
 
     /// [`Lut::sample_local`] plus the f64 geodetic position of the
@@ -635,22 +641,7 @@ impl Lut {
             _mm_cvtsi128_si32(first) as u32 as usize,
             _mm_extract_epi32::<1>(first) as u32 as usize,
         );
-        let k0 = j0 * self.width as usize + i0;
-        let [cols, rows] = self.axes;
-        let (du, dv) = (cols.step, rows.step);
-        let k1 = k0 + dv;
-        if k1 + du >= grid.len() {
-            return Err(SampleError::OutsideImage);
-        }
-        // SAFETY: as in `corners`: every index is at most k1 + du, checked.
-        let cells = unsafe {
-            [
-                grid.get_unchecked(k0),
-                grid.get_unchecked(k0 + du),
-                grid.get_unchecked(k1),
-                grid.get_unchecked(k1 + du),
-            ]
-        };
+        let cells = self.cell_at(grid, j0 * self.width as usize + i0)?;
         Ok((cells, tu, tv))
     }
 
@@ -1118,18 +1109,6 @@ mod tests {
         pts
     }
 
-    fn same<T: PartialEq + fmt::Debug>(
-        a: Result<T, SampleError>,
-        b: Result<T, SampleError>,
-        bits: impl Fn(&T) -> Vec<u64>,
-    ) -> bool {
-        match (&a, &b) {
-            (Ok(x), Ok(y)) => bits(x) == bits(y),
-            (Err(x), Err(y)) => x == y,
-            _ => false,
-        }
-    }
-
     /// The portable build without fused multiply–adds (x86-64 CPUs without
     /// FMA) is the fused one but for last-bit roundings: the same answers
     /// and errors, positions within a micrometre (the fit's 0.1 µm aim, in
@@ -1188,39 +1167,16 @@ mod tests {
             assert!(lut.fma, "the AVX2 build is chosen");
             let (mut valid, mut near_nan) = (0, 0);
             for (u, v) in points(lut.width(), lut.height()) {
+                // Debug prints each f64 as the shortest text that reads
+                // back to it: equal texts are equal bits (and equal errors).
                 // SAFETY: the CPU has AVX2 and FMA, checked above.
                 let wide = unsafe { lut.sample_fma(u, v) };
                 let plain = lut.sample_with::<true>(u, v);
-                let bits = |s: &Sample| {
-                    [
-                        s.lat_deg,
-                        s.lon_deg,
-                        s.h_m,
-                        s.east_m,
-                        s.north_m,
-                        s.range_m,
-                        s.footprint_along_m,
-                        s.footprint_cross_m,
-                    ]
-                    .map(f64::to_bits)
-                    .to_vec()
-                };
-                assert!(same(wide, plain, bits), "({u}, {v}): {wide:?} vs {plain:?}");
+                assert_eq!(format!("{wide:?}"), format!("{plain:?}"), "({u}, {v})");
                 // SAFETY: as above.
                 let wide = unsafe { lut.sample_local_fma(u, v) };
                 let plain = lut.sample_layer::<true>(0, u, v);
-                let bits = |s: &LocalSample| {
-                    [
-                        s.east_m,
-                        s.north_m,
-                        s.range_m,
-                        s.footprint_along_m,
-                        s.footprint_cross_m,
-                    ]
-                    .map(f64::to_bits)
-                    .to_vec()
-                };
-                assert!(same(wide, plain, bits), "({u}, {v}): {wide:?} vs {plain:?}");
+                assert_eq!(format!("{wide:?}"), format!("{plain:?}"), "({u}, {v})");
                 valid += usize::from(wide.is_ok());
                 near_nan += usize::from(wide == Err(SampleError::NoIntersection));
             }
