@@ -131,13 +131,12 @@ pub(crate) struct SurfaceFit {
     /// spanning [2c − 1, 2c + 1], so that in a tile s = X − 2c.
     scale: [f64; 2],
     offset: [f64; 2],
-    /// The box's centre lines in X and Y (columns − 1, rows − 1) and its
-    /// half-widths there (columns, rows, grown by a 1e-12 part so that a
-    /// point on the edge rounded a few ulps out is still in).
-    mid: [f64; 2],
-    half: [f64; 2],
-    /// The last tile's column and row, as f64.
+    /// The last tile's column and row, as f64 — in X and Y also the box's
+    /// centre lines.
     last: [f64; 2],
+    /// The box's half-widths in X and Y (columns, rows, grown by a 1e-12
+    /// part so that a point on the edge rounded a few ulps out is still in).
+    half: [f64; 2],
     /// Tiles per row of the grid.
     cols: usize,
     /// (lat, lon) in degrees, per tile, rows of tiles from south to north,
@@ -201,9 +200,8 @@ impl SurfaceFit {
         let mut fit = SurfaceFit {
             scale,
             offset: [-(corner[0] * scale[0] + 1.0), -(corner[1] * scale[1] + 1.0)],
-            mid: [n[0] - 1.0, n[1] - 1.0],
-            half: [n[0] * (1.0 + 1e-12), n[1] * (1.0 + 1e-12)],
             last: [n[0] - 1.0, n[1] - 1.0],
+            half: [n[0] * (1.0 + 1e-12), n[1] * (1.0 + 1e-12)],
             cols: tiles[0],
             latlon: Vec::new(),
             h: Height::Constant(0.0),
@@ -296,8 +294,8 @@ impl SurfaceFit {
     /// lower one on a tile edge) and its polynomial at the point.
     ///
     /// `FMA`: with fused multiply–adds ([`mad`]; the check is of the plain
-    /// build, from which this differs by rounding alone: ~1e-16 of the
-    /// offsets, 1e-11 m).
+    /// build, from which this differs by rounding alone: a few units in the
+    /// last place of the degrees, ~1e-9 m).
     #[inline(always)]
     pub(crate) fn eval<const FMA: bool>(&self, east: f64, north: f64) -> Option<Geodetic> {
         let (k, s, t) = self.locate::<FMA>(east, north)?;
@@ -330,12 +328,14 @@ impl SurfaceFit {
     #[inline(always)]
     fn locate<const FMA: bool>(&self, east: f64, north: f64) -> Option<(usize, f64, f64)> {
         // In half-tiles (one multiply–add: the sampler waits on it); in the
-        // box when |X − mid| ≤ half (false for NaN).
+        // box when |X − last| ≤ half, last being the centre line (false for
+        // NaN).
         let x = mad::<FMA>(east, self.scale[0], self.offset[0]);
         let y = mad::<FMA>(north, self.scale[1], self.offset[1]);
         // Both tests, then one branch (`&`, not `&&`: two lanes of one
         // comparison in the AVX2 build).
-        if !(((x - self.mid[0]).abs() <= self.half[0]) & ((y - self.mid[1]).abs() <= self.half[1]))
+        if !(((x - self.last[0]).abs() <= self.half[0])
+            & ((y - self.last[1]).abs() <= self.half[1]))
         {
             return None;
         }
@@ -485,8 +485,8 @@ fn poly2<const FMA: bool>(c: &Poly, s: f64, t: f64) -> [f64; 2] {
 
 /// [`poly2::<true>`] in four-wide registers: the same fused multiply–adds
 /// on the same lanes in the same order, so the same bits (checked by
-/// `poly2_avx2_is_poly2_fused`), in a dozen instructions fewer than the
-/// compiler makes of the portable loops.
+/// `poly2_avx2_is_poly2_fused`); the compiler splits the portable loops
+/// into two-wide halves.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 #[inline]
