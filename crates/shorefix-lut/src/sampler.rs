@@ -961,10 +961,10 @@ fn bilinear_avx2(cells: [&Cell; 4], tu: f64, tv: f64) -> Result<LocalSample, Sam
 /// The bilinear sample of four cells of which at least one is NaN: only a
 /// NaN that carries weight matters (at a pixel centre, or on the edge of a
 /// cell, the zero-weight neighbours are ignored).
-#[cold]
 ///
 /// (The cells one by one, not as an array: passed in registers, so the
 /// fast path never writes them out for this call.)
+#[cold]
 fn sample_near_nan(
     c00: &Cell,
     c01: &Cell,
