@@ -174,3 +174,15 @@ pub use exr_io::{
 };
 pub use generate::{generate_cpu, generate_uncertainty_cpu, locate_pixel};
 pub use sampler::{LevelSampleError, LocalSample, Lut, Sample, SampleError};
+
+/// Uniform numbers in [0, 1) from a xorshift generator seeded with `seed`,
+/// for the unit tests.
+#[cfg(test)]
+pub(crate) fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+}

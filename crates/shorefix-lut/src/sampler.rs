@@ -125,6 +125,20 @@ impl LayerGrid {
         self.solve_surface_point(east_m, north_m)
     }
 
+    /// [`LayerGrid::surface_point::<true>`] for the AVX2 + FMA build: the fit
+    /// in four-wide registers ([`SurfaceFit::eval_avx2`], the same bits).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn surface_point_avx2(&self, east_m: f64, north_m: f64) -> Option<shorefix_core::Geodetic> {
+        if let Some(fit) = &self.fit {
+            if let Some(g) = fit.eval_avx2(east_m, north_m) {
+                return Some(g);
+            }
+        }
+        self.solve_surface_point(east_m, north_m)
+    }
+
     /// [`Camera::surface_point`] itself, out of the fast path.
     #[cold]
     #[inline(never)]
@@ -656,16 +670,9 @@ impl Lut {
         let Some(layer) = self.layers.first() else {
             return Err(SampleError::OutsideImage);
         };
-        let fitted = match &layer.fit {
-            Some(fit) => fit.eval_avx2(l.east_m, l.north_m),
-            None => None,
-        };
-        let g = match fitted {
-            Some(g) => g,
-            None => layer
-                .solve_surface_point(l.east_m, l.north_m)
-                .ok_or(SampleError::NoSurfacePoint)?,
-        };
+        let g = layer
+            .surface_point_avx2(l.east_m, l.north_m)
+            .ok_or(SampleError::NoSurfacePoint)?;
         Ok(Sample::at(g, l))
     }
 
@@ -1034,7 +1041,7 @@ fn interleave(channels: Channels, header: &MapHeader) -> Result<Vec<Cell>, LutEr
 #[allow(clippy::expect_used, clippy::panic)]
 mod tests {
     use super::*;
-    use crate::{generate_cpu, Channels};
+    use crate::{generate_cpu, uniform, Channels};
 
     /// A strong lens with refraction and a horizon (sea, sky and the NaN
     /// border), the paper's plane (a fitted height), and maps one pixel
@@ -1071,16 +1078,6 @@ mod tests {
             cliff(1, 40),
             cliff(40, 1),
         ]
-    }
-
-    /// Uniform numbers in [0, 1) (xorshift).
-    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
-        move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        }
     }
 
     /// Random sub-pixels over the image and half a pixel past it, every

@@ -671,13 +671,8 @@ mod tests {
             eprintln!("this CPU has no AVX2 + FMA: nothing to compare");
             return;
         }
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut uniform = crate::uniform(0x2545_f491_4f6c_dd1d);
+        let mut rnd = move || uniform() * 2.0 - 1.0;
         for k in 0..2000 {
             let scale = 10f64.powi(k % 9 - 6);
             let a: [f64; TERMS] = core::array::from_fn(|_| rnd() * scale);
