@@ -6,8 +6,8 @@ use glam::{DMat3, DVec3};
 use crate::ellipsoid::{Ellipsoid, Geodetic};
 use crate::error::{ConfigError, ConfigErrorKind, LocateError, ProjectError};
 use crate::frame::{Enu, Normal};
-use crate::lens::Lens;
 pub use crate::lens::ScanHint;
+use crate::lens::{Branch, Lens, Undistorted};
 use crate::math::{abs, atan2, deg, hypot, rad, sqrt, wrap_lon_deg};
 use crate::pose::{up_at, Attitude, Pose};
 use crate::surface::{Path, Surface, SurfaceModel};
@@ -85,6 +85,8 @@ pub struct Camera {
     config: CameraConfig,
     ellipsoid: Ellipsoid,
     lens: Lens,
+    /// The part of the undistorted plane the lens is inverted on.
+    branch: Branch,
     /// Camera → ECEF rotation (columns: camera x, y, z in ECEF).
     rotation: DMat3,
     /// P_C, ECEF metres.
@@ -177,6 +179,7 @@ impl Camera {
             config: *config,
             ellipsoid: ell,
             lens: config.lens,
+            branch: config.lens.distortion.branch(),
             rotation,
             centre,
             up: up_at(&ell, cam, Normal::Geodetic),
@@ -194,6 +197,16 @@ impl Camera {
     /// The lens.
     pub fn lens(&self) -> &Lens {
         &self.lens
+    }
+    /// The part of the undistorted plane the lens is inverted on, found once
+    /// here ([`crate::lens::Distortion::branch`]).
+    pub fn branch(&self) -> &Branch {
+        &self.branch
+    }
+    /// Pixel → undistorted normalised coordinates on [`Camera::branch`]
+    /// ([`Lens::undistort_within`]).
+    pub fn undistort(&self, u: f64, v: f64) -> Option<Undistorted> {
+        self.lens.undistort_within(u, v, &self.branch)
     }
     /// The ellipsoid.
     pub fn ellipsoid(&self) -> &Ellipsoid {
@@ -292,7 +305,7 @@ impl Camera {
     }
 
     /// [`Camera::ray`], with the distortion inverse started from the
-    /// prediction of `hint` ([`Lens::undistort_scan`]) and `hint` moved on to
+    /// prediction of `hint` ([`Lens::undistort_scan_within`]) and `hint` moved on to
     /// (u, v).
     pub fn ray_near(
         &self,
@@ -305,7 +318,7 @@ impl Camera {
         }
         let und = self
             .lens
-            .undistort_scan(u, v, hint)
+            .undistort_scan_within(u, v, &self.branch, hint)
             .ok_or(LocateError::NoConvergence)?;
         let w = self.rotation * DVec3::new(und.x, und.y, 1.0);
         let inv_len = 1.0 / w.length();
@@ -329,7 +342,7 @@ impl Camera {
 
     /// [`Camera::locate`] for pixels visited in order, a map row for one:
     /// the distortion inverse starts from the answer predicted from the
-    /// previous pixels ([`Lens::undistort_scan`]: mostly one evaluation of
+    /// previous pixels ([`Lens::undistort_scan_within`]: mostly one evaluation of
     /// the lens model instead of 3–8), and `hint`
     /// moves to (u, v). The answer meets the same tolerances as `locate`'s
     /// and differs from it only below them (the undistortion by ≲ 1e-9 px);
@@ -394,7 +407,10 @@ impl Camera {
     /// P in the vertical plane of the camera's up: its start direction is the
     /// chord ĉ turned up by δ, sin δ = κ|P − P_C|/2 (a circle's tangent–chord
     /// angle), toward m̂ = unit(up − ĉ(up·ĉ)). The point need not be on the
-    /// water, and no check is made that the earth hides it.
+    /// water, and no check is made that the earth hides it. A point whose
+    /// undistorted radius is past the lens's fold ([`Camera::branch`]) is
+    /// outside the image, with the pixel the forward model gives: that pixel
+    /// belongs to a point on the branch, which is what `locate` finds there.
     pub fn project(&self, lat_deg: f64, lon_deg: f64, h_m: f64) -> Result<Pixel, ProjectError> {
         if !(lat_deg.is_finite() && lon_deg.is_finite() && h_m.is_finite()) || abs(lat_deg) > 90.0 {
             return Err(ProjectError::NotFinite);
@@ -423,12 +439,13 @@ impl Camera {
         if !(xc.z > 0.0) {
             return Err(ProjectError::BehindCamera);
         }
-        let (u, v) = self
-            .lens
-            .project(xc.x / xc.z, xc.y / xc.z)
-            .ok_or(ProjectError::NoConvergence)?;
+        let (x, y) = (xc.x / xc.z, xc.y / xc.z);
+        let (u, v) = self.lens.project(x, y).ok_or(ProjectError::NoConvergence)?;
         if !(u.is_finite() && v.is_finite()) {
             return Err(ProjectError::NoConvergence);
+        }
+        if !self.branch.contains(x, y) {
+            return Err(ProjectError::OutsideImage { u, v });
         }
         if !self.lens.contains(u, v) {
             return Err(ProjectError::OutsideImage { u, v });

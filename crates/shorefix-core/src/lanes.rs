@@ -413,6 +413,18 @@ impl Camera {
         let (xd, yd) = lens.from_pixel_t(uu, vv);
         let mut x = Lanes(start.map(|s| s.0));
         let mut y = Lanes(start.map(|s| s.1));
+        // Lens::newton's branch checks: a radial lens's pixel past the
+        // fold's image circle, or a start off the branch, is locate_near's
+        // (which says no_convergence, or starts cold).
+        let branch = *self.branch();
+        let radial = lens.distortion.is_radial();
+        for (k, st) in state.iter_mut().enumerate() {
+            let (xdk, ydk) = (at(xd, k), at(yd, k));
+            let past_fold = radial && !(xdk * xdk + ydk * ydk < branch.rd2_max);
+            if past_fold || !branch.contains(at(x, k), at(y, k)) {
+                *st = Lane::Scalar;
+            }
+        }
         let mut done = [false; LANES];
         let mut jac = [[Lanes::splat(0.0); 2]; 2];
         let affine = lens.affine_jacobian();
@@ -458,8 +470,15 @@ impl Camera {
             let ny = y - (-j[1][0] * ex + j[0][0] * ey) * inv_det;
             x = Lanes::select(done, x, nx);
             y = Lanes::select(done, y, ny);
+            // A non-finite step, or one that leaves the branch (which
+            // Lens::newton halves), is locate_near's.
             for (k, (st, dn)) in state.iter_mut().zip(&done).enumerate() {
-                if *st == Lane::Open && !*dn && !(at(x, k).is_finite() && at(y, k).is_finite()) {
+                if *st == Lane::Open
+                    && !*dn
+                    && !(at(x, k).is_finite()
+                        && at(y, k).is_finite()
+                        && branch.contains(at(x, k), at(y, k)))
+                {
                     *st = Lane::Scalar;
                 }
             }

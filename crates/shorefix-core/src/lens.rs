@@ -4,9 +4,171 @@
 //! at (0, 0). Normalised camera coordinates (x, y) = (X/Z, Y/Z) in the OpenCV
 //! camera frame (x right, y down, z forward); "distorted" (x_d, y_d) are what
 //! the lens makes of them.
+//!
+//! ## The branch a lens is inverted on
+//!
+//! OpenCV's radial factor maps the undistorted radius r = |(x, y)| to the
+//! distorted one, r_d(r) = r q(r²) with q(s) = N(s)/D(s),
+//! N = 1 + k1 s + k2 s² + k3 s³, D = 1 + k4 s + k5 s² + k6 s³. A calibrated
+//! polynomial is only fitted out to the image corners, and beyond them it may
+//! turn: r_d rises from the optical axis to a first turning point r_f (a
+//! *fold*, dr_d/dr = 0) and falls (or turns again) past it, so one distorted
+//! radius has two or more undistorted ones, and the outer ones are not what
+//! the lens does. The inverse is taken on the branch that holds the image
+//! centre, the disc r < r_f ([`Branch`]), with r_f² the smallest positive
+//! root of
+//!
+//! dr_d/dr · D² = H(s) = N D + 2 s (N′ D − N D′),  s = r²
+//!
+//! (for the five-coefficient lens H = 1 + 3 k1 s + 5 k2 s² + 7 k3 s³), or of
+//! the rational denominator D when that comes first. On the disc r_d rises
+//! from 0 to r_d(r_f), so a pixel whose distorted radius is r_d(r_f) or more
+//! has no undistorted point on the branch: [`Lens::undistort`] says `None`
+//! (`no_convergence`), and [`crate::Camera::project`] reports a point whose
+//! undistorted radius is r_f or more as outside the image (its pixel is also
+//! the pixel of another point, on the branch). The tangential terms p1, p2
+//! are not part of the bound: the branch is the radial part's disc, and the
+//! inverse also needs a positive Jacobian determinant at every iterate and
+//! at its answer (a real lens's p1, p2 move a point by a fraction of a
+//! pixel; a pixel next to the fold's image may then find no answer).
 
 use crate::error::{ConfigError, ConfigErrorKind};
-use crate::math::{abs, Real};
+use crate::math::{abs, sqrt, Real};
+
+/// Largest `camera.width` and `camera.height`, pixels: an image wider than
+/// any sensor made (and a lookup map of 65 536 × 65 536 pixels is already
+/// 4.3 billion of them).
+pub const MAX_IMAGE_SIDE_PX: u32 = 65_536;
+
+/// The part of the undistorted plane a lens is inverted on (see the module
+/// docs, "The branch a lens is inverted on"): the disc x² + y² < `r2_max`
+/// around the optical axis, up to the radial mapping's first fold or the
+/// rational model's pole, whichever comes first.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Branch {
+    /// r_f², the disc's squared radius in normalised coordinates;
+    /// `f64::INFINITY` when the radial mapping never turns.
+    pub r2_max: f64,
+    /// r_d(r_f)², the squared distorted radius the branch reaches: without
+    /// tangential terms every pixel with x_d² + y_d² ≥ `rd2_max` has no
+    /// undistorted point on the branch. `f64::INFINITY` when unbounded (no
+    /// fold, or the pole first: r_d grows without bound towards it).
+    pub rd2_max: f64,
+}
+
+impl Branch {
+    /// The whole plane (no fold, no pole).
+    pub const WHOLE: Branch = Branch {
+        r2_max: f64::INFINITY,
+        rd2_max: f64::INFINITY,
+    };
+
+    /// True when undistorted (x, y) is on the branch (false for NaN).
+    #[inline(always)]
+    pub fn contains(&self, x: f64, y: f64) -> bool {
+        x * x + y * y < self.r2_max
+    }
+}
+
+/// Roots of a polynomial beyond this s = r² are not looked for: a direction
+/// 1e15 times as far from the axis as it is along it is 90° off the axis to
+/// 1e-15 rad.
+const ROOT_SEARCH_MAX: f64 = 1e30;
+/// Bisection steps of a root of [`first_positive_root`]: a bracket of
+/// [`ROOT_SEARCH_MAX`] comes down to an f64 spacing in about 1100, but each
+/// bracket of the search is a monotone stretch between roots of the
+/// derivative, and the loop stops when the midpoint is an endpoint.
+const ROOT_BISECT_MAX: usize = 1200;
+/// Halvings of a Newton step of the distortion inverse that would leave the
+/// branch, before giving up.
+const UNDISTORT_BACKTRACK_MAX: usize = 60;
+/// Steps of the radial solve that starts the inverse when Newton from the
+/// usual start fails ([`Lens::radial_start`]).
+const RADIAL_MAX_ITER: usize = 200;
+
+/// Σ c_i s^i by Horner's rule.
+#[inline]
+fn horner(c: &[f64; 7], s: f64) -> f64 {
+    c.iter().rev().fold(0.0, |acc, &a| acc * s + a)
+}
+
+/// The m-th derivative's coefficients of Σ c_i s^i.
+fn derivative(c: &[f64; 7], m: usize) -> [f64; 7] {
+    let mut out = [0.0; 7];
+    for (i, o) in out.iter_mut().enumerate() {
+        let mut f = c.get(i + m).copied().unwrap_or(0.0);
+        for j in 0..m {
+            f *= (i + m - j) as f64;
+        }
+        *o = f;
+    }
+    out
+}
+
+/// The smallest s > 0 where the polynomial Σ c_i s^i (with c_0 > 0) is no
+/// longer positive, or `f64::INFINITY` when it stays positive on
+/// (0, [`ROOT_SEARCH_MAX`]].
+///
+/// Exact root isolation, no scan that could step over a pair of close roots:
+/// between consecutive roots of its derivative a polynomial is monotone, so
+/// it has at most one root there, found by bisection; the derivative's roots
+/// come the same way from the next derivative's, down from the linear one.
+/// All roots lie within Cauchy's bound 1 + max |c_i/c_n| of 0.
+fn first_positive_root(c: &[f64; 7]) -> f64 {
+    let Some(n) = c.iter().rposition(|&a| a != 0.0) else {
+        return f64::INFINITY;
+    };
+    let lead = c.get(n).copied().unwrap_or(1.0);
+    let cauchy = c.iter().take(n).fold(0.0f64, |m, &a| m.max(abs(a / lead))) + 1.0;
+    let bound = if cauchy < ROOT_SEARCH_MAX {
+        cauchy
+    } else {
+        ROOT_SEARCH_MAX
+    };
+    // The sorted roots in (0, bound] of the derivative one order up.
+    let mut breaks = [0.0f64; 7];
+    let mut n_breaks = 0;
+    for m in (0..n).rev() {
+        let d = derivative(c, m);
+        let positive = |s: f64| horner(&d, s) > 0.0;
+        let mut roots = [0.0f64; 7];
+        let mut n_roots = 0;
+        let mut a = 0.0;
+        for &b in breaks.iter().take(n_breaks).chain([bound].iter()) {
+            if b <= a {
+                continue;
+            }
+            let pa = positive(a);
+            if pa != positive(b) {
+                let (mut lo, mut hi) = (a, b);
+                for _ in 0..ROOT_BISECT_MAX {
+                    let mid = 0.5 * (lo + hi);
+                    if !(mid > lo && mid < hi) {
+                        break;
+                    }
+                    if positive(mid) == pa {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                if let Some(r) = roots.get_mut(n_roots) {
+                    // The first s on the other side of the sign change.
+                    *r = hi;
+                    n_roots += 1;
+                }
+            }
+            a = b;
+        }
+        breaks = roots;
+        n_breaks = n_roots;
+    }
+    breaks
+        .first()
+        .copied()
+        .filter(|_| n_breaks > 0)
+        .unwrap_or(f64::INFINITY)
+}
 
 /// OpenCV's distortion coefficients in OpenCV's order:
 /// `[k1, k2, p1, p2, k3, k4, k5, k6]` (radial k1–k3, tangential p1 p2,
@@ -32,6 +194,51 @@ impl Distortion {
     /// True when every coefficient is zero (the identity lens).
     pub fn is_none(&self) -> bool {
         self.0.iter().all(|&k| k == 0.0)
+    }
+
+    /// True when the tangential coefficients p1, p2 are zero: the lens maps
+    /// each radius to a radius.
+    pub fn is_radial(&self) -> bool {
+        self.0[2] == 0.0 && self.0[3] == 0.0
+    }
+
+    /// The branch the lens is inverted on (module docs, "The branch a lens
+    /// is inverted on"): r_f² the smallest positive root of
+    /// H(s) = N D + 2 s (N′ D − N D′) (dr_d/dr = H/D², s = r²) or of D,
+    /// found by exact root isolation; r_d(r_f)² = s N(s)²/D(s)² there
+    /// (unbounded when the pole comes first). Computed once per camera
+    /// ([`crate::Camera::new`]); a few thousand polynomial evaluations.
+    pub fn branch(&self) -> Branch {
+        let [k1, k2, _, _, k3, k4, k5, k6] = self.0;
+        let n = [1.0, k1, k2, k3];
+        let d = [1.0, k4, k5, k6];
+        // H's coefficient of s^(i+j) from n_i d_j: 1 from N D, 2i from
+        // 2 s N′ D, −2j from −2 s N D′.
+        let mut h = [0.0; 7];
+        for (i, &ni) in n.iter().enumerate() {
+            for (j, &dj) in d.iter().enumerate() {
+                if let Some(hm) = h.get_mut(i + j) {
+                    *hm += (1.0 + 2.0 * i as f64 - 2.0 * j as f64) * ni * dj;
+                }
+            }
+        }
+        let s_fold = first_positive_root(&h);
+        let s_pole = first_positive_root(&[1.0, k4, k5, k6, 0.0, 0.0, 0.0]);
+        if s_pole <= s_fold {
+            return Branch {
+                r2_max: s_pole,
+                rd2_max: f64::INFINITY,
+            };
+        }
+        if !s_fold.is_finite() {
+            return Branch::WHOLE;
+        }
+        let q = horner(&[1.0, k1, k2, k3, 0.0, 0.0, 0.0], s_fold)
+            / horner(&[1.0, k4, k5, k6, 0.0, 0.0, 0.0], s_fold);
+        Branch {
+            r2_max: s_fold,
+            rd2_max: s_fold * q * q,
+        }
     }
 
     /// Forward distortion (OpenCV `projectPoints`):
@@ -166,19 +373,18 @@ pub struct Undistorted {
 
 impl Lens {
     /// Checks SPEC §2's conditions on the lens: finite numbers, fx, fy > 0,
-    /// width, height > 0.
+    /// 0 < width, height ≤ [`MAX_IMAGE_SIDE_PX`].
     pub fn validate(&self) -> Result<(), ConfigError> {
-        if self.width == 0 {
-            return Err(ConfigError::new(
-                "camera.width",
-                ConfigErrorKind::NotPositive,
-            ));
-        }
-        if self.height == 0 {
-            return Err(ConfigError::new(
-                "camera.height",
-                ConfigErrorKind::NotPositive,
-            ));
+        for (field, side) in [("camera.width", self.width), ("camera.height", self.height)] {
+            if side == 0 {
+                return Err(ConfigError::new(field, ConfigErrorKind::NotPositive));
+            }
+            if side > MAX_IMAGE_SIDE_PX {
+                return Err(ConfigError::new(
+                    field,
+                    ConfigErrorKind::OutOfRange("at most 65536 pixels"),
+                ));
+            }
         }
         for (field, value) in [
             ("camera.fx", self.fx),
@@ -239,7 +445,9 @@ impl Lens {
     }
 
     /// Undistorted normalised (x, y) → pixel, with OpenCV's forward model.
-    /// `None` past the rational model's pole (denominator ≤ 0).
+    /// `None` past the rational model's pole (denominator ≤ 0). This is the
+    /// model alone: [`crate::Camera::project`] also refuses a point off the
+    /// lens's [`Branch`].
     pub fn project(&self, x: f64, y: f64) -> Option<(f64, f64)> {
         let ((xd, yd), _, den) = self.distortion.apply(x, y);
         if den <= 0.0 {
@@ -248,17 +456,38 @@ impl Lens {
         Some(self.to_pixel(xd, yd))
     }
 
-    /// Pixel → undistorted normalised coordinates: Newton's method on the
-    /// forward model, from (x_d, y_d), until the reprojection error is below
-    /// [`UNDISTORT_TOL_PX`] in both u and v (SPEC §2 item 1). `None` when it does
-    /// not converge in [`UNDISTORT_MAX_ITER`] steps, or meets a fold of the lens
-    /// (Jacobian determinant ≤ 0: past it the inverse is not unique).
+    /// Pixel → undistorted normalised coordinates on the lens's branch
+    /// ([`Distortion::branch`], found here on every call: a
+    /// [`crate::Camera`] finds it once and calls [`Lens::undistort_within`]).
     pub fn undistort(&self, u: f64, v: f64) -> Option<Undistorted> {
-        self.newton(u, v, None)
+        self.undistort_within(u, v, &self.distortion.branch())
     }
 
-    /// [`Lens::undistort`] for pixels visited in order (a map row, left to
-    /// right), Newton started next to the answer predicted from the pixels
+    /// Pixel → undistorted normalised coordinates on `branch` (the lens's
+    /// own, [`Distortion::branch`]): Newton's method on the forward model
+    /// until the reprojection error is below [`UNDISTORT_TOL_PX`] in both u
+    /// and v (SPEC §2 item 1), every iterate kept on the branch (a step that
+    /// would leave it is halved until it does not).
+    ///
+    /// Newton starts from one fixed-point step of the radial polynomial; when
+    /// that does not converge it starts again from the radial solve
+    /// ([`Lens::radial_start`]). `None` when neither converges in
+    /// [`UNDISTORT_MAX_ITER`] steps, when an iterate meets the rational
+    /// model's pole or a non-positive Jacobian determinant, and at once for a
+    /// lens without tangential terms when x_d² + y_d² ≥ `branch.rd2_max`
+    /// (the pixel has no point on the branch).
+    pub fn undistort_within(&self, u: f64, v: f64, branch: &Branch) -> Option<Undistorted> {
+        self.solve_cold(u, v, branch)
+    }
+
+    /// [`Lens::undistort_scan_within`] on the lens's own branch, found here on
+    /// every call.
+    pub fn undistort_scan(&self, u: f64, v: f64, hint: &mut ScanHint) -> Option<Undistorted> {
+        self.undistort_scan_within(u, v, &self.distortion.branch(), hint)
+    }
+
+    /// [`Lens::undistort_within`] for pixels visited in order (a map row, left
+    /// to right), Newton started next to the answer predicted from the pixels
     /// `hint` holds, and `hint` moved on to (u, v):
     ///
     /// * after two pixels of the same row one and two columns back, the
@@ -268,26 +497,119 @@ impl Lens {
     ///   take one evaluation of the model and no Newton step);
     /// * after one pixel, its solution moved by its Jacobian,
     ///   (x, y)₀ + ∂(x, y)/∂(u, v) · (u − u₀, v − v₀) (one Newton step);
-    /// * else the cold start of [`Lens::undistort`].
+    /// * else the cold start of [`Lens::undistort_within`].
     ///
-    /// The stopping rule is [`Lens::undistort`]'s, so the answer meets the
-    /// same SPEC §2 tolerance and differs from it only below it (≲ 1e-9 px);
-    /// when a warm start fails (a fold, no convergence) the cold start is
-    /// tried before giving up.
-    pub fn undistort_scan(&self, u: f64, v: f64, hint: &mut ScanHint) -> Option<Undistorted> {
+    /// The stopping rule and the branch are [`Lens::undistort_within`]'s, so
+    /// the answer meets the same SPEC §2 tolerance and differs from it only
+    /// below it (≲ 1e-9 px); when a warm start fails (off the branch, a fold,
+    /// no convergence) the cold starts are tried before giving up.
+    pub fn undistort_scan_within(
+        &self,
+        u: f64,
+        v: f64,
+        branch: &Branch,
+        hint: &mut ScanHint,
+    ) -> Option<Undistorted> {
         let found = match hint.start(u, v) {
             Some(start) => self
-                .newton(u, v, Some(start))
-                .or_else(|| self.newton(u, v, None)),
-            None => self.newton(u, v, None),
+                .newton(u, v, Some(start), branch)
+                .or_else(|| self.solve_cold(u, v, branch)),
+            None => self.solve_cold(u, v, branch),
         };
         hint.push(u, v, found);
         found
     }
 
-    /// The Newton iteration of [`Lens::undistort`] from `start` (undistorted
-    /// normalised), or from the radial fixed-point step when `None`.
-    fn newton(&self, u: f64, v: f64, start: Option<(f64, f64)>) -> Option<Undistorted> {
+    /// Newton from the fixed-point start, then from the radial solve.
+    fn solve_cold(&self, u: f64, v: f64, branch: &Branch) -> Option<Undistorted> {
+        self.newton(u, v, None, branch).or_else(|| {
+            let start = self.radial_start(u, v, branch)?;
+            self.newton(u, v, Some(start), branch)
+        })
+    }
+
+    /// The start for pixel (u, v) from the radial part alone: r on the branch
+    /// with r N(r²)/D(r²) = r_d = |(x_d, y_d)|, by Newton's method kept inside
+    /// a bracket [lo, hi] and bisecting where a step leaves it (r_d rises on
+    /// the branch, so the bracket from [0, r_f] always holds the root), and
+    /// (x, y) = (x_d, y_d) r / r_d. Exact without tangential terms. `None`
+    /// when r_d is not reached on the branch.
+    fn radial_start(&self, u: f64, v: f64, branch: &Branch) -> Option<(f64, f64)> {
+        let (xd, yd) = self.from_pixel(u, v);
+        let rd = sqrt(xd * xd + yd * yd);
+        if !rd.is_finite() || self.distortion.is_none() {
+            return None;
+        }
+        if rd == 0.0 {
+            return Some((0.0, 0.0));
+        }
+        let [k1, k2, _, _, k3, k4, k5, k6] = self.distortion.0;
+        // r_d(r) and dr_d/dr.
+        let radial = |r: f64| {
+            let s = r * r;
+            let num = 1.0 + s * (k1 + s * (k2 + s * k3));
+            let den = 1.0 + s * (k4 + s * (k5 + s * k6));
+            let dnum = k1 + s * (2.0 * k2 + 3.0 * s * k3);
+            let dden = k4 + s * (2.0 * k5 + 3.0 * s * k6);
+            let f = r * num / den;
+            let df = num / den + 2.0 * s * (dnum * den - num * dden) / (den * den);
+            (f, df)
+        };
+        let mut hi = if branch.r2_max.is_finite() {
+            sqrt(branch.r2_max)
+        } else {
+            // No fold and no pole: r_d rises without bound; double until past.
+            let mut h = if rd > 1.0 { rd } else { 1.0 };
+            while !(radial(h).0 > rd) {
+                h *= 2.0;
+                if !h.is_finite() {
+                    return None;
+                }
+            }
+            h
+        };
+        if !(radial(hi).0 > rd) {
+            return None;
+        }
+        let mut lo = 0.0;
+        // Below 1e-3 of the pixel tolerance in r_d (normalised).
+        let tol = 1e-3 * UNDISTORT_TOL_PX / if self.fx > self.fy { self.fx } else { self.fy };
+        let mut r = if rd < hi { rd } else { 0.5 * hi };
+        for _ in 0..RADIAL_MAX_ITER {
+            let (f, df) = radial(r);
+            let g = f - rd;
+            if abs(g) <= tol {
+                break;
+            }
+            if g < 0.0 {
+                lo = r;
+            } else {
+                hi = r;
+            }
+            let next = r - g / df;
+            r = if next > lo && next < hi {
+                next
+            } else {
+                0.5 * (lo + hi)
+            };
+            if !(hi > lo) {
+                break;
+            }
+        }
+        let scale = r / rd;
+        Some((xd * scale, yd * scale))
+    }
+
+    /// The Newton iteration of [`Lens::undistort_within`] from `start`
+    /// (undistorted normalised), or from the radial fixed-point step when
+    /// `None`; every iterate on `branch`.
+    fn newton(
+        &self,
+        u: f64,
+        v: f64,
+        start: Option<(f64, f64)>,
+        branch: &Branch,
+    ) -> Option<Undistorted> {
         if !(u.is_finite() && v.is_finite()) {
             return None;
         }
@@ -300,6 +622,11 @@ impl Lens {
                 y: yd,
                 jacobian: a,
             });
+        }
+        // Past the fold's image circle a radial lens has no point on the
+        // branch (r_d rises to r_d(r_f) on it).
+        if self.distortion.is_radial() && !(xd * xd + yd * yd < branch.rd2_max) {
+            return None;
         }
         // Start from one fixed-point step of the radial polynomial,
         // x ≈ x_d / (1 + k1 r_d² + k2 r_d⁴ + k3 r_d⁶): one Newton step fewer on a
@@ -317,6 +644,9 @@ impl Lens {
                 }
             }
         };
+        if !branch.contains(x, y) {
+            return None;
+        }
         for _ in 0..UNDISTORT_MAX_ITER {
             let ((fx_, fy_), j, den) = self.distortion.apply(x, y);
             let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
@@ -338,11 +668,27 @@ impl Lens {
                 });
             }
             let inv_det = 1.0 / det;
-            x -= (j[1][1] * ex - j[0][1] * ey) * inv_det;
-            y -= (-j[1][0] * ex + j[0][0] * ey) * inv_det;
-            if !(x.is_finite() && y.is_finite()) {
+            let sx = (j[1][1] * ex - j[0][1] * ey) * inv_det;
+            let sy = (-j[1][0] * ex + j[0][0] * ey) * inv_det;
+            if !(sx.is_finite() && sy.is_finite()) {
                 return None;
             }
+            // A step that leaves the branch would land on another sheet of
+            // the lens (past the fold the Jacobian is positive again, and
+            // Newton converges there to a point the lens does not image):
+            // halve it until it stays on.
+            let (mut nx, mut ny) = (x - sx, y - sy);
+            let mut t = 1.0;
+            let mut halvings = 0;
+            while !branch.contains(nx, ny) {
+                if halvings == UNDISTORT_BACKTRACK_MAX {
+                    return None;
+                }
+                halvings += 1;
+                t *= 0.5;
+                (nx, ny) = (x - t * sx, y - t * sy);
+            }
+            (x, y) = (nx, ny);
         }
         None
     }

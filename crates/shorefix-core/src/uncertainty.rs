@@ -232,10 +232,7 @@ impl Camera {
     /// The ECEF water point of pixel (u, v) with the inputs moved by `d`.
     fn perturbed_point(&self, base: &Base, u: f64, v: f64, d: Delta) -> Result<DVec3, LocateError> {
         let (u, v) = (u + d.u, v + d.v);
-        let und = self
-            .lens()
-            .undistort(u, v)
-            .ok_or(LocateError::NoConvergence)?;
+        let und = self.undistort(u, v).ok_or(LocateError::NoConvergence)?;
         let rotation = if d.yaw == 0.0 && d.pitch == 0.0 && d.roll == 0.0 {
             self.rotation()
         } else {
