@@ -15,6 +15,41 @@ use crate::surface::{Path, Surface, SurfaceModel};
 /// Newton steps for [`Camera::surface_point`]; two or three suffice.
 const SURFACE_POINT_MAX_ITER: usize = 20;
 
+/// The largest terrestrial refraction coefficient k accepted
+/// (`surface.refraction`).
+///
+/// The crossing treats the ray's arc (curvature k/R, R the Gaussian radius
+/// at the camera) as bending less than the sea: its distance to the surface
+/// must be convex along the ray. The sea's least curvature is 1/N, N the
+/// prime-vertical radius, and R/N = √((1 − e²)/(1 − e² sin² φ)) ≥ 1 − f
+/// (at the equator, looking east or west). So k must stay below 1 − f =
+/// 0.99665 on WGS84: measured over dense pixel grids (cameras 5 m to 500 m
+/// above the water, pitches through the horizon, latitudes 0°, 54.5°, 85°,
+/// yaw 0° and 90°), the water had no holes and locate ∘ project round-tripped
+/// to 1e-6 px up to k = 0.996 at the equator looking east and up to
+/// k = 0.998 at 54.5° N, and had holes (`no_convergence` between water
+/// pixels, crossings 1000 km out) from k = 0.997 and k = 0.999. Physically
+/// k is about 0.13, up to 0.3–0.5 in strong inversions; at 0.9, 1 − k (how
+/// much less the ray bends than the earth) is still 30 times the 0.0034 that
+/// the sea's curvature varies by.
+pub const REFRACTION_MAX: f64 = 0.9;
+/// How far below 1 − f (f the ellipsoid's flattening) k must stay, for a
+/// custom ellipsoid flatter than 1/20 (WGS84 is held by [`REFRACTION_MAX`]
+/// alone): measured, k = 0.85 is exact and k = 0.9 has holes with f = 0.1.
+pub const REFRACTION_FLATTENING_MARGIN: f64 = 0.05;
+
+/// The position error of a point carried through f64 degrees and ECEF,
+/// metres, on which [`Camera::round_trip_tol_px`] is built: lat/lon/h →
+/// ECEF rounds a point to a few ulp of 6.4e6 m (0.93 nm), and the camera
+/// centre is rounded alike. A camera Δh metres above the water sees such an
+/// error from at most Δh away, as up to f·ε/Δh pixels. Measured over 49 × 28
+/// pixel grids of four cameras (1 cm to 1000 m above the water, k = 0 and
+/// 0.13, latitudes 78° N to 34° S, three lenses): at most 3.9e-9 m · f/Δh;
+/// the budget is five times that.
+pub const ROUND_TRIP_FLOOR_M: f64 = 2e-8;
+/// The round trip's bound where the f64 floor is below it, pixels.
+pub const ROUND_TRIP_PX: f64 = 1e-6;
+
 /// The `[surface]` table of the camera file.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct SurfaceConfig {
@@ -25,7 +60,8 @@ pub struct SurfaceConfig {
     pub height_m: Option<f64>,
     /// Up normal of the plane, the two-point pose and the result's ENU frame.
     pub normal: Normal,
-    /// Terrestrial refraction coefficient k, 0 ≤ k < 1 (ellipsoid model).
+    /// Terrestrial refraction coefficient k, 0 ≤ k ≤ [`REFRACTION_MAX`] = 0.9
+    /// and k ≤ 1 − f − [`REFRACTION_FLATTENING_MARGIN`] (ellipsoid model).
     pub refraction: f64,
 }
 
@@ -115,10 +151,16 @@ impl Camera {
                 ConfigErrorKind::NotFinite,
             ));
         }
-        if !(0.0..1.0).contains(&k) {
+        if !(0.0..=REFRACTION_MAX).contains(&k) {
             return Err(ConfigError::new(
                 "surface.refraction",
-                ConfigErrorKind::OutOfRange("in [0, 1)"),
+                ConfigErrorKind::OutOfRange("in [0, 0.9]"),
+            ));
+        }
+        if k > 1.0 - ell.f() - REFRACTION_FLATTENING_MARGIN {
+            return Err(ConfigError::new(
+                "surface.refraction",
+                ConfigErrorKind::OutOfRange("at most 0.95 - f for the ellipsoid's flattening f"),
             ));
         }
         if k != 0.0 && sc.model == SurfaceModel::Plane {
@@ -133,12 +175,7 @@ impl Camera {
             (None, Attitude::TwoPoint { target, .. }) => target.h_m,
             (None, Attitude::Explicit { .. }) => 0.0,
         };
-        if !height.is_finite() {
-            return Err(ConfigError::new(
-                "surface.height",
-                ConfigErrorKind::NotFinite,
-            ));
-        }
+        crate::pose::height("surface.height", height)?;
         if cam.h_m <= height {
             return Err(ConfigError::new(
                 "pose.camera.h",
@@ -245,6 +282,18 @@ impl Camera {
     /// plane span(d, up).
     pub fn up(&self) -> DVec3 {
         self.up
+    }
+
+    /// How closely `project(locate(px))` returns to px, pixels (per axis
+    /// and together): max(1e-6 px, f · [`ROUND_TRIP_FLOOR_M`] / Δh) with
+    /// f = max(fx, fy) in pixels and Δh the camera's height above the water
+    /// in metres. So 1e-6 px from Δh = 44 m up for f = 2200 px, 4.4e-6 px at
+    /// 10 m, 4.4e-3 px at 1 cm: the floor is the f64 rounding of a point
+    /// given in degrees, not the crossing (tested from 1 cm to 1000 m).
+    pub fn round_trip_tol_px(&self) -> f64 {
+        let dh = self.config.pose.camera.h_m - self.surface_height;
+        let f = self.lens.fx.max(self.lens.fy);
+        ROUND_TRIP_PX.max(f * ROUND_TRIP_FLOOR_M / dh)
     }
 
     /// The surface point with the given east/north (metres) in [`Camera::frame`]:

@@ -55,6 +55,18 @@ const REVERSE_MAX_ITER: usize = 8;
 pub(crate) const ONE_STEP_MAX_H_M: f64 = 300.0;
 /// |h| up to which two steps are (≤ 4e-21 rad at 1000 km).
 const TWO_STEP_MAX_H_M: f64 = 1.2e6;
+/// The largest |x|, |y|, |z| (metres) that [`Ellipsoid::try_to_geodetic`]
+/// and [`Ellipsoid::try_bowring_1976`] accept: 1e12 m, about seven times the
+/// sun's distance, where an earth-fixed frame has long lost its meaning.
+/// Beyond about 1e154 m the squares in the reverse overflow and the result is
+/// NaN; the bound keeps far from that, and the tests check the reverse
+/// against a bisection reference up to it.
+pub const ECEF_MAX_M: f64 = 1e12;
+/// max(|x|, |y|, |z|) below which [`Ellipsoid::to_geodetic`] answers as at the
+/// centre (the north pole at h = −b, which is the centre itself): 1e-100 m.
+/// Below about 1e-154 m the squares of the reduced-latitude start underflow
+/// to zero and would give 0/0; the answer's position error is below 2e-100 m.
+const CENTRE_M: f64 = 1e-100;
 
 impl Ellipsoid {
     /// WGS84: a = 6378137 m, 1/f = 298.257223563.
@@ -157,7 +169,9 @@ impl Ellipsoid {
     /// (`tests/data/ecef_geodetic*.csv`, `tests/geodesy.rs`): ≤ 1e-6 m
     /// in position for h from −10 km to +1000 km (the SPEC §2 bound; the
     /// measured worst case is a few nanometres, the rounding of f64 ECEF).
-    /// At the earth's centre (p = z = 0) it returns the north pole at h = −b.
+    /// At the earth's centre (every coordinate within 1e-100 m of it) it
+    /// returns the north pole at h = −b. A coordinate beyond about 1e154 m or
+    /// not finite gives NaN: [`Ellipsoid::try_to_geodetic`] checks the input.
     pub fn to_geodetic(&self, p: DVec3) -> Geodetic {
         let r = self.reverse(p);
         Geodetic {
@@ -167,13 +181,31 @@ impl Ellipsoid {
         }
     }
 
+    /// [`Ellipsoid::to_geodetic`] for a point given by untrusted numbers:
+    /// `None` when a coordinate is NaN, infinite or beyond [`ECEF_MAX_M`]
+    /// (1e12 m) in magnitude, else the geodetic position (always finite).
+    pub fn try_to_geodetic(&self, p: DVec3) -> Option<Geodetic> {
+        ecef_in_range(p).then(|| self.to_geodetic(p))
+    }
+
+    /// [`Ellipsoid::bowring_1976`] for a point given by untrusted numbers,
+    /// with [`Ellipsoid::try_to_geodetic`]'s bounds.
+    pub fn try_bowring_1976(&self, p: DVec3) -> Option<Geodetic> {
+        if !ecef_in_range(p) {
+            return None;
+        }
+        let g = self.bowring_1976(p);
+        (g.lat_deg.is_finite() && g.lon_deg.is_finite() && g.h_m.is_finite()).then_some(g)
+    }
+
     /// The trigonometry-free part of [`Ellipsoid::to_geodetic`]: sin φ, cos φ,
     /// h and the unit geodetic normal at `p` (the gradient of h).
     pub(crate) fn reverse(&self, p: DVec3) -> Reverse {
         let rho2 = p.x * p.x + p.y * p.y;
         let rho = sqrt(rho2);
-        if rho == 0.0 && p.z == 0.0 {
-            // The centre: every direction is a normal. Take the north pole.
+        if rho2 < CENTRE_M * CENTRE_M && abs(p.z) < CENTRE_M {
+            // The centre: every direction is a normal. Take the north pole
+            // (also for points within CENTRE_M, whose squares underflow).
             return Reverse {
                 sin_lat: 1.0,
                 cos_lat: 0.0,
@@ -312,6 +344,12 @@ pub(crate) struct Reverse {
     pub h: f64,
     /// Unit geodetic normal (cos φ cos λ, cos φ sin λ, sin φ) = ∇h.
     pub normal: DVec3,
+}
+
+/// Every coordinate finite and within ±[`ECEF_MAX_M`].
+fn ecef_in_range(p: DVec3) -> bool {
+    // `!(x <= max)` is also true for NaN.
+    [p.x, p.y, p.z].iter().all(|c| abs(*c) <= ECEF_MAX_M)
 }
 
 /// (s, c) scaled to unit length.

@@ -15,6 +15,23 @@ use crate::math::{rad, sin_cos};
 /// |z × k| below which a two-point pose has no roll reference (SPEC §2).
 pub const STRAIGHT_DOWN_TOL: f64 = 1e-8;
 
+/// Longitudes (`pose.camera.lon`, `pose.target.lon`), yaw and roll are
+/// accepted in [−360, 360] degrees: east or west of Greenwich and 0…360
+/// alike, and a calibration step across ±180° or 0°/360° stays valid.
+pub const ANGLE_MAX_DEG: f64 = 360.0;
+/// The lowest ellipsoidal height accepted for the camera, the target and
+/// the water (`pose.camera.h`, `pose.target.h`, `surface.height`), metres:
+/// −10 km, the bottom of the range over which ECEF → geodetic is checked
+/// against GeographicLib (−10 km to 1000 km). Sea level is within ±110 m
+/// of the ellipsoid.
+pub const HEIGHT_MIN_M: f64 = -10_000.0;
+/// The highest ellipsoidal height accepted for them, metres: 100 km, a
+/// camera at the edge of space.
+pub const HEIGHT_MAX_M: f64 = 100_000.0;
+/// The range texts of the errors, matching the constants above.
+const ANGLE_RANGE: &str = "in [-360, 360]";
+const HEIGHT_RANGE: &str = "in [-10000, 100000] metres";
+
 /// How the camera is pointed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Attitude {
@@ -64,8 +81,12 @@ pub fn explicit_enu(yaw_deg: f64, pitch_deg: f64, roll_deg: f64) -> DMat3 {
 }
 
 impl Pose {
-    /// Checks the pose's numbers (finite, |lat| ≤ 90) and the two-point
-    /// conditions (target below and apart from the camera).
+    /// Checks the pose's numbers and the two-point conditions (target below
+    /// and apart from the camera). Every number must be finite; latitudes
+    /// and pitch in [−90, 90] degrees, longitudes, yaw and roll in
+    /// [−[`ANGLE_MAX_DEG`], [`ANGLE_MAX_DEG`]], heights in
+    /// [[`HEIGHT_MIN_M`], [`HEIGHT_MAX_M`]] metres; each error names its key
+    /// (`pose.camera.lon`, `pose.yaw`, …).
     pub fn validate(&self) -> Result<(), ConfigError> {
         check_geodetic(
             self.camera,
@@ -79,9 +100,9 @@ impl Pose {
                 pitch_deg,
                 roll_deg,
             } => {
-                finite("pose.yaw", yaw_deg)?;
+                angle("pose.yaw", yaw_deg)?;
                 finite("pose.pitch", pitch_deg)?;
-                finite("pose.roll", roll_deg)?;
+                angle("pose.roll", roll_deg)?;
                 if !(-90.0..=90.0).contains(&pitch_deg) {
                     return Err(ConfigError::new(
                         "pose.pitch",
@@ -96,7 +117,7 @@ impl Pose {
                     "pose.target.lon",
                     "pose.target.h",
                 )?;
-                finite("pose.roll", roll_deg)?;
+                angle("pose.roll", roll_deg)?;
                 if target == self.camera {
                     return Err(ConfigError::new(
                         "pose.target",
@@ -179,7 +200,33 @@ fn finite(field: &'static str, v: f64) -> Result<(), ConfigError> {
     }
 }
 
-/// Finite numbers and |lat| ≤ 90, naming the field.
+/// A finite angle in [−[`ANGLE_MAX_DEG`], [`ANGLE_MAX_DEG`]] degrees, naming the field.
+fn angle(field: &'static str, v: f64) -> Result<(), ConfigError> {
+    finite(field, v)?;
+    if !(-ANGLE_MAX_DEG..=ANGLE_MAX_DEG).contains(&v) {
+        return Err(ConfigError::new(
+            field,
+            ConfigErrorKind::OutOfRange(ANGLE_RANGE),
+        ));
+    }
+    Ok(())
+}
+
+/// A finite ellipsoidal height in [[`HEIGHT_MIN_M`], [`HEIGHT_MAX_M`]]
+/// metres, naming the field.
+pub(crate) fn height(field: &'static str, v: f64) -> Result<(), ConfigError> {
+    finite(field, v)?;
+    if !(HEIGHT_MIN_M..=HEIGHT_MAX_M).contains(&v) {
+        return Err(ConfigError::new(
+            field,
+            ConfigErrorKind::OutOfRange(HEIGHT_RANGE),
+        ));
+    }
+    Ok(())
+}
+
+/// Finite numbers, |lat| ≤ 90, |lon| ≤ [`ANGLE_MAX_DEG`] and h in
+/// [[`HEIGHT_MIN_M`], [`HEIGHT_MAX_M`]], naming the field.
 pub(crate) fn check_geodetic(
     g: Geodetic,
     lat: &'static str,
@@ -195,5 +242,6 @@ pub(crate) fn check_geodetic(
             ConfigErrorKind::OutOfRange("in [-90, 90]"),
         ));
     }
-    Ok(())
+    angle(lon, g.lon_deg)?;
+    height(h, g.h_m)
 }

@@ -244,7 +244,8 @@ impl Surface {
 ///    closest approach s_m and a start point; a ray that misses it, or whose
 ///    closest approach lies behind the camera, is above the horizon.
 ///    For an arc, s_m is refined by Newton on the quadratic form's derivative
-///    (convex along the arc for k < 1).
+///    (convex along the arc while the ray bends less than the sea, which
+///    [`crate::camera::REFRACTION_MAX`] ensures).
 /// 2. Safeguarded Newton on g(s) = h(P(s)) − H, g′ = ∇h·P′, inside [0, s_m]:
 ///    the true surface, to [`HEIGHT_TOL_M`]. If g(s_m) > 0 the ray clears
 ///    the true surface: above the horizon.
@@ -258,7 +259,8 @@ fn cross_height(ell: &Ellipsoid, path: &Path, height: f64) -> Result<Crossing, L
     let qb = 2.0 * form(c, d);
     let qc = form(c, c) - 1.0;
     if qb >= 0.0 {
-        // Moving away from the surface from the start; with k < 1 it never returns.
+        // Moving away from the surface from the start; bending less than the
+        // sea (k ≤ REFRACTION_MAX), it never returns.
         return Err(LocateError::AboveHorizon);
     }
     let s_min_straight = -qb / (2.0 * qa);

@@ -183,13 +183,13 @@ fn two_point_geometry() {
 
 #[test]
 fn refraction_range() {
-    for k in [-0.01, 1.0, 1.5] {
+    for k in [-0.01, 0.9001, 1.0, 1.5] {
         let mut c = gdynia();
         c.surface.refraction = k;
         rejects(
             c,
             "surface.refraction",
-            ConfigErrorKind::OutOfRange("in [0, 1)"),
+            ConfigErrorKind::OutOfRange("in [0, 0.9]"),
         );
     }
     let mut c = gdynia();
