@@ -7,9 +7,11 @@
 //! (`camera.fx: …`), and validation by [`shorefix_core::Camera::new`] follows
 //! parsing, so a loaded camera is a valid camera.
 
+pub mod points;
 mod uncertainty;
 mod write;
 
+pub use points::{parse_points, Points};
 pub use uncertainty::uncertainty;
 pub use write::to_toml;
 

@@ -4,7 +4,16 @@
 //!
 //! `no_std`, no allocation: the inputs are slices, the normal equations are
 //! fixed 8 × 8 arrays ([`MAX_PARAMS`]), the per-point residuals go into a
-//! slice the caller provides.
+//! slice the caller provides, and so does the working memory of the
+//! coincidence check ([`PointKey`], one per point).
+//!
+//! ## Cost
+//!
+//! Linear in the number of points n for each Levenberg–Marquardt iteration
+//! (2·(parameters) + 1 cameras evaluated at every point), plus
+//! O(n log n) once for the coincidence check ([`check_coincident`]: the
+//! points sorted by grid cell, each compared only with the points of its own
+//! and the neighbouring cells) and O(n) for the collinearity check.
 //!
 //! ## Observations
 //!
@@ -98,6 +107,16 @@ pub const COINCIDENT_PX: f64 = 1e-3;
 pub const COLLINEAR_TOL: f64 = 1e-6;
 /// Largest damping factor λ tried before giving up.
 const LAMBDA_MAX: f64 = 1e16;
+/// Side of the coincidence check's grid cells, in tolerances: at 2, two points
+/// closer than the tolerance differ by under half a cell along every axis, so
+/// they fall in the same or neighbouring cells with the rounding of the cell
+/// index (≈ 1e-6 cell for ECEF metres) far inside the margin.
+const CELL_PER_TOL: f64 = 2.0;
+/// Cell indices are clamped to ±2⁵², where floats are still exact integers one
+/// apart: points farther out than 2⁵² cells (9·10¹² m from the earth's centre,
+/// 9·10⁹ px) share the boundary cell of that axis — still compared with each
+/// other, only no longer spread over cells.
+const CELL_LIMIT: f64 = 4_503_599_627_370_496.0;
 
 /// A pixel whose geodetic position is known.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -189,6 +208,21 @@ pub struct Residual {
     pub metres: Option<f64>,
 }
 
+/// Working memory of the coincidence check, one per point: [`calibrate`] and
+/// [`check_coincident`] take a slice of these from the caller (no allocation
+/// in the core) and leave it in an unspecified order. `PointKey::default()`
+/// fills a new one.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PointKey {
+    /// The point's grid cell, [`CELL_PER_TOL`] tolerances a side.
+    cell: [i64; 3],
+    /// The point's index in its slice.
+    index: usize,
+    /// Its position: ECEF metres for a control point, (u, v, 0) pixels for a
+    /// horizon point.
+    pos: DVec3,
+}
+
 /// 1σ of the solved parameters, in their units; `None` where not solved.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct ParameterSigmas {
@@ -268,7 +302,10 @@ pub enum CalibrateError {
         index: usize,
     },
     /// Two points coincide (control points within [`COINCIDENT_M`], horizon
-    /// points within [`COINCIDENT_PX`]).
+    /// points within [`COINCIDENT_PX`]). The pair reported is the first in
+    /// the order of a pairwise loop: control points before horizon points,
+    /// the smallest `first` that has a partner, then its partner with the
+    /// smallest index.
     CoincidentPoints {
         /// The first one's index.
         first: usize,
@@ -292,6 +329,11 @@ pub enum CalibrateError {
     },
     /// The residuals slice is not one entry per point.
     ResidualsLength {
+        /// Control points + horizon points.
+        needed: usize,
+    },
+    /// The scratch slice ([`PointKey`]) is shorter than one entry per point.
+    ScratchLength {
         /// Control points + horizon points.
         needed: usize,
     },
@@ -332,6 +374,9 @@ impl fmt::Display for CalibrateError {
             ),
             CalibrateError::ResidualsLength { needed } => {
                 write!(f, "the residuals slice must have {needed} entries")
+            }
+            CalibrateError::ScratchLength { needed } => {
+                write!(f, "the scratch slice must have at least {needed} entries")
             }
             CalibrateError::InvalidOptions => {
                 f.write_str("the default sigma must be a positive finite number")
@@ -745,10 +790,12 @@ impl Problem<'_> {
 
 /// Calibrates the camera of `config` from control `points` and `horizon`
 /// points; writes one [`Residual`] per point (control points, then horizon
-/// points) into `residuals`.
+/// points) into `residuals`. `scratch` is working memory for the coincidence
+/// check, at least one [`PointKey`] per point (its contents on return are
+/// unspecified).
 ///
 /// Checks, in this order, each with its own error: the options, the start
-/// configuration, the residual slice's length, each point's numbers, at least
+/// configuration, the residual and scratch slices' lengths, each point's numbers, at least
 /// one control point, enough equations (m ≥ n, or m ≥ n + 1 a posteriori),
 /// coincident points, collinear control points when the position is free and
 /// no horizon point is given, every point visible from the start; then at the
@@ -759,6 +806,7 @@ pub fn calibrate(
     horizon: &[HorizonPoint],
     options: &Options,
     residuals: &mut [Residual],
+    scratch: &mut [PointKey],
 ) -> Result<Calibration, CalibrateError> {
     if !(options.default_sigma_px.is_finite() && options.default_sigma_px > 0.0) {
         return Err(CalibrateError::InvalidOptions);
@@ -767,6 +815,9 @@ pub fn calibrate(
     let total = points.len() + horizon.len();
     if residuals.len() != total {
         return Err(CalibrateError::ResidualsLength { needed: total });
+    }
+    if scratch.len() < total {
+        return Err(CalibrateError::ScratchLength { needed: total });
     }
     let sigma_ok = |s: Option<f64>| s.is_none_or(|s| s.is_finite() && s > 0.0);
     for (i, cp) in points.iter().enumerate() {
@@ -799,7 +850,8 @@ pub fn calibrate(
         return Err(CalibrateError::TooFewPoints { needed, given: m });
     }
     let ell = *start_cam.ellipsoid();
-    check_geometry(&ell, points, horizon, options.free)?;
+    check_coincident(&ell, points, horizon, scratch)?;
+    check_collinear(&ell, points, horizon, options.free)?;
 
     let origin = config.pose.camera;
     let (m_radius, n_radius) = radii(&ell, rad(origin.lat_deg));
@@ -1019,58 +1071,192 @@ fn unit_diagonal(a: &Matrix, n: usize) -> Option<(Matrix, Vector)> {
     Some((s, d))
 }
 
-/// Coincident points, and collinear control points where that is fatal.
-fn check_geometry(
+/// Fails with [`CalibrateError::CoincidentPoints`] if two control points lie
+/// within [`COINCIDENT_M`] of each other (ECEF metres, on `ell`) or two
+/// horizon points within [`COINCIDENT_PX`] (pixels), reporting the pair a
+/// pairwise loop would meet first (see the variant); indices count the control
+/// points first, then the horizon points. `scratch` needs an entry per point
+/// ([`CalibrateError::ScratchLength`] otherwise).
+///
+/// O(n log n) for n points and no allocation: the points are sorted by their
+/// cell in a grid of [`CELL_PER_TOL`] tolerances a side; two points within
+/// the tolerance lie in the same or neighbouring cells, so each point is
+/// compared only with those of the cells around it. Points at least the
+/// tolerance apart number at most ⌊162/π⌋ = 51 in a cell (their disjoint
+/// balls of diameter one tolerance fit in a cube of 3 tolerances a side),
+/// which bounds the comparisons however the points cluster.
+pub fn check_coincident(
+    ell: &Ellipsoid,
+    points: &[ControlPoint],
+    horizon: &[HorizonPoint],
+    scratch: &mut [PointKey],
+) -> Result<(), CalibrateError> {
+    let needed = points.len() + horizon.len();
+    if scratch.len() < needed {
+        return Err(CalibrateError::ScratchLength { needed });
+    }
+    let ecef = |i: usize| points.get(i).map_or(DVec3::NAN, |cp| ell.to_ecef(cp.point));
+    let pair = first_pair(points.len(), ecef, COINCIDENT_M, scratch, |a, b| {
+        (a - b).length()
+    });
+    if let Some((first, second)) = pair {
+        return Err(CalibrateError::CoincidentPoints { first, second });
+    }
+    let pixel = |i: usize| {
+        horizon
+            .get(i)
+            .map_or(DVec3::NAN, |hp| DVec3::new(hp.u, hp.v, 0.0))
+    };
+    let pair = first_pair(horizon.len(), pixel, COINCIDENT_PX, scratch, |a, b| {
+        hypot(a.x - b.x, a.y - b.y)
+    });
+    if let Some((i, j)) = pair {
+        let base = points.len();
+        return Err(CalibrateError::CoincidentPoints {
+            first: base + i,
+            second: base + j,
+        });
+    }
+    Ok(())
+}
+
+/// The first (i, j), i < j, of the n positions `pos` with
+/// `distance(pos(i), pos(j)) < tol` in the order of a pairwise loop over i
+/// then j: the smallest i that has a partner (all its partners then have a
+/// larger index, or a smaller one would have had a partner first) and its
+/// smallest partner. `keys` holds at least n entries.
+///
+/// One pass over the runs of equal cells in sorted order. The nine columns
+/// around a cell, (x + dx, y + dy, z − 1 ..= z + 1), are runs of the sorted
+/// keys found by pointers that only move forward (translating the cell keeps
+/// the lexicographic order). Within a cell the points are taken in index
+/// order, each compared with all 27 cells, until the first that has a
+/// partner or whose index is no smaller than the best found: so per cell at
+/// most the points without a partner — at most 51 (see [`check_coincident`])
+/// — and one with, each at most the whole neighbourhood, however the points
+/// cluster.
+fn first_pair(
+    n: usize,
+    pos: impl Fn(usize) -> DVec3,
+    tol: f64,
+    keys: &mut [PointKey],
+    distance: impl Fn(DVec3, DVec3) -> f64,
+) -> Option<(usize, usize)> {
+    let keys = keys.get_mut(..n)?;
+    let side = CELL_PER_TOL * tol;
+    for (index, key) in keys.iter_mut().enumerate() {
+        let p = pos(index);
+        *key = PointKey {
+            cell: cell_of(p, side),
+            index,
+            pos: p,
+        };
+    }
+    keys.sort_unstable_by_key(|k| (k.cell, k.index));
+    let keys = &*keys;
+    let mut best: Option<(usize, usize)> = None;
+    let mut lo = [0usize; 9];
+    let mut hi = [0usize; 9];
+    let mut start = 0;
+    while let Some(first) = keys.get(start) {
+        let c = first.cell;
+        let len = keys
+            .get(start..)
+            .unwrap_or(&[])
+            .iter()
+            .take_while(|k| k.cell == c)
+            .count();
+        let cell = keys.get(start..start + len).unwrap_or(&[]);
+        start += len;
+        let mut columns: [&[PointKey]; 9] = [&[]; 9];
+        for (t, ((l, h), col)) in lo.iter_mut().zip(&mut hi).zip(&mut columns).enumerate() {
+            // t = 0..9 ↦ (dx, dy) = (t / 3 − 1, t % 3 − 1); cells are within
+            // ±2⁵², so ±1 cannot overflow.
+            let (dx, dy) = ((t / 3) as i64 - 1, (t % 3) as i64 - 1);
+            let below = [c[0] + dx, c[1] + dy, c[2] - 1];
+            let above = [c[0] + dx, c[1] + dy, c[2] + 1];
+            while keys.get(*l).is_some_and(|k| k.cell < below) {
+                *l += 1;
+            }
+            *h = (*h).max(*l);
+            while keys.get(*h).is_some_and(|k| k.cell <= above) {
+                *h += 1;
+            }
+            *col = keys.get(*l..*h).unwrap_or(&[]);
+        }
+        for p in cell {
+            if best.is_some_and(|(i, _)| p.index >= i) {
+                break;
+            }
+            let partner = columns
+                .iter()
+                .flat_map(|col| col.iter())
+                .filter(|q| q.index != p.index && distance(p.pos, q.pos) < tol)
+                .map(|q| q.index)
+                .min();
+            if let Some(j) = partner {
+                best = Some((p.index, j));
+                break;
+            }
+        }
+    }
+    best
+}
+
+/// The grid cell of `p`, cells `side` a side: each coordinate's quotient
+/// truncated toward zero (the cells either side of zero merge into one two
+/// cells wide, which only adds comparisons), clamped to ±[`CELL_LIMIT`].
+fn cell_of(p: DVec3, side: f64) -> [i64; 3] {
+    // Exact: the clamped quotient is an integer-valued float below 2⁵³ or is
+    // truncated to one; NaN (no such point) casts to 0.
+    #[allow(clippy::cast_possible_truncation)]
+    let c = |x: f64| (x / side).clamp(-CELL_LIMIT, CELL_LIMIT) as i64;
+    [c(p.x), c(p.y), c(p.z)]
+}
+
+/// Fails with [`CalibrateError::CollinearPoints`] when the position is free,
+/// there is no horizon point, and every control point lies within
+/// [`COLLINEAR_TOL`] × their spread of one line.
+///
+/// The line is found in two passes, O(n): a the point farthest from the first
+/// point, b the point farthest from a; the line is a–b and the spread |a − b|
+/// (at least half the largest distance between two points, and that largest
+/// distance itself for points on or near a line, where a and b are its ends).
+fn check_collinear(
     ell: &Ellipsoid,
     points: &[ControlPoint],
     horizon: &[HorizonPoint],
     free: Free,
 ) -> Result<(), CalibrateError> {
+    if !(free.position && horizon.is_empty()) {
+        return Ok(());
+    }
     let ecef = |cp: &ControlPoint| ell.to_ecef(cp.point);
-    for (i, a) in points.iter().enumerate() {
-        for (j, b) in points.iter().enumerate().skip(i + 1) {
-            if (ecef(a) - ecef(b)).length() < COINCIDENT_M {
-                return Err(CalibrateError::CoincidentPoints {
-                    first: i,
-                    second: j,
-                });
+    let farthest = |from: DVec3| {
+        points.iter().map(ecef).fold((0.0, from), |best, q| {
+            let d = (q - from).length();
+            if d > best.0 {
+                (d, q)
+            } else {
+                best
             }
-        }
-    }
-    let base = points.len();
-    for (i, a) in horizon.iter().enumerate() {
-        for (j, b) in horizon.iter().enumerate().skip(i + 1) {
-            if hypot(a.u - b.u, a.v - b.v) < COINCIDENT_PX {
-                return Err(CalibrateError::CoincidentPoints {
-                    first: base + i,
-                    second: base + j,
-                });
-            }
-        }
-    }
-    if free.position && horizon.is_empty() {
-        // The two control points farthest apart span the candidate line.
-        let mut best = (0.0, DVec3::ZERO, DVec3::ZERO);
-        for a in points {
-            for b in points {
-                let d = (ecef(a) - ecef(b)).length();
-                if d > best.0 {
-                    best = (d, ecef(a), ecef(b));
-                }
-            }
-        }
-        let (spread, p0, p1) = best;
-        let dir = (p1 - p0) / spread;
-        let off_line = points
-            .iter()
-            .map(|cp| {
-                let w = ecef(cp) - p0;
-                (w - dir * w.dot(dir)).length()
-            })
-            .fold(0.0, f64::max);
-        if off_line <= COLLINEAR_TOL * spread {
-            return Err(CalibrateError::CollinearPoints);
-        }
+        })
+    };
+    let Some(first) = points.first() else {
+        return Ok(());
+    };
+    let (_, p0) = farthest(ecef(first));
+    let (spread, p1) = farthest(p0);
+    let dir = (p1 - p0) / spread;
+    let off_line = points
+        .iter()
+        .map(|cp| {
+            let w = ecef(cp) - p0;
+            (w - dir * w.dot(dir)).length()
+        })
+        .fold(0.0, f64::max);
+    if off_line <= COLLINEAR_TOL * spread {
+        return Err(CalibrateError::CollinearPoints);
     }
     Ok(())
 }

@@ -118,7 +118,8 @@ fn run(
     options: &Options,
 ) -> Result<Calibration, CalibrateError> {
     let mut res = vec![Residual::default(); cps.len() + hps.len()];
-    calibrate(start, cps, hps, options, &mut res)
+    let mut scratch = vec![PointKey::default(); cps.len() + hps.len()];
+    calibrate(start, cps, hps, options, &mut res, &mut scratch)
 }
 
 #[test]
@@ -346,7 +347,16 @@ fn residuals_are_reported_per_point_in_pixels_and_metres() {
     cps[2].u += 3.0;
     cps[2].v -= 4.0;
     let mut res = vec![Residual::default(); cps.len() + hps.len()];
-    let cal = calibrate(&start, &cps, &hps, &Options::default(), &mut res).expect("calibrates");
+    let mut scratch = vec![PointKey::default(); cps.len() + hps.len()];
+    let cal = calibrate(
+        &start,
+        &cps,
+        &hps,
+        &Options::default(),
+        &mut res,
+        &mut scratch,
+    )
+    .expect("calibrates");
     let r = res[2];
     assert!(
         (r.du_px + 3.0).abs() < 1.0 && (r.dv_px - 4.0).abs() < 1.0,
@@ -584,8 +594,28 @@ fn no_convergence_within_the_iteration_limit() {
 fn bad_options_and_slice_length() {
     let (start, cps, hps) = setup();
     let mut res = vec![Residual::default(); 3];
-    let e = calibrate(&start, &cps, &hps, &Options::default(), &mut res).unwrap_err();
+    let mut scratch = vec![PointKey::default(); 15];
+    let e = calibrate(
+        &start,
+        &cps,
+        &hps,
+        &Options::default(),
+        &mut res,
+        &mut scratch,
+    )
+    .unwrap_err();
     assert_eq!(e, CalibrateError::ResidualsLength { needed: 15 });
+    let mut res = vec![Residual::default(); 15];
+    let e = calibrate(
+        &start,
+        &cps,
+        &hps,
+        &Options::default(),
+        &mut res,
+        &mut scratch[..14],
+    )
+    .unwrap_err();
+    assert_eq!(e, CalibrateError::ScratchLength { needed: 15 });
     let o = Options {
         default_sigma_px: -1.0,
         ..Options::default()

@@ -2,21 +2,8 @@
 //!
 //! ## The points file (CSV)
 //!
-//! One point per line, fields separated by commas (spaces around them are
-//! ignored); blank lines and lines starting with `#` are skipped.
-//!
-//! | row | meaning |
-//! |---|---|
-//! | `u,v,lat,lon,h` | a control point: pixel (u right, v down, top-left pixel centre (0, 0)) and its geodetic position (degrees; h ellipsoidal metres) |
-//! | `u,v,lat,lon,h,sigma_px` | the same with the pixel's 1σ (pixels, > 0) |
-//! | `u,v,horizon` | a pixel on the visible sea horizon |
-//! | `u,v,horizon,sigma_px` | the same with its 1σ across the horizon |
-//!
-//! An optional header line `u,v,lat,lon,h` or `u,v,lat,lon,h,sigma_px` may come
-//! first. A point without σ gets 1 px; the parameters' σ are scaled by the
-//! a-posteriori variance factor, so only the ratios of the σ matter. A bad
-//! line is an error naming its line number ("row", 1-based, counting every
-//! line of the file) and the column (1-based, with its name).
+//! Described and parsed in `shorefix_config::points`: `u,v,lat,lon,h[,sigma_px]`
+//! control points and `u,v,horizon[,sigma_px]` horizon points, one a line.
 //!
 //! ## The written camera file
 //!
@@ -33,8 +20,9 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
-use shorefix_core::calibrate::{calibrate, ControlPoint, Free, HorizonPoint, Options, Residual};
-use shorefix_core::{Geodetic, Sigmas};
+use shorefix_config::{parse_points, Points};
+use shorefix_core::calibrate::{calibrate, Free, Options, PointKey, Residual};
+use shorefix_core::Sigmas;
 
 use crate::CliError;
 
@@ -70,119 +58,12 @@ pub struct Args {
     pub json: bool,
 }
 
-/// The points of a points file, with the line each came from.
-#[derive(Debug, Default)]
-pub struct Points {
-    /// Control points, in file order.
-    pub control: Vec<ControlPoint>,
-    /// Line numbers (1-based) of the control points.
-    pub control_rows: Vec<usize>,
-    /// Horizon points, in file order.
-    pub horizon: Vec<HorizonPoint>,
-    /// Line numbers (1-based) of the horizon points.
-    pub horizon_rows: Vec<usize>,
-}
-
-const COLUMNS: [&str; 6] = ["u", "v", "lat", "lon", "h", "sigma_px"];
-
 /// Reads a points file (see the module docs); errors name the file, the row
 /// and the column.
 pub fn read_points(path: &Path) -> Result<Points, CliError> {
     let text =
         std::fs::read_to_string(path).map_err(|e| CliError(format!("{}: {e}", path.display())))?;
     parse_points(&text).map_err(|e| CliError(format!("{}: {e}", path.display())))
-}
-
-/// Parses points-file text.
-pub fn parse_points(text: &str) -> Result<Points, String> {
-    let mut pts = Points::default();
-    let mut first = true;
-    for (i, line) in text.lines().enumerate() {
-        let row = i + 1;
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        if first {
-            first = false;
-            if fields.first().is_some_and(|f| f.eq_ignore_ascii_case("u")) {
-                let ok = (fields.len() == 5 || fields.len() == 6)
-                    && fields
-                        .iter()
-                        .zip(COLUMNS)
-                        .all(|(f, c)| f.eq_ignore_ascii_case(c));
-                if !ok {
-                    return Err(format!(
-                        "row {row}: the header must be u,v,lat,lon,h or u,v,lat,lon,h,sigma_px, got {line:?}"
-                    ));
-                }
-                continue;
-            }
-        }
-        let num = |col: usize| -> Result<f64, String> {
-            let name = COLUMNS.get(col).copied().unwrap_or("?");
-            let text = fields.get(col).copied().unwrap_or("");
-            match text.parse::<f64>() {
-                Ok(x) if x.is_finite() => Ok(x),
-                _ => Err(format!(
-                    "row {row}, column {} ({name}): not a finite number: {text:?}",
-                    col + 1
-                )),
-            }
-        };
-        let sigma = |col: usize| -> Result<Option<f64>, String> {
-            if fields.len() <= col {
-                return Ok(None);
-            }
-            let s = num(col)?;
-            if s <= 0.0 {
-                return Err(format!(
-                    "row {row}, column {} (sigma_px): must be greater than 0, got {s}",
-                    col + 1
-                ));
-            }
-            Ok(Some(s))
-        };
-        let is_horizon = fields
-            .get(2)
-            .is_some_and(|f| f.eq_ignore_ascii_case("horizon"));
-        if is_horizon {
-            if !(fields.len() == 3 || fields.len() == 4) {
-                return Err(format!(
-                    "row {row}: a horizon row is u,v,horizon[,sigma_px], got {} columns",
-                    fields.len()
-                ));
-            }
-            pts.horizon.push(HorizonPoint {
-                u: num(0)?,
-                v: num(1)?,
-                sigma_px: sigma(3)?,
-            });
-            pts.horizon_rows.push(row);
-            continue;
-        }
-        if !(fields.len() == 5 || fields.len() == 6) {
-            return Err(format!(
-                "row {row}: expected u,v,lat,lon,h[,sigma_px] or u,v,horizon[,sigma_px], got {} columns",
-                fields.len()
-            ));
-        }
-        let (u, v, lat, lon, h) = (num(0)?, num(1)?, num(2)?, num(3)?, num(4)?);
-        if !(-90.0..=90.0).contains(&lat) {
-            return Err(format!(
-                "row {row}, column 3 (lat): must be in [-90, 90], got {lat}"
-            ));
-        }
-        pts.control.push(ControlPoint {
-            u,
-            v,
-            point: Geodetic::new(lat, lon, h),
-            sigma_px: sigma(5)?,
-        });
-        pts.control_rows.push(row);
-    }
-    Ok(pts)
 }
 
 /// Writes `bytes` to `path` atomically: a temporary file beside it, flushed
@@ -269,6 +150,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         ..Options::default()
     };
     let mut residuals = vec![Residual::default(); pts.control.len() + pts.horizon.len()];
+    let mut scratch = vec![PointKey::default(); residuals.len()];
     let rows: Vec<usize> = pts
         .control_rows
         .iter()
@@ -281,6 +163,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         &pts.horizon,
         &options,
         &mut residuals,
+        &mut scratch,
     )
     .map_err(|e| {
         use shorefix_core::calibrate::CalibrateError as E;

@@ -1,0 +1,131 @@
+//! The points file of `shorefix calibrate` and `shorefix preview` (CSV):
+//! control points and sea-horizon points.
+//!
+//! One point per line, fields separated by commas (spaces around them are
+//! ignored); blank lines and lines starting with `#` are skipped.
+//!
+//! | row | meaning |
+//! |---|---|
+//! | `u,v,lat,lon,h` | a control point: pixel (u right, v down, top-left pixel centre (0, 0)) and its geodetic position (degrees; h ellipsoidal metres) |
+//! | `u,v,lat,lon,h,sigma_px` | the same with the pixel's 1σ (pixels, > 0) |
+//! | `u,v,horizon` | a pixel on the visible sea horizon |
+//! | `u,v,horizon,sigma_px` | the same with its 1σ across the horizon |
+//!
+//! An optional header line `u,v,lat,lon,h` or `u,v,lat,lon,h,sigma_px` may come
+//! first. A point without σ gets 1 px; the parameters' σ are scaled by the
+//! a-posteriori variance factor, so only the ratios of the σ matter. A bad
+//! line is an error naming its line number ("row", 1-based, counting every
+//! line of the file) and the column (1-based, with its name).
+
+use shorefix_core::calibrate::{ControlPoint, HorizonPoint};
+use shorefix_core::Geodetic;
+
+use crate::FileError;
+
+/// The points of a points file, with the line each came from.
+#[derive(Debug, Default)]
+pub struct Points {
+    /// Control points, in file order.
+    pub control: Vec<ControlPoint>,
+    /// Line numbers (1-based) of the control points.
+    pub control_rows: Vec<usize>,
+    /// Horizon points, in file order.
+    pub horizon: Vec<HorizonPoint>,
+    /// Line numbers (1-based) of the horizon points.
+    pub horizon_rows: Vec<usize>,
+}
+
+const COLUMNS: [&str; 6] = ["u", "v", "lat", "lon", "h", "sigma_px"];
+
+/// Parses points-file text (see the module docs); errors name the row and
+/// the column.
+pub fn parse_points(text: &str) -> Result<Points, FileError> {
+    let mut pts = Points::default();
+    let mut first = true;
+    for (i, line) in text.lines().enumerate() {
+        let row = i + 1;
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        if first {
+            first = false;
+            if fields.first().is_some_and(|f| f.eq_ignore_ascii_case("u")) {
+                let ok = (fields.len() == 5 || fields.len() == 6)
+                    && fields
+                        .iter()
+                        .zip(COLUMNS)
+                        .all(|(f, c)| f.eq_ignore_ascii_case(c));
+                if !ok {
+                    return Err(FileError(format!(
+                        "row {row}: the header must be u,v,lat,lon,h or u,v,lat,lon,h,sigma_px, got {line:?}"
+                    )));
+                }
+                continue;
+            }
+        }
+        let num = |col: usize| -> Result<f64, FileError> {
+            let name = COLUMNS.get(col).copied().unwrap_or("?");
+            let text = fields.get(col).copied().unwrap_or("");
+            match text.parse::<f64>() {
+                Ok(x) if x.is_finite() => Ok(x),
+                _ => Err(FileError(format!(
+                    "row {row}, column {} ({name}): not a finite number: {text:?}",
+                    col + 1
+                ))),
+            }
+        };
+        let sigma = |col: usize| -> Result<Option<f64>, FileError> {
+            if fields.len() <= col {
+                return Ok(None);
+            }
+            let s = num(col)?;
+            if s <= 0.0 {
+                return Err(FileError(format!(
+                    "row {row}, column {} (sigma_px): must be greater than 0, got {s}",
+                    col + 1
+                )));
+            }
+            Ok(Some(s))
+        };
+        let is_horizon = fields
+            .get(2)
+            .is_some_and(|f| f.eq_ignore_ascii_case("horizon"));
+        if is_horizon {
+            if !(fields.len() == 3 || fields.len() == 4) {
+                return Err(FileError(format!(
+                    "row {row}: a horizon row is u,v,horizon[,sigma_px], got {} columns",
+                    fields.len()
+                )));
+            }
+            pts.horizon.push(HorizonPoint {
+                u: num(0)?,
+                v: num(1)?,
+                sigma_px: sigma(3)?,
+            });
+            pts.horizon_rows.push(row);
+            continue;
+        }
+        if !(fields.len() == 5 || fields.len() == 6) {
+            return Err(FileError(format!(
+                "row {row}: expected u,v,lat,lon,h[,sigma_px] or u,v,horizon[,sigma_px], got {} columns",
+                fields.len()
+            )));
+        }
+        let (u, v, lat, lon, h) = (num(0)?, num(1)?, num(2)?, num(3)?, num(4)?);
+        if !(-90.0..=90.0).contains(&lat) {
+            return Err(FileError(format!(
+                "row {row}, column 3 (lat): must be in [-90, 90], got {lat}"
+            )));
+        }
+        pts.control.push(ControlPoint {
+            u,
+            v,
+            point: Geodetic::new(lat, lon, h),
+            sigma_px: sigma(5)?,
+        });
+        pts.control_rows.push(row);
+    }
+    Ok(pts)
+}
