@@ -1,8 +1,9 @@
 //! The points file of `shorefix calibrate` and `shorefix preview` (CSV):
 //! control points and sea-horizon points.
 //!
-//! One point per line, fields separated by commas (spaces around them are
-//! ignored); blank lines and lines starting with `#` are skipped.
+//! UTF-8, one point per line (LF or CRLF), fields separated by commas
+//! (spaces around them are ignored); a byte order mark at the start is
+//! skipped, and so are blank lines and lines starting with `#`.
 //!
 //! | row | meaning |
 //! |---|---|
@@ -42,6 +43,9 @@ const COLUMNS: [&str; 6] = ["u", "v", "lat", "lon", "h", "sigma_px"];
 pub fn parse_points(text: &str) -> Result<Points, FileError> {
     let mut pts = Points::default();
     let mut first = true;
+    // A UTF-8 byte order mark (Excel's "CSV UTF-8" writes one) is no part of
+    // the first field; a U+FEFF anywhere else still is.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     for (i, line) in text.lines().enumerate() {
         let row = i + 1;
         let line = line.trim();

@@ -174,8 +174,20 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 format!("row {}: {}", row(index), e)
             }
             E::CoincidentPoints { first, second } => {
+                // The first such pair in the file, as the solver reports it.
+                let what = if first < pts.control.len() {
+                    format!(
+                        "the same position to within {} m",
+                        shorefix_core::calibrate::COINCIDENT_M
+                    )
+                } else {
+                    format!(
+                        "the same horizon pixel to within {} px",
+                        shorefix_core::calibrate::COINCIDENT_PX
+                    )
+                };
                 format!(
-                    "rows {} and {}: the points coincide",
+                    "rows {} and {}: the points coincide ({what})",
                     row(first),
                     row(second)
                 )
