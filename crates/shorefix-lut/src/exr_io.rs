@@ -4,14 +4,14 @@ use std::fs::File;
 use std::io::{BufWriter, Seek, Write};
 use std::path::Path;
 
-use exr::meta::attribute::{AttributeValue, ChannelDescription, SampleType, Text};
-use exr::meta::{BlockDescription, MetaData};
+use exr::meta::attribute::{AttributeValue, Text};
 use exr::prelude::{
-    read, Blocks, Encoding, FlatSamples, Image, Layer, LayerAttributes, LineOrder, SmallVec,
-    SpecificChannels, WritableImage,
+    Blocks, Encoding, Image, Layer, LayerAttributes, LineOrder, SmallVec, SpecificChannels,
+    WritableImage,
 };
 use shorefix_core::{Camera, Geodetic};
 
+use crate::integrity::{block_checksum, patch_checksums, Marking, ATTR_CHECKSUM, PLACEHOLDER};
 use crate::{Channel, Channels, LutError, MapCompression, SigmaChannel};
 
 /// Header attribute: the shorefix version that wrote the map (`string`).
@@ -23,15 +23,15 @@ pub const ATTR_CAMERA: &str = "shorefix.camera";
 pub const ATTR_ORIGIN: &str = "shorefix.origin";
 
 /// OpenEXR's type name of `Imath::V3d`, three doubles.
-const V3D: &[u8] = b"v3d";
+pub(crate) const V3D: &[u8] = b"v3d";
 
 /// Largest disagreement, in degrees, tolerated between `shorefix.origin` and
 /// the embedded camera's frame origin (1e-9° ≈ 0.1 mm): both are the same f64
 /// numbers when shorefix wrote the file, so any larger difference means the
 /// attributes were edited apart.
-const ORIGIN_TOL_DEG: f64 = 1e-9;
+pub(crate) const ORIGIN_TOL_DEG: f64 = 1e-9;
 /// The same for the origin's height, metres.
-const ORIGIN_TOL_M: f64 = 1e-6;
+pub(crate) const ORIGIN_TOL_M: f64 = 1e-6;
 
 /// A map file's header, validated.
 #[derive(Clone, Debug, PartialEq)]
@@ -168,6 +168,13 @@ pub fn write_exr_levels(
             "a layered map needs at least one level".into(),
         ));
     }
+    if levels.len() > crate::MAX_MAP_LEVELS {
+        return Err(LutError::Size(format!(
+            "{} levels, a layered map has at most {} (each level takes 20 bytes a pixel to open)",
+            levels.len(),
+            crate::MAX_MAP_LEVELS
+        )));
+    }
     for (k, l) in levels.iter().enumerate() {
         if !(l.level.is_finite() && l.level_h.is_finite()) {
             return Err(LutError::Attribute(format!(
@@ -190,10 +197,16 @@ pub fn write_exr_levels(
     let (width, height) = (camera.lens().width, camera.lens().height);
     let mut channels = Channels::new(width, height)?;
     let headers = level_headers(camera_toml, levels, &cameras, width, height, compression);
+    let encoders: Vec<Box<BlockEncoder>> = (0..levels.len())
+        .map(|k| block_encoder(compression, &headers, k))
+        .collect();
+    let lines = lines_per_block(compression);
     let mut failed: Option<LutError> = None;
+    let mut crcs = Vec::with_capacity(levels.len());
     let r = write_atomic(path, |w| {
-        exr::block::write(w, headers, true, |_meta, chunks| {
-            for (k, cam) in cameras.iter().enumerate() {
+        let mut marking = Marking::new(&mut *w, levels.len());
+        exr::block::write(&mut marking, headers, true, |_meta, chunks| {
+            for (k, (cam, encoder)) in cameras.iter().zip(&encoders).enumerate() {
                 for plane in &mut channels.data {
                     plane.fill(f32::NAN);
                 }
@@ -213,41 +226,20 @@ pub fn write_exr_levels(
                     failed = Some(e);
                     return Err(exr::error::Error::Aborted);
                 }
-                let lines = compression.to_exr().scan_lines_per_block();
-                match compression {
-                    MapCompression::Zip | MapCompression::Zips => {
-                        write_blocks(chunks, &channels, k, lines, &zip_block, &mut |_| {})?
-                    }
-                    _ => {
-                        let headers = _meta.headers.clone();
-                        let encode =
-                            move |planes: &[&[f32]], w: usize, rows: std::ops::Range<usize>| {
-                                use exr::block::chunk::CompressedBlock;
-                                use exr::block::{BlockIndex, UncompressedBlock};
-                                let (y, n) = (rows.start, rows.len());
-                                let block = UncompressedBlock {
-                                    index: BlockIndex {
-                                        layer: k,
-                                        pixel_position: exr::math::Vec2(0, y),
-                                        pixel_size: exr::math::Vec2(w, n),
-                                        level: exr::math::Vec2(0, 0),
-                                    },
-                                    data: raw_rows(planes, w, rows, false)?,
-                                };
-                                match block.compress_to_chunk(&headers)?.compressed_block {
-                                    CompressedBlock::ScanLine(b) => Ok(b.compressed_pixels_le),
-                                    _ => Err(exr::error::Error::Invalid(
-                                        "not a scanline block".into(),
-                                    )),
-                                }
-                            };
-                        write_blocks(chunks, &channels, k, lines, &encode, &mut |_| {})?
-                    }
-                }
+                crcs.push(write_blocks(
+                    chunks,
+                    &channels,
+                    k,
+                    lines,
+                    &**encoder,
+                    &mut |_| {},
+                )?);
                 progress(k);
             }
             Ok(())
         })
+        .and_then(|()| marking.positions())
+        .and_then(|at| Ok(patch_checksums(w, &at, &crcs)?))
         .map_err(|e| LutError::Io(format!("{}: {}", path.display(), exr_message(&e))))
     });
     match failed {
@@ -281,67 +273,78 @@ fn level_headers(
             attributes
         })
         .collect();
-    seven_channel_headers(width, height, compression, parts)
+    map_headers(width, height, compression, false, parts)
 }
 
-/// The headers of a map of the seven channels with one part per entry of
-/// `parts` (its attributes), as exr infers them from an image whose pixel
-/// functions are never called: the blocks are written by hand.
-fn seven_channel_headers(
+/// The headers of a map of the seven channels (and the two σ channels when
+/// `sigma`) with one part per entry of `parts` (its attributes), as exr
+/// infers them from an image whose pixel functions are never called: the
+/// blocks are written by hand.
+fn map_headers(
     width: u32,
     height: u32,
     compression: MapCompression,
+    sigma: bool,
     parts: Vec<LayerAttributes>,
 ) -> exr::meta::Headers {
-    type Px = (f32, f32, f32, f32, f32, f32, f32);
-    let nan: fn(exr::math::Vec2<usize>) -> Px = |_| {
-        (
-            f32::NAN,
-            f32::NAN,
-            f32::NAN,
-            f32::NAN,
-            f32::NAN,
-            f32::NAN,
-            f32::NAN,
-        )
-    };
     let size = (width as usize, height as usize);
-    let layers: Vec<_> = parts
-        .into_iter()
-        .map(|attributes| {
-            let pixels = SpecificChannels::build()
-                .with_channel(Channel::Lat.name())
-                .with_channel(Channel::Lon.name())
-                .with_channel(Channel::East.name())
-                .with_channel(Channel::North.name())
-                .with_channel(Channel::Range.name())
-                .with_channel(Channel::FootprintAlong.name())
-                .with_channel(Channel::FootprintCross.name())
-                .with_pixel_fn(nan);
-            Layer::new(
-                size,
-                attributes,
-                Encoding {
-                    compression: compression.to_exr(),
-                    blocks: Blocks::ScanLines,
-                    line_order: LineOrder::Increasing,
-                },
-                pixels,
-            )
-        })
-        .collect();
-    let image = Image::from_layers(
-        exr::prelude::ImageAttributes::new(exr::meta::attribute::IntegerBounds::from_dimensions(
-            size,
-        )),
-        layers,
+    let encoding = Encoding {
+        compression: compression.to_exr(),
+        blocks: Blocks::ScanLines,
+        line_order: LineOrder::Increasing,
+    };
+    let seven = || {
+        SpecificChannels::build()
+            .with_channel(Channel::Lat.name())
+            .with_channel(Channel::Lon.name())
+            .with_channel(Channel::East.name())
+            .with_channel(Channel::North.name())
+            .with_channel(Channel::Range.name())
+            .with_channel(Channel::FootprintAlong.name())
+            .with_channel(Channel::FootprintCross.name())
+    };
+    let attributes = exr::prelude::ImageAttributes::new(
+        exr::meta::attribute::IntegerBounds::from_dimensions(size),
     );
-    image.write().infer_meta_data()
+    const NAN: f32 = f32::NAN;
+    if sigma {
+        type Px = (f32, f32, f32, f32, f32, f32, f32, f32, f32);
+        let nan: fn(exr::math::Vec2<usize>) -> Px =
+            |_| (NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN);
+        let layers: Vec<_> = parts
+            .into_iter()
+            .map(|a| {
+                let pixels = seven()
+                    .with_channel(SigmaChannel::Along.name())
+                    .with_channel(SigmaChannel::Cross.name())
+                    .with_pixel_fn(nan);
+                Layer::new(size, a, encoding, pixels)
+            })
+            .collect();
+        Image::from_layers(attributes, layers)
+            .write()
+            .infer_meta_data()
+    } else {
+        type Px = (f32, f32, f32, f32, f32, f32, f32);
+        let nan: fn(exr::math::Vec2<usize>) -> Px = |_| (NAN, NAN, NAN, NAN, NAN, NAN, NAN);
+        let layers: Vec<_> = parts
+            .into_iter()
+            .map(|a| Layer::new(size, a, encoding, seven().with_pixel_fn(nan)))
+            .collect();
+        Image::from_layers(attributes, layers)
+            .write()
+            .infer_meta_data()
+    }
 }
 
-/// `shorefix.version`, `shorefix.camera` and `shorefix.origin`.
+/// `shorefix.version`, `shorefix.camera`, `shorefix.origin` and
+/// `shorefix.checksum` (a placeholder until the blocks are written).
 fn base_attributes(camera_toml: &str, origin: Geodetic) -> LayerAttributes {
     let mut attributes = LayerAttributes::default();
+    attributes.other.insert(
+        Text::from(ATTR_CHECKSUM),
+        AttributeValue::Text(Text::from(PLACEHOLDER)),
+    );
     attributes.other.insert(
         Text::from(ATTR_VERSION),
         AttributeValue::Text(Text::from_slice_unchecked(
@@ -370,13 +373,13 @@ fn base_attributes(camera_toml: &str, origin: Geodetic) -> LayerAttributes {
 /// Computes the map of `camera` on the CPU and writes it to `path` in one
 /// pass, atomically like [`write_exr`], and returns its [`crate::MapStats`].
 ///
-/// With ZIP or ZIPS each worker thread computes one block of scanlines (the
-/// row walk of [`crate::generate_cpu`], the same values) and compresses it
-/// while it is still in its cache, and the calling thread writes the blocks
-/// in order: no phase waits for another, and the map is never whole in
-/// memory (a few blocks per thread). Other compressions go through
-/// [`crate::generate_cpu`] and [`write_exr`]. `progress` gets the number of
-/// rows written.
+/// In every compression each worker thread computes one block of scanlines
+/// (the row walk of [`crate::generate_cpu`], the same values) and compresses
+/// it while it is still in its cache, and the calling thread writes the
+/// blocks in order: no phase waits for another, and the map is never whole
+/// in memory (a few blocks per thread). The pixel checksum is combined from
+/// the blocks' and written into the header last. `progress` gets the number
+/// of rows written.
 pub fn write_cpu_exr(
     path: &Path,
     camera: &Camera,
@@ -385,31 +388,17 @@ pub fn write_cpu_exr(
     progress: &mut dyn FnMut(u32),
 ) -> Result<crate::MapStats, LutError> {
     let (width, height) = (camera.lens().width, camera.lens().height);
-    let lines = match compression {
-        MapCompression::Zip => 16,
-        MapCompression::Zips => 1,
-        _ => {
-            let mut channels = Channels::for_camera(camera);
-            crate::generate_cpu(camera, channels.as_mut_slices(), &mut |_| {})?;
-            write_exr_with_progress(
-                path,
-                &channels,
-                camera_toml,
-                camera.frame_origin(),
-                compression,
-                &mut |f| progress((f * f64::from(height)) as u32),
-            )?;
-            return Ok(channels.stats());
-        }
-    };
+    let lines = lines_per_block(compression);
     crate::channels::pixel_count(width, height)?;
     let (w, h) = (width as usize, height as usize);
-    let headers = seven_channel_headers(
+    let headers = map_headers(
         width,
         height,
         compression,
+        false,
         vec![base_attributes(camera_toml, camera.frame_origin())],
     );
+    let encoder = block_encoder(compression, &headers, 0);
     // The planes in the file's channel order (OpenEXR sorts names bytewise).
     let mut order: [usize; 7] = [0, 1, 2, 3, 4, 5, 6];
     order.sort_by_key(|&k| Channel::ALL[k].name());
@@ -420,7 +409,7 @@ pub fn write_cpu_exr(
     // Valid pixels, smallest and largest range, over the blocks made.
     let stats = std::sync::Mutex::new((0u64, f32::INFINITY, f32::NEG_INFINITY));
     let walk = crate::generate::MapWalk::new(camera);
-    let make = |b: usize| -> Result<Vec<u8>, exr::error::Error> {
+    let make = |b: usize| -> Result<EncodedBlock, exr::error::Error> {
         let rows = b * lines..((b + 1) * lines).min(h);
         let n = rows.len();
         let mut planes: [Vec<f32>; 7] = std::array::from_fn(|_| vec![f32::NAN; n * w]);
@@ -446,14 +435,19 @@ pub fn write_cpu_exr(
             *g = (g.0 + valid, g.1.min(lo), g.2.max(hi));
         }
         let sorted: Vec<&[f32]> = order.iter().map(|&k| planes[k].as_slice()).collect();
-        zip_block(&sorted, w, 0..n)
+        encoded(&*encoder, &sorted, w, 0..n, rows.start)
     };
     write_atomic(path, |out| {
-        exr::block::write(out, headers, true, |_meta, chunks| {
-            write_block_stream(chunks, 0, h.div_ceil(lines), lines, &make, &mut |done| {
+        let mut crc = 0;
+        let mut marking = Marking::new(&mut *out, 1);
+        exr::block::write(&mut marking, headers, true, |_meta, chunks| {
+            crc = write_block_stream(chunks, 0, h.div_ceil(lines), lines, &make, &mut |done| {
                 progress((done * lines).min(h) as u32)
-            })
+            })?;
+            Ok(())
         })
+        .and_then(|()| marking.positions())
+        .and_then(|at| Ok(patch_checksums(out, &at, &[crc])?))
         .map_err(|e| LutError::Io(format!("{}: {}", path.display(), exr_message(&e))))
     })?;
     let (valid, lo, hi) = stats.into_inner().unwrap_or_else(|e| e.into_inner());
@@ -536,80 +530,107 @@ pub(crate) fn write_atomic(
     Ok(())
 }
 
-/// Encodes the map into `w` (any seekable writer).
+/// Encodes the map into `w` (any seekable writer): exr writes the header,
+/// the offset table and the chunks; the blocks are made here on all cores
+/// ([`write_blocks`], the same block pipeline for every compression), and
+/// the pixel checksum goes into the header last ([`patch_checksums`]).
 fn encode<W: Write + Seek>(
-    w: W,
+    mut w: W,
     channels: &Channels,
     camera_toml: &str,
     origin: Geodetic,
     compression: MapCompression,
     progress: &mut dyn FnMut(f64),
 ) -> Result<(), exr::error::Error> {
-    let width = channels.width as usize;
-    let [lat, lon, east, north, range, along, cross] = channels.data.each_ref().map(Vec::as_slice);
-    let attributes = base_attributes(camera_toml, origin);
-    let encoding = Encoding {
-        compression: compression.to_exr(),
-        blocks: Blocks::ScanLines,
-        line_order: LineOrder::Increasing,
-    };
-    let size = (width, channels.height as usize);
-    // Both arms: the same image, with or without the two σ channels; exr
-    // sorts the channel list by name either way.
-    macro_rules! finish {
-        ($pixels:expr) => {{
-            let image = Image::from_layer(Layer::new(size, attributes, encoding, $pixels));
-            let writer = image.write();
-            match compression {
-                MapCompression::Zip | MapCompression::Zips => {
-                    // exr's own ZIP encoder deflates at miniz level 4: 5 s for a 4K
-                    // map on two cores, three times the whole budget. The blocks are
-                    // the same OpenEXR ZIP blocks made here at zlib level 1 (readers
-                    // inflate any level); exr still writes the header, the offset
-                    // table and the chunks.
-                    let headers = writer.infer_meta_data();
-                    let lines = if compression == MapCompression::Zip {
-                        16
-                    } else {
-                        1
+    let headers = map_headers(
+        channels.width,
+        channels.height,
+        compression,
+        channels.sigma.is_some(),
+        vec![base_attributes(camera_toml, origin)],
+    );
+    let encoder = block_encoder(compression, &headers, 0);
+    let lines = lines_per_block(compression);
+    let mut crc = 0;
+    let mut marking = Marking::new(&mut w, 1);
+    exr::block::write(&mut marking, headers, true, |_meta, chunks| {
+        crc = write_blocks(chunks, channels, 0, lines, &*encoder, progress)?;
+        Ok(())
+    })?;
+    let at = marking.positions()?;
+    patch_checksums(&mut w, &at, &[crc])?;
+    Ok(())
+}
+
+/// Scanlines per block of `compression` (OpenEXR's: 1, 16 or 32).
+fn lines_per_block(compression: MapCompression) -> usize {
+    compression.to_exr().scan_lines_per_block()
+}
+
+/// One block as written: its compressed bytes, and the checksum and length
+/// of its uncompressed samples (its share of the part's pixel checksum).
+pub(crate) struct EncodedBlock {
+    /// The chunk's bytes.
+    pub bytes: Vec<u8>,
+    /// CRC-32C of the block's little-endian samples (row, channel, sample).
+    pub crc: u32,
+    /// Their byte count.
+    pub raw_len: usize,
+}
+
+/// Rows `rows` of the planes (file order), the block starting at map row
+/// `y`, through `encoder`, with their checksum.
+fn encoded(
+    encoder: &BlockEncoder,
+    planes: &[&[f32]],
+    w: usize,
+    rows: std::ops::Range<usize>,
+    y: usize,
+) -> Result<EncodedBlock, exr::error::Error> {
+    Ok(EncodedBlock {
+        crc: block_checksum(planes, w, rows.clone()),
+        raw_len: rows.len() * w * 4 * planes.len(),
+        bytes: encoder(planes, w, rows, y)?,
+    })
+}
+
+/// The block encoder of `compression` for part `layer` of `headers`: ZIP
+/// and ZIPS blocks made here ([`zip_block`]), uncompressed blocks the
+/// little-endian samples, RLE and PIZ blocks by exr's compressors.
+fn block_encoder(
+    compression: MapCompression,
+    headers: &exr::meta::Headers,
+    layer: usize,
+) -> Box<BlockEncoder> {
+    match compression {
+        MapCompression::Zip | MapCompression::Zips => {
+            Box::new(|planes: &[&[f32]], w: usize, rows, _| zip_block(planes, w, rows))
+        }
+        MapCompression::None => {
+            Box::new(|planes: &[&[f32]], w: usize, rows, _| raw_rows(planes, w, rows, true))
+        }
+        MapCompression::Rle | MapCompression::Piz => {
+            let headers = headers.clone();
+            Box::new(
+                move |planes: &[&[f32]], w: usize, rows: std::ops::Range<usize>, y: usize| {
+                    use exr::block::chunk::CompressedBlock;
+                    use exr::block::{BlockIndex, UncompressedBlock};
+                    let n = rows.len();
+                    let block = UncompressedBlock {
+                        index: BlockIndex {
+                            layer,
+                            pixel_position: exr::math::Vec2(0, y),
+                            pixel_size: exr::math::Vec2(w, n),
+                            level: exr::math::Vec2(0, 0),
+                        },
+                        data: raw_rows(planes, w, rows, false)?,
                     };
-                    exr::block::write(w, headers, true, |_meta, chunks| {
-                        write_blocks(chunks, channels, 0, lines, &zip_block, progress)
-                    })
-                }
-                _ => writer.on_progress(progress).to_buffered(w),
-            }
-        }};
-    }
-    // Sizes were checked: every plane holds width · height values, and exr
-    // asks only for positions inside the data window.
-    let seven = SpecificChannels::build()
-        .with_channel(Channel::Lat.name())
-        .with_channel(Channel::Lon.name())
-        .with_channel(Channel::East.name())
-        .with_channel(Channel::North.name())
-        .with_channel(Channel::Range.name())
-        .with_channel(Channel::FootprintAlong.name())
-        .with_channel(Channel::FootprintCross.name());
-    match &channels.sigma {
-        None => finish!(seven.with_pixel_fn(move |p: exr::math::Vec2<usize>| {
-            let k = p.y() * width + p.x();
-            (
-                lat[k], lon[k], east[k], north[k], range[k], along[k], cross[k],
+                    match block.compress_to_chunk(&headers)?.compressed_block {
+                        CompressedBlock::ScanLine(b) => Ok(b.compressed_pixels_le),
+                        _ => Err(exr::error::Error::Invalid("not a scanline block".into())),
+                    }
+                },
             )
-        })),
-        Some([sa, sc]) => {
-            let (sa, sc) = (sa.as_slice(), sc.as_slice());
-            finish!(seven
-                .with_channel(SigmaChannel::Along.name())
-                .with_channel(SigmaChannel::Cross.name())
-                .with_pixel_fn(move |p: exr::math::Vec2<usize>| {
-                    let k = p.y() * width + p.x();
-                    (
-                        lat[k], lon[k], east[k], north[k], range[k], along[k], cross[k], sa[k],
-                        sc[k],
-                    )
-                }))
         }
     }
 }
@@ -639,14 +660,15 @@ const ZLIB_SLACK_PER_RUN: usize = 16;
 /// ([`worth_deflating`]).
 const REPEATS_TO_DEFLATE: usize = 8;
 
-/// Rows of the planes (in file order, row width) → one chunk's bytes.
-type BlockEncoder =
-    dyn Fn(&[&[f32]], usize, std::ops::Range<usize>) -> Result<Vec<u8>, exr::error::Error> + Sync;
+/// Rows of the planes (in file order, row width; the block's first row in
+/// the map) → one chunk's bytes.
+type BlockEncoder = dyn Fn(&[&[f32]], usize, std::ops::Range<usize>, usize) -> Result<Vec<u8>, exr::error::Error>
+    + Sync;
 
 /// Compresses the scanline blocks of `lines` rows of part `layer` with
 /// `block` (rows of the map's planes → the chunk's compressed bytes) on all
 /// cores and hands them to exr's chunk writer in increasing y
-/// ([`write_block_stream`]).
+/// ([`write_block_stream`]); returns the part's pixel checksum.
 fn write_blocks(
     chunks: &mut impl exr::block::writer::ChunksWriter,
     channels: &Channels,
@@ -654,7 +676,7 @@ fn write_blocks(
     lines: usize,
     block: &BlockEncoder,
     progress: &mut dyn FnMut(f64),
-) -> exr::error::UnitResult {
+) -> exr::error::Result<u32> {
     let planes = sorted_planes(channels);
     let (w, h) = (channels.width as usize, channels.height as usize);
     write_block_stream(
@@ -662,7 +684,15 @@ fn write_blocks(
         layer,
         h.div_ceil(lines),
         lines,
-        &|b| block(&planes, w, b * lines..((b + 1) * lines).min(h)),
+        &|b| {
+            encoded(
+                block,
+                &planes,
+                w,
+                b * lines..((b + 1) * lines).min(h),
+                b * lines,
+            )
+        },
         &mut |done| progress(done as f64 / h.div_ceil(lines) as f64),
     )
 }
@@ -680,16 +710,17 @@ const BLOCKS_AHEAD_PER_WORKER: usize = 4;
 /// and a dear one (sea) balance without barriers; a worker waits while its
 /// block is more than [`BLOCKS_AHEAD_PER_WORKER`] × workers ahead of the
 /// writer, which bounds the memory held to a few blocks per worker.
-/// `progress` gets the number of blocks written. The first error stops every
-/// worker and is returned.
+/// `progress` gets the number of blocks written. Returns the part's pixel
+/// checksum, combined from the blocks' in order. The first error stops
+/// every worker and is returned.
 pub(crate) fn write_block_stream(
     chunks: &mut impl exr::block::writer::ChunksWriter,
     layer: usize,
     count: usize,
     lines: usize,
-    make: &(dyn Fn(usize) -> Result<Vec<u8>, exr::error::Error> + Sync),
+    make: &(dyn Fn(usize) -> Result<EncodedBlock, exr::error::Error> + Sync),
     progress: &mut dyn FnMut(usize),
-) -> exr::error::UnitResult {
+) -> exr::error::Result<u32> {
     use exr::block::chunk::{Chunk, CompressedBlock, CompressedScanLineBlock};
     use std::collections::BTreeMap;
     use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -710,7 +741,7 @@ pub(crate) fn write_block_stream(
         written.1.notify_all();
     };
     std::thread::scope(|scope| {
-        let (tx, rx) = mpsc::channel::<(usize, Result<Vec<u8>, exr::error::Error>)>();
+        let (tx, rx) = mpsc::channel::<(usize, Result<EncodedBlock, exr::error::Error>)>();
         for _ in 0..workers {
             let tx = tx.clone();
             let (next, stop, written, make) = (&next, &stop, &written, make);
@@ -738,10 +769,13 @@ pub(crate) fn write_block_stream(
         drop(tx);
         let mut pending = BTreeMap::new();
         let mut done = 0usize;
+        let mut checksum = crate::integrity::Combined::default();
         let result = (|| {
             for (b, bytes) in rx.iter() {
                 pending.insert(b, bytes?);
-                while let Some(bytes) = pending.remove(&done) {
+                while let Some(block) = pending.remove(&done) {
+                    checksum.push(block.crc, block.raw_len);
+                    let bytes = block.bytes;
                     let y = i32::try_from(done * lines)
                         .map_err(|_| exr::error::Error::Invalid("image too tall".into()))?;
                     chunks.write_chunk(
@@ -764,7 +798,7 @@ pub(crate) fn write_block_stream(
                     format!("{done} of {count} blocks made").into(),
                 ));
             }
-            Ok(())
+            Ok(checksum.value())
         })();
         if result.is_err() {
             set_written(done, true);
@@ -970,345 +1004,12 @@ fn worth_deflating(segment: &[u8]) -> bool {
     repeats * REPEATS_TO_DEFLATE >= segment.len()
 }
 
-fn exr_message(e: &exr::error::Error) -> String {
+pub(crate) fn exr_message(e: &exr::error::Error) -> String {
     match e {
         exr::error::Error::Aborted => "aborted".into(),
         exr::error::Error::NotSupported(m) => format!("not supported: {m}"),
         exr::error::Error::Invalid(m) => format!("invalid: {m}"),
         exr::error::Error::Io(e) => e.to_string(),
-    }
-}
-
-/// Reads and validates the single-part map at `path`: all seven channels
-/// (planes moved out of the decoder, not copied), the two uncertainty
-/// channels into [`Channels::sigma`] when the map has them, and the header. A layered
-/// map (several parts, [`write_exr_levels`]) is refused here with a message
-/// pointing to [`read_exr_layers`] / [`crate::Lut::open`], which read both.
-///
-/// Errors, each naming what is wrong: not an OpenEXR file, corrupt or
-/// truncated pixel data ([`LutError::Format`]); more than one part, deep or
-/// tiled; a missing, unexpected, non-FLOAT or subsampled channel
-/// ([`LutError::Channels`]); a lossy compression ([`LutError::Compression`]);
-/// a data window not starting at (0, 0) or not the embedded camera's image
-/// size ([`LutError::Size`]); a missing or mistyped `shorefix.*` attribute, or
-/// an origin that is not the camera's frame origin ([`LutError::Attribute`]);
-/// an embedded camera that does not load ([`LutError::Camera`]).
-pub fn read_exr(path: &Path) -> Result<(Channels, MapHeader), LutError> {
-    let mut layers = read_exr_layers(path)?;
-    match layers.len() {
-        1 => {
-            let MapLayer {
-                channels, header, ..
-            } = layers.remove(0);
-            Ok((channels, header))
-        }
-        n => Err(LutError::Format(format!(
-            "{}: has {n} parts (a layered map, one part per water level): read it with read_exr_layers or Lut::open",
-            path.display()
-        ))),
-    }
-}
-
-/// Reads and validates every part of the map at `path`: one for a map of
-/// one surface height, one per water level for a layered map
-/// ([`write_exr_levels`]). Each part passes every check of [`read_exr`]; in
-/// a layered map each part also carries `shorefix.level` and
-/// `shorefix.level_h` (doubles), its `shorefix.camera` is the same text in
-/// every part, its camera is that text's camera with the surface at
-/// `shorefix.level_h` ([`camera_at_height`]) and its origin that camera's
-/// frame origin, and the levels increase strictly from part to part.
-///
-/// Memory: all parts are decoded at once (exr reads every part of a file in
-/// one pass), 28 bytes per pixel per part.
-pub fn read_exr_layers(path: &Path) -> Result<Vec<MapLayer>, LutError> {
-    let p = path.display();
-    let meta = MetaData::read_from_file(path, true).map_err(|e| match e {
-        exr::error::Error::Io(e) if e.kind() != std::io::ErrorKind::UnexpectedEof => {
-            LutError::Io(format!("{p}: {e}"))
-        }
-        e => LutError::Format(format!(
-            "{p}: not a readable OpenEXR file ({})",
-            exr_message(&e)
-        )),
-    })?;
-    let parts = meta.headers.len();
-    let mut out: Vec<(MapHeader, Option<MapLevel>)> = Vec::with_capacity(parts);
-    for (k, header) in meta.headers.iter().enumerate() {
-        let part = if parts > 1 {
-            format!("{p}: part {k}")
-        } else {
-            p.to_string()
-        };
-        let (h, level) = check_header(&part, header, parts > 1)?;
-        if let Some((first, _)) = out.first() {
-            if h.camera_toml != first.camera_toml {
-                return Err(LutError::Attribute(format!(
-                    "{part}: attribute {ATTR_CAMERA} differs from part 0's: the parts of a layered map share one camera file"
-                )));
-            }
-        }
-        if let (Some(Some(prev)), Some(this)) = (out.last().map(|(_, l)| *l), level) {
-            if !(this.level > prev.level && this.level_h > prev.level_h) {
-                return Err(LutError::Attribute(format!(
-                    "{part}: {ATTR_LEVEL} {} does not increase from the previous part's {}",
-                    this.level, prev.level
-                )));
-            }
-        }
-        out.push((h, level));
-    }
-
-    use exr::prelude::{ReadChannels, ReadLayers};
-    let image = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .all_channels()
-        .all_layers()
-        .all_attributes()
-        .pedantic()
-        .from_file(path)
-        .map_err(|e| {
-            LutError::Format(format!(
-                "{p}: pixel data unreadable, the file is corrupt or truncated ({})",
-                exr_message(&e)
-            ))
-        })?;
-    if image.layer_data.len() != out.len() {
-        return Err(LutError::Format(format!(
-            "{p}: {} parts in the header, {} decoded",
-            out.len(),
-            image.layer_data.len()
-        )));
-    }
-    let mut layers = Vec::with_capacity(out.len());
-    for (layer, (header, level)) in image.layer_data.into_iter().zip(out) {
-        let (cw, ch) = (header.camera.lens().width, header.camera.lens().height);
-        let mut data: [Vec<f32>; 7] = Default::default();
-        let mut sigma: [Option<Vec<f32>>; 2] = Default::default();
-        for c in layer.channel_data.list {
-            let name = String::from_utf8_lossy(c.name.as_slice()).into_owned();
-            let FlatSamples::F32(v) = c.sample_data else {
-                return Err(LutError::Channels(format!(
-                    "{p}: channel {name} is not FLOAT"
-                )));
-            };
-            if let Some(chan) = Channel::from_name(&name) {
-                data[chan.index()] = v;
-            } else if let Some(chan) = SigmaChannel::from_name(&name) {
-                sigma[chan.index()] = Some(v);
-            } else {
-                return Err(LutError::Channels(format!(
-                    "{p}: unexpected channel {name}"
-                )));
-            }
-        }
-        let sigma = match sigma {
-            [Some(a), Some(c)] => Some([a, c]),
-            [None, None] => None,
-            _ => {
-                return Err(LutError::Channels(format!(
-                    "{p}: sigma_along and sigma_cross come together (decoded only one)"
-                )))
-            }
-        };
-        let channels = Channels {
-            width: cw,
-            height: ch,
-            data,
-            sigma,
-        };
-        channels
-            .check_sizes()
-            .map_err(|e| LutError::Size(format!("{p}: {e}")))?;
-        layers.push(MapLayer {
-            channels,
-            header,
-            level,
-        });
-    }
-    Ok(layers)
-}
-
-/// Validates one part's header; `layered`: the file has several parts, so
-/// the level attributes are required.
-fn check_header(
-    p: &str,
-    header: &exr::meta::header::Header,
-    layered: bool,
-) -> Result<(MapHeader, Option<MapLevel>), LutError> {
-    if header.deep {
-        return Err(LutError::Format(format!(
-            "{p}: deep data, a lookup map is a flat scanline file"
-        )));
-    }
-    if !matches!(header.blocks, BlockDescription::ScanLines) {
-        return Err(LutError::Format(format!(
-            "{p}: tiled, a lookup map is a scanline file"
-        )));
-    }
-    check_channel_list(&header.channels.list)
-        .map_err(|m| LutError::Channels(format!("{p}: {m}")))?;
-    let compression = MapCompression::from_exr(header.compression)
-        .map_err(|e| LutError::Compression(format!("{p}: {e}")))?;
-    let pos = header.own_attributes.layer_position;
-    if (pos.x(), pos.y()) != (0, 0) {
-        return Err(LutError::Size(format!(
-            "{p}: data window starts at ({}, {}), a lookup map's at (0, 0)",
-            pos.x(),
-            pos.y()
-        )));
-    }
-    let (w, h) = (header.layer_size.width(), header.layer_size.height());
-    let find = |name: &str| {
-        header
-            .own_attributes
-            .other
-            .get(&Text::from(name))
-            .or_else(|| header.shared_attributes.other.get(&Text::from(name)))
-    };
-    let attr = |name: &str| {
-        find(name).ok_or_else(|| LutError::Attribute(format!("{p}: attribute {name} is missing")))
-    };
-    let text = |name: &str| -> Result<String, LutError> {
-        match attr(name)? {
-            AttributeValue::Text(t) => String::from_utf8(t.as_slice().to_vec()).map_err(|_| {
-                LutError::Attribute(format!("{p}: attribute {name} is not UTF-8 text"))
-            }),
-            other => Err(LutError::Attribute(format!(
-                "{p}: attribute {name} has type {}, expected string",
-                String::from_utf8_lossy(other.kind_name())
-            ))),
-        }
-    };
-    let double = |name: &str| -> Result<f64, LutError> {
-        match attr(name)? {
-            AttributeValue::F64(x) if x.is_finite() => Ok(*x),
-            AttributeValue::F64(x) => Err(LutError::Attribute(format!(
-                "{p}: attribute {name} is {x}, not a finite number"
-            ))),
-            other => Err(LutError::Attribute(format!(
-                "{p}: attribute {name} has type {}, expected double",
-                String::from_utf8_lossy(other.kind_name())
-            ))),
-        }
-    };
-    let version = text(ATTR_VERSION)?;
-    let camera_toml = text(ATTR_CAMERA)?;
-    let origin = match attr(ATTR_ORIGIN)? {
-        AttributeValue::Custom { kind, bytes } if kind.as_slice() == V3D && bytes.len() == 24 => {
-            let mut x = [0.0; 3];
-            for (x, b) in x.iter_mut().zip(bytes.chunks_exact(8)) {
-                let mut a = [0u8; 8];
-                a.copy_from_slice(b);
-                *x = f64::from_le_bytes(a);
-            }
-            Geodetic::new(x[0], x[1], x[2])
-        }
-        other => {
-            return Err(LutError::Attribute(format!(
-                "{p}: attribute {ATTR_ORIGIN} has type {} ({} bytes), expected v3d (three doubles: lat, lon, h)",
-                String::from_utf8_lossy(other.kind_name()),
-                other.byte_size()
-            )))
-        }
-    };
-    let level = if layered || find(ATTR_LEVEL).is_some() || find(ATTR_LEVEL_H).is_some() {
-        Some(MapLevel {
-            level: double(ATTR_LEVEL)?,
-            level_h: double(ATTR_LEVEL_H)?,
-        })
-    } else {
-        None
-    };
-    let camera = shorefix_config::load_str(&camera_toml)
-        .map_err(|e| LutError::Camera(format!("{p}: attribute {ATTR_CAMERA}: {e}")))?;
-    let camera = match level {
-        Some(l) => camera_at_height(&camera, l.level_h)
-            .map_err(|e| LutError::Camera(format!("{p}: {ATTR_LEVEL_H} {}: {e}", l.level_h)))?,
-        None => camera,
-    };
-    let (cw, ch) = (camera.lens().width, camera.lens().height);
-    if (w, h) != (cw as usize, ch as usize) {
-        return Err(LutError::Size(format!(
-            "{p}: map is {w}x{h} pixels, the camera in {ATTR_CAMERA} is {cw}x{ch}"
-        )));
-    }
-    let fo = camera.frame_origin();
-    if !((origin.lat_deg - fo.lat_deg).abs() <= ORIGIN_TOL_DEG
-        && (origin.lon_deg - fo.lon_deg).abs() <= ORIGIN_TOL_DEG
-        && (origin.h_m - fo.h_m).abs() <= ORIGIN_TOL_M)
-    {
-        return Err(LutError::Attribute(format!(
-            "{p}: attribute {ATTR_ORIGIN} ({}, {}, {}) is not the frame origin of the camera in {ATTR_CAMERA} ({}, {}, {})",
-            origin.lat_deg, origin.lon_deg, origin.h_m, fo.lat_deg, fo.lon_deg, fo.h_m
-        )));
-    }
-    Ok((
-        MapHeader {
-            version,
-            camera_toml,
-            origin,
-            compression,
-            camera,
-        },
-        level,
-    ))
-}
-
-/// Exactly SPEC §4's seven channels, or those seven and both uncertainty
-/// channels (`sigma_along`, `sigma_cross`), each FLOAT and not subsampled.
-fn check_channel_list(list: &[ChannelDescription]) -> Result<(), String> {
-    let mut seen = [false; 7];
-    let mut seen_sigma = [false; 2];
-    for c in list {
-        let name = String::from_utf8_lossy(c.name.as_slice());
-        let ch = Channel::from_name(&name);
-        let sigma = SigmaChannel::from_name(&name);
-        if ch.is_none() && sigma.is_none() {
-            return Err(format!(
-                "unexpected channel {name:?} (a lookup map has exactly lat, lon, east, north, range, footprint_along, footprint_cross, optionally with sigma_along and sigma_cross)"
-            ));
-        }
-        if c.sample_type != SampleType::F32 {
-            let t = match c.sample_type {
-                SampleType::F16 => "HALF",
-                SampleType::U32 => "UINT",
-                SampleType::F32 => "FLOAT",
-            };
-            return Err(format!("channel {name} is {t}, expected FLOAT"));
-        }
-        if (c.sampling.x(), c.sampling.y()) != (1, 1) {
-            return Err(format!(
-                "channel {name} is subsampled {}x{}, expected 1x1",
-                c.sampling.x(),
-                c.sampling.y()
-            ));
-        }
-        match (ch, sigma) {
-            (Some(ch), _) => seen[ch.index()] = true,
-            (None, Some(s)) => seen_sigma[s.index()] = true,
-            (None, None) => {}
-        }
-    }
-    let missing: Vec<&str> = Channel::ALL
-        .iter()
-        .zip(seen)
-        .filter(|(_, s)| !s)
-        .map(|(c, _)| c.name())
-        .collect();
-    if !missing.is_empty() {
-        return Err(format!("missing channel(s) {}", missing.join(", ")));
-    }
-    match seen_sigma {
-        [true, false] => Err(
-            "channel sigma_along without sigma_cross (the uncertainty channels come as a pair)"
-                .into(),
-        ),
-        [false, true] => Err(
-            "channel sigma_cross without sigma_along (the uncertainty channels come as a pair)"
-                .into(),
-        ),
-        _ => Ok(()),
     }
 }
 
@@ -1325,18 +1026,28 @@ mod tests {
         count: usize,
         make: &(dyn Fn(usize) -> Result<Vec<u8>, exr::error::Error> + Sync),
     ) -> (exr::error::UnitResult, Vec<usize>) {
-        let headers = seven_channel_headers(
+        let headers = map_headers(
             4,
             16 * count as u32,
             MapCompression::Zip,
+            false,
             vec![LayerAttributes::default()],
         );
         let mut seen = Vec::new();
+        let block = |b: usize| {
+            make(b).map(|bytes| EncodedBlock {
+                bytes,
+                crc: 0,
+                raw_len: 0,
+            })
+        };
         let r = exr::block::write(
             std::io::Cursor::new(Vec::new()),
             headers,
             true,
-            |_meta, chunks| write_block_stream(chunks, 0, count, 16, make, &mut |n| seen.push(n)),
+            |_meta, chunks| {
+                write_block_stream(chunks, 0, count, 16, &block, &mut |n| seen.push(n)).map(|_| ())
+            },
         );
         (r, seen)
     }

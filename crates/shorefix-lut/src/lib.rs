@@ -161,6 +161,9 @@ mod compression;
 mod error;
 mod exr_io;
 mod generate;
+mod integrity;
+mod limits;
+mod read;
 mod sampler;
 mod surface_fit;
 
@@ -168,11 +171,14 @@ pub use channels::{Channel, Channels, MapStats, SigmaChannel};
 pub use compression::MapCompression;
 pub use error::LutError;
 pub use exr_io::{
-    camera_at_height, read_exr, read_exr_layers, write_cpu_exr, write_exr, write_exr_levels,
-    write_exr_with_progress, MapHeader, MapLayer, MapLevel, ATTR_CAMERA, ATTR_LEVEL, ATTR_LEVEL_H,
-    ATTR_ORIGIN, ATTR_VERSION,
+    camera_at_height, write_cpu_exr, write_exr, write_exr_levels, write_exr_with_progress,
+    MapHeader, MapLayer, MapLevel, ATTR_CAMERA, ATTR_LEVEL, ATTR_LEVEL_H, ATTR_ORIGIN,
+    ATTR_VERSION,
 };
 pub use generate::{generate_cpu, generate_uncertainty_cpu, locate_pixel};
+pub use integrity::ATTR_CHECKSUM;
+pub use limits::{MAX_MAP_DECODED_BYTES, MAX_MAP_LEVELS, MAX_MAP_SIDE};
+pub use read::{read_exr, read_exr_layers, read_exr_layers_from_bytes};
 pub use sampler::{LevelSampleError, LocalSample, Lut, Sample, SampleError};
 
 /// Uniform numbers in [0, 1) from a xorshift generator seeded with `seed`,

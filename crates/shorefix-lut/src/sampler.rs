@@ -8,8 +8,7 @@ use shorefix_core::Camera;
 
 use crate::surface_fit::{mad, Extent, SurfaceFit};
 use crate::{
-    read_exr_layers, Channel, Channels, LutError, MapCompression, MapHeader, MapLayer, MapLevel,
-    SigmaChannel,
+    Channel, Channels, LutError, MapCompression, MapHeader, MapLayer, MapLevel, SigmaChannel,
 };
 
 /// The five channels a sample interpolates, interleaved per pixel so that
@@ -148,6 +147,54 @@ impl LayerGrid {
 }
 
 /// The fit of `camera`'s surface over the east/north box of the valid cells.
+/// Makes `layer` into the sampler's grid and appends it to `out`: of the
+/// first layer's size, its level above the previous one's.
+fn push_layer(out: &mut Vec<LayerGrid>, layer: MapLayer) -> Result<(), LutError> {
+    let MapLayer {
+        mut channels,
+        header,
+        level,
+    } = layer;
+    let level = level.unwrap_or(MapLevel {
+        level: header.camera.surface_height(),
+        level_h: header.camera.surface_height(),
+    });
+    if let Some(first) = out.first() {
+        let lens = first.header.camera.lens();
+        let (width, height) = (lens.width, lens.height);
+        if (channels.width, channels.height) != (width, height) {
+            return Err(LutError::Size(format!(
+                "layer {} is {}x{} pixels, layer 0 is {width}x{height}",
+                out.len(),
+                channels.width,
+                channels.height
+            )));
+        }
+    }
+    if let Some(prev) = out.last() {
+        if !(level.level > prev.level.level) {
+            return Err(LutError::Attribute(format!(
+                "layer {}: level {} does not increase from {}",
+                out.len(),
+                level.level,
+                prev.level.level
+            )));
+        }
+    }
+    channels.check_sizes()?;
+    let sigma = channels.sigma.take();
+    let grid = interleave(channels, &header)?;
+    let fit = fit_surface(&header.camera, &grid);
+    out.push(LayerGrid {
+        grid,
+        header,
+        level,
+        sigma,
+        fit,
+    });
+    Ok(())
+}
+
 fn fit_surface(camera: &Camera, grid: &[Cell]) -> Option<SurfaceFit> {
     let (e, n) = grid
         .par_chunks(1 << 16)
@@ -327,9 +374,25 @@ impl std::error::Error for SampleError {}
 
 impl Lut {
     /// Opens and validates a map file, single-part or layered (see
-    /// [`crate::read_exr`] and [`read_exr_layers`] for every check).
+    /// [`crate::read_exr`] and [`crate::read_exr_layers`] for every check).
+    ///
+    /// The parts are read one at a time, each turned into the sampler's grid
+    /// before the next is decoded: the memory held is 20 bytes per pixel per
+    /// level plus one part's planes while it is read.
     pub fn open(path: impl AsRef<Path>) -> Result<Self, LutError> {
-        Self::from_layers(read_exr_layers(path.as_ref())?)
+        Self::open_from(crate::read::MapBytes::Path(path.as_ref()))
+    }
+
+    /// [`Lut::open`] of a whole map file held in memory (every check the
+    /// same; messages name "map in memory").
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self, LutError> {
+        Self::open_from(crate::read::MapBytes::Bytes(bytes))
+    }
+
+    fn open_from(src: crate::read::MapBytes<'_>) -> Result<Self, LutError> {
+        let mut grids = Vec::new();
+        crate::read::for_each_layer(src, &mut |layer| push_layer(&mut grids, layer))?;
+        Self::from_grids(grids)
     }
 
     /// A sampler over maps held in memory: `camera_toml` is the camera file
@@ -351,54 +414,23 @@ impl Lut {
         }])
     }
 
-    /// A sampler over the layers of a map (as [`read_exr_layers`] returns
+    /// A sampler over the layers of a map (as [`crate::read_exr_layers`] returns
     /// them): one or more, all of one size, levels strictly increasing.
     pub fn from_layers(layers: Vec<MapLayer>) -> Result<Self, LutError> {
-        let Some(first) = layers.first() else {
+        let mut out: Vec<LayerGrid> = Vec::with_capacity(layers.len());
+        for layer in layers {
+            push_layer(&mut out, layer)?;
+        }
+        Self::from_grids(out)
+    }
+
+    /// The sampler over layers already made into grids ([`push_layer`]).
+    fn from_grids(out: Vec<LayerGrid>) -> Result<Self, LutError> {
+        let Some(first) = out.first() else {
             return Err(LutError::Size("a map needs at least one layer".into()));
         };
-        let (width, height) = (first.channels.width, first.channels.height);
-        let mut out: Vec<LayerGrid> = Vec::with_capacity(layers.len());
-        for MapLayer {
-            mut channels,
-            header,
-            level,
-        } in layers
-        {
-            let level = level.unwrap_or(MapLevel {
-                level: header.camera.surface_height(),
-                level_h: header.camera.surface_height(),
-            });
-            if (channels.width, channels.height) != (width, height) {
-                return Err(LutError::Size(format!(
-                    "layer {} is {}x{} pixels, layer 0 is {width}x{height}",
-                    out.len(),
-                    channels.width,
-                    channels.height
-                )));
-            }
-            if let Some(prev) = out.last() {
-                if !(level.level > prev.level.level) {
-                    return Err(LutError::Attribute(format!(
-                        "layer {}: level {} does not increase from {}",
-                        out.len(),
-                        level.level,
-                        prev.level.level
-                    )));
-                }
-            }
-            channels.check_sizes()?;
-            let sigma = channels.sigma.take();
-            let grid = interleave(channels, &header)?;
-            let fit = fit_surface(&header.camera, &grid);
-            out.push(LayerGrid {
-                grid,
-                header,
-                level,
-                sigma,
-                fit,
-            });
-        }
+        let lens = first.header.camera.lens();
+        let (width, height) = (lens.width, lens.height);
         Ok(Self {
             width,
             height,

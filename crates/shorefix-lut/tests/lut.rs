@@ -285,7 +285,8 @@ fn corrupt_truncated_and_foreign_files_are_clear_errors() {
 }
 
 /// Writes an EXR with arbitrary channels and the shorefix attributes, as a
-/// foreign tool might.
+/// foreign tool might: a map channel of the camera's size holds the
+/// camera's map, any other channel 1.0.
 fn foreign(
     path: &Path,
     w: usize,
@@ -295,13 +296,19 @@ fn foreign(
     camera: &str,
     c: Compression,
 ) {
+    let (cam, map) = generate(camera);
+    let fits = (w, h) == (cam.lens().width as usize, cam.lens().height as usize);
     let list: SmallVec<[AnyChannel<FlatSamples>; 4]> = names
         .iter()
         .map(|n| {
+            let values = match Channel::from_name(n) {
+                Some(ch) if fits => map.channel(ch).to_vec(),
+                _ => vec![1.0; w * h],
+            };
             let data = if half {
-                FlatSamples::F16(vec![f16::from_f32(1.0); w * h])
+                FlatSamples::F16(values.into_iter().map(f16::from_f32).collect())
             } else {
-                FlatSamples::F32(vec![1.0; w * h])
+                FlatSamples::F32(values)
             };
             AnyChannel::new(*n, data)
         })
