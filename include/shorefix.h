@@ -141,8 +141,9 @@ enum SfStatus
    */
   SF_STATUS_NO_CONVERGENCE = 4004,
   /**
-   * An input number is NaN or infinite, or a latitude is outside
-   * [−90, 90]. Text: `invalid_input`.
+   * An input number is NaN or infinite, a latitude is outside
+   * [−90, 90], or an ECEF coordinate is beyond ±1e12 m
+   * (`sf_ecef_to_geodetic`). Text: `invalid_input`.
    */
   SF_STATUS_INVALID_INPUT = 4005,
   /**
@@ -303,6 +304,30 @@ enum SfStatus
    */
   SF_STATUS_POSE_TARGET_LOOKS_STRAIGHT_DOWN = 4246,
   /**
+   * `pose.camera.lon`: outside [−360, 360] degrees.
+   */
+  SF_STATUS_POSE_CAMERA_LON_OUT_OF_RANGE = 4247,
+  /**
+   * `pose.camera.h`: outside [−10 000, 100 000] metres.
+   */
+  SF_STATUS_POSE_CAMERA_H_OUT_OF_RANGE = 4248,
+  /**
+   * `pose.yaw`: outside [−360, 360] degrees (explicit pose).
+   */
+  SF_STATUS_POSE_YAW_OUT_OF_RANGE = 4249,
+  /**
+   * `pose.roll`: outside [−360, 360] degrees.
+   */
+  SF_STATUS_POSE_ROLL_OUT_OF_RANGE = 4250,
+  /**
+   * `pose.target.lon`: outside [−360, 360] degrees.
+   */
+  SF_STATUS_POSE_TARGET_LON_OUT_OF_RANGE = 4251,
+  /**
+   * `pose.target.h`: outside [−10 000, 100 000] metres.
+   */
+  SF_STATUS_POSE_TARGET_H_OUT_OF_RANGE = 4252,
+  /**
    * `surface.model`: not one of `SF_SURFACE_MODEL_*`.
    */
   SF_STATUS_SURFACE_MODEL_INVALID = 4260,
@@ -323,7 +348,8 @@ enum SfStatus
    */
   SF_STATUS_SURFACE_REFRACTION_NOT_FINITE = 4264,
   /**
-   * `surface.refraction`: outside [0, 1).
+   * `surface.refraction`: outside [0, 0.9] (beyond, rays bend nearly as
+   * much as the sea and the crossing is not exact).
    */
   SF_STATUS_SURFACE_REFRACTION_OUT_OF_RANGE = 4265,
   /**
@@ -331,6 +357,15 @@ enum SfStatus
    * modelled on the `ellipsoid` surface only).
    */
   SF_STATUS_SURFACE_REFRACTION_NEEDS_ELLIPSOID = 4266,
+  /**
+   * `surface.height`: outside [−10 000, 100 000] metres.
+   */
+  SF_STATUS_SURFACE_HEIGHT_OUT_OF_RANGE = 4267,
+  /**
+   * `surface.refraction`: above 0.95 − f for the ellipsoid's flattening f
+   * (a custom ellipsoid flatter than 1/20).
+   */
+  SF_STATUS_SURFACE_REFRACTION_ABOVE_FLATTENING_BOUND = 4268,
   /**
    * `uncertainty.sigma_px`: not a finite number.
    */
@@ -606,7 +641,8 @@ typedef struct SfSurface {
    */
   double height_m;
   /**
-   * Terrestrial refraction coefficient k, in [0, 1), ellipsoid model only
+   * Terrestrial refraction coefficient k, in [0, 0.9] and at most
+   * 0.95 − f for the ellipsoid's flattening f, ellipsoid model only
    * (default 0; 0.13 is the standard value).
    */
   double refraction;
@@ -1076,11 +1112,13 @@ SfStatus sf_geodetic_to_ecef(const struct SfEllipsoid *ellipsoid,
  * ECEF metres → geodetic (degrees, degrees in (−180, 180], metres).
  *
  * The core's iterated Bowring reverse: within 1e-6 m in position of
- * GeographicLib for heights −10 km … +1000 km (measured: a few nanometres).
- * At the earth's centre it returns the north pole at h = −b.
+ * GeographicLib for heights −10 km … +1000 km (measured: a few nanometres),
+ * and checked against a bisection up to 1e12 m from the centre. At the
+ * earth's centre (every coordinate within 1e-100 m of it) it returns the
+ * north pole at h = −b.
  *
  * Returns `SF_STATUS_OK`, `SF_STATUS_INVALID_INPUT` (a NaN/infinite
- * coordinate), the `ellipsoid.*` statuses, `SF_STATUS_NULL_POINTER` or
+ * coordinate or one beyond ±1e12 m), the `ellipsoid.*` statuses, `SF_STATUS_NULL_POINTER` or
  * `SF_STATUS_MISALIGNED`; `*geodetic` is written only on `SF_STATUS_OK`.
  *
  * # Safety

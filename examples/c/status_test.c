@@ -129,6 +129,18 @@ static void apply(int i, SfCameraConfig *c)
     case 35: c->surface.refraction = NAN; break;
     case 36: c->surface.refraction = 1.0; break;
     case 37: c->surface.model = SF_SURFACE_MODEL_PLANE; break;
+    case 38: c->pose.camera.lon_deg = 1e20; break;
+    case 39: c->pose.camera.h_m = 100001.0; break;
+    case 40:
+        c->pose.kind = SF_POSE_KIND_EXPLICIT;
+        c->pose.yaw_deg = 1e300;
+        c->pose.pitch_deg = -1.0;
+        break;
+    case 41: c->pose.roll_deg = 361.0; break;
+    case 42: c->pose.target.lon_deg = -400.0; break;
+    case 43: c->pose.target.h_m = -1e20; break;
+    case 44: c->surface.height_given = 1; c->surface.height_m = -1e6; break;
+    case 45: c->ellipsoid.inv_f = 10.0; c->surface.refraction = 0.9; break;
     default: break;
     }
 }
@@ -172,6 +184,14 @@ static const struct fault FAULTS[] = {
     {"refraction nan", SF_STATUS_SURFACE_REFRACTION_NOT_FINITE, "surface.refraction"},
     {"refraction 1", SF_STATUS_SURFACE_REFRACTION_OUT_OF_RANGE, "surface.refraction"},
     {"plane with refraction", SF_STATUS_SURFACE_REFRACTION_NEEDS_ELLIPSOID, "surface.refraction"},
+    {"camera lon 1e20", SF_STATUS_POSE_CAMERA_LON_OUT_OF_RANGE, "pose.camera.lon"},
+    {"camera h 100001", SF_STATUS_POSE_CAMERA_H_OUT_OF_RANGE, "pose.camera.h"},
+    {"yaw 1e300", SF_STATUS_POSE_YAW_OUT_OF_RANGE, "pose.yaw"},
+    {"roll 361", SF_STATUS_POSE_ROLL_OUT_OF_RANGE, "pose.roll"},
+    {"target lon -400", SF_STATUS_POSE_TARGET_LON_OUT_OF_RANGE, "pose.target.lon"},
+    {"target h -1e20", SF_STATUS_POSE_TARGET_H_OUT_OF_RANGE, "pose.target.h"},
+    {"height -1e6", SF_STATUS_SURFACE_HEIGHT_OUT_OF_RANGE, "surface.height"},
+    {"refraction 0.9 on f = 0.1", SF_STATUS_SURFACE_REFRACTION_ABOVE_FLATTENING_BOUND, "surface.refraction"},
 };
 
 /* Every status of the header. */
@@ -199,6 +219,10 @@ static const SfStatus ALL[] = {
     SF_STATUS_SURFACE_NORMAL_INVALID, SF_STATUS_SURFACE_HEIGHT_GIVEN_INVALID,
     SF_STATUS_SURFACE_HEIGHT_NOT_FINITE, SF_STATUS_SURFACE_REFRACTION_NOT_FINITE,
     SF_STATUS_SURFACE_REFRACTION_OUT_OF_RANGE, SF_STATUS_SURFACE_REFRACTION_NEEDS_ELLIPSOID,
+    SF_STATUS_POSE_CAMERA_LON_OUT_OF_RANGE, SF_STATUS_POSE_CAMERA_H_OUT_OF_RANGE,
+    SF_STATUS_POSE_YAW_OUT_OF_RANGE, SF_STATUS_POSE_ROLL_OUT_OF_RANGE,
+    SF_STATUS_POSE_TARGET_LON_OUT_OF_RANGE, SF_STATUS_POSE_TARGET_H_OUT_OF_RANGE,
+    SF_STATUS_SURFACE_HEIGHT_OUT_OF_RANGE, SF_STATUS_SURFACE_REFRACTION_ABOVE_FLATTENING_BOUND,
     SF_STATUS_UNCERTAINTY_SIGMA_PX_NOT_FINITE, SF_STATUS_UNCERTAINTY_SIGMA_PX_NEGATIVE,
     SF_STATUS_UNCERTAINTY_SIGMA_YAW_NOT_FINITE, SF_STATUS_UNCERTAINTY_SIGMA_YAW_NEGATIVE,
     SF_STATUS_UNCERTAINTY_SIGMA_PITCH_NOT_FINITE, SF_STATUS_UNCERTAINTY_SIGMA_PITCH_NEGATIVE,
@@ -764,6 +788,11 @@ int main(int argc, char **argv)
     check(fabs(g.lat_deg - 54.5) < 1e-12 && fabs(g.h_m - 10.0) < 1e-8, "ecef round trip");
     expect(sf_ecef_to_geodetic_bowring_1976(&grs80, e.x_m, e.y_m, NAN, &g),
            SF_STATUS_INVALID_INPUT, "bowring NaN");
+    expect(sf_ecef_to_geodetic(&grs80, 1e155, 5e154, 3e154, &g), SF_STATUS_INVALID_INPUT,
+           "ECEF beyond 1e12 m");
+    expect(sf_ecef_to_geodetic(&grs80, 1e-200, 1e-200, 1e-200, &g), SF_STATUS_OK,
+           "ECEF at the centre");
+    check(isfinite(g.lat_deg) && isfinite(g.h_m), "ECEF at the centre is finite");
     expect(sf_geodetic_to_ecef(&sphere, 0, 0, 0, &e), SF_STATUS_ELLIPSOID_INV_F_OUT_OF_RANGE,
            "sphere refused");
     expect(sf_geodetic_to_ecef(&grs80, -90.5, 0, 0, &e), SF_STATUS_INVALID_INPUT, "lat -90.5");

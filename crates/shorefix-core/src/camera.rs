@@ -160,7 +160,7 @@ impl Camera {
         if k > 1.0 - ell.f() - REFRACTION_FLATTENING_MARGIN {
             return Err(ConfigError::new(
                 "surface.refraction",
-                ConfigErrorKind::OutOfRange("at most 0.95 - f for the ellipsoid's flattening f"),
+                ConfigErrorKind::RefractionAboveFlatteningBound,
             ));
         }
         if k != 0.0 && sc.model == SurfaceModel::Plane {

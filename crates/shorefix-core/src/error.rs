@@ -22,6 +22,10 @@ pub enum ConfigErrorKind {
     LooksStraightDown,
     /// Refraction is modelled on the `ellipsoid` surface only.
     RefractionNeedsEllipsoid,
+    /// The refraction coefficient is above 0.95 − f for the ellipsoid's
+    /// flattening f (a custom ellipsoid flatter than 1/20): the ray would
+    /// bend nearly as much as the sea ([`crate::camera::REFRACTION_MAX`]).
+    RefractionAboveFlatteningBound,
 }
 
 /// An invalid camera configuration, naming the offending field with the
@@ -59,6 +63,9 @@ impl fmt::Display for ConfigError {
             ),
             ConfigErrorKind::RefractionNeedsEllipsoid => {
                 f.write_str("refraction is modelled on the \"ellipsoid\" surface only; set it to 0 for \"plane\"")
+            }
+            ConfigErrorKind::RefractionAboveFlatteningBound => {
+                f.write_str("must be at most 0.95 - f for the ellipsoid's flattening f")
             }
         }
     }

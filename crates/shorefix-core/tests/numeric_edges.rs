@@ -46,13 +46,9 @@ fn camera(
 }
 
 #[track_caller]
-fn refused_k(r: Result<Camera, ConfigError>, range: &'static str) {
+fn refused_k(r: Result<Camera, ConfigError>, kind: ConfigErrorKind) {
     let e = r.expect_err("accepted");
-    assert_eq!(
-        (e.field, e.kind),
-        ("surface.refraction", ConfigErrorKind::OutOfRange(range)),
-        "{e}"
-    );
+    assert_eq!((e.field, e.kind), ("surface.refraction", kind), "{e}");
     assert!(
         e.to_string().starts_with("surface.refraction: must be"),
         "{e}"
@@ -67,7 +63,7 @@ fn refraction_where_holes_appeared_is_refused() {
     for k in [0.999, 0.9999, 0.9001] {
         refused_k(
             camera(Ellipsoid::WGS84, 54.533, 63.0, 41.6, -1.2, k),
-            "in [0, 0.9]",
+            ConfigErrorKind::OutOfRange("in [0, 0.9]"),
         );
     }
     // A custom ellipsoid flatter than the earth: holes at k = 0.9 with
@@ -75,7 +71,7 @@ fn refraction_where_holes_appeared_is_refused() {
     let flat = Ellipsoid::new(6_378_137.0, 10.0).expect("valid ellipsoid");
     refused_k(
         camera(flat, 0.0, 90.0, 50.0, -1.0, 0.9),
-        "at most 0.95 - f for the ellipsoid's flattening f",
+        ConfigErrorKind::RefractionAboveFlatteningBound,
     );
     camera(flat, 0.0, 90.0, 50.0, -1.0, 0.84).expect("k = 0.84 with f = 0.1");
     camera(Ellipsoid::WGS84, 0.0, 90.0, 50.0, -1.0, REFRACTION_MAX).expect("k = 0.9");

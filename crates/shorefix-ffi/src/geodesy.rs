@@ -60,15 +60,17 @@ unsafe fn reverse(
     tri!(check_mut(out));
     // SAFETY: non-null, aligned, readable per the contract; any f64 bits are valid.
     let ell = tri!(unsafe { ellipsoid.read() }.to_core());
-    if !p.iter().all(|c| c.is_finite()) {
-        return SfStatus::InvalidInput;
-    }
     let [x, y, z] = p;
     let v = DVec3::new(x, y, z);
+    // NaN, infinite and |coordinate| > 1e12 m are refused (the squares of
+    // the reverse overflow from about 1e154 m and gave NaN with OK).
     let g = if bowring {
-        ell.bowring_1976(v)
+        ell.try_bowring_1976(v)
     } else {
-        ell.to_geodetic(v)
+        ell.try_to_geodetic(v)
+    };
+    let Some(g) = g else {
+        return SfStatus::InvalidInput;
     };
     // SAFETY: non-null, aligned (checked), writable per the contract.
     unsafe { out.write(SfGeodetic::from(g)) };
@@ -78,11 +80,13 @@ unsafe fn reverse(
 /// ECEF metres → geodetic (degrees, degrees in (−180, 180], metres).
 ///
 /// The core's iterated Bowring reverse: within 1e-6 m in position of
-/// GeographicLib for heights −10 km … +1000 km (measured: a few nanometres).
-/// At the earth's centre it returns the north pole at h = −b.
+/// GeographicLib for heights −10 km … +1000 km (measured: a few nanometres),
+/// and checked against a bisection up to 1e12 m from the centre. At the
+/// earth's centre (every coordinate within 1e-100 m of it) it returns the
+/// north pole at h = −b.
 ///
 /// Returns `SF_STATUS_OK`, `SF_STATUS_INVALID_INPUT` (a NaN/infinite
-/// coordinate), the `ellipsoid.*` statuses, `SF_STATUS_NULL_POINTER` or
+/// coordinate or one beyond ±1e12 m), the `ellipsoid.*` statuses, `SF_STATUS_NULL_POINTER` or
 /// `SF_STATUS_MISALIGNED`; `*geodetic` is written only on `SF_STATUS_OK`.
 ///
 /// # Safety

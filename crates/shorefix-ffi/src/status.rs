@@ -32,8 +32,9 @@ pub enum SfStatus {
     /// The distortion inverse, the surface crossing or the refracted ray did
     /// not converge (never a silent wrong answer, SPEC §2). Text: `no_convergence`.
     NoConvergence = 4004,
-    /// An input number is NaN or infinite, or a latitude is outside
-    /// [−90, 90]. Text: `invalid_input`.
+    /// An input number is NaN or infinite, a latitude is outside
+    /// [−90, 90], or an ECEF coordinate is beyond ±1e12 m
+    /// (`sf_ecef_to_geodetic`). Text: `invalid_input`.
     InvalidInput = 4005,
     /// `sf_lut_sample`: a map pixel that carries weight in the bilinear
     /// interpolation has no intersection (NaN): the sub-pixel is at or above
@@ -118,6 +119,18 @@ pub enum SfStatus {
     /// `pose.target`: the optical axis is along the up normal
     /// (|z × k| < 1e-8): no roll reference; use an explicit pose.
     PoseTargetLooksStraightDown = 4246,
+    /// `pose.camera.lon`: outside [−360, 360] degrees.
+    PoseCameraLonOutOfRange = 4247,
+    /// `pose.camera.h`: outside [−10 000, 100 000] metres.
+    PoseCameraHOutOfRange = 4248,
+    /// `pose.yaw`: outside [−360, 360] degrees (explicit pose).
+    PoseYawOutOfRange = 4249,
+    /// `pose.roll`: outside [−360, 360] degrees.
+    PoseRollOutOfRange = 4250,
+    /// `pose.target.lon`: outside [−360, 360] degrees.
+    PoseTargetLonOutOfRange = 4251,
+    /// `pose.target.h`: outside [−10 000, 100 000] metres.
+    PoseTargetHOutOfRange = 4252,
     /// `surface.model`: not one of `SF_SURFACE_MODEL_*`.
     SurfaceModelInvalid = 4260,
     /// `surface.normal`: not one of `SF_NORMAL_*`.
@@ -128,11 +141,17 @@ pub enum SfStatus {
     SurfaceHeightNotFinite = 4263,
     /// `surface.refraction`: not a finite number.
     SurfaceRefractionNotFinite = 4264,
-    /// `surface.refraction`: outside [0, 1).
+    /// `surface.refraction`: outside [0, 0.9] (beyond, rays bend nearly as
+    /// much as the sea and the crossing is not exact).
     SurfaceRefractionOutOfRange = 4265,
     /// `surface.refraction`: non-zero with the `plane` model (refraction is
     /// modelled on the `ellipsoid` surface only).
     SurfaceRefractionNeedsEllipsoid = 4266,
+    /// `surface.height`: outside [−10 000, 100 000] metres.
+    SurfaceHeightOutOfRange = 4267,
+    /// `surface.refraction`: above 0.95 − f for the ellipsoid's flattening f
+    /// (a custom ellipsoid flatter than 1/20).
+    SurfaceRefractionAboveFlatteningBound = 4268,
     /// `uncertainty.sigma_px`: not a finite number.
     UncertaintySigmaPxNotFinite = 4270,
     /// `uncertainty.sigma_px`: negative.
@@ -186,7 +205,7 @@ pub enum SfStatus {
 }
 
 /// Every status, in code order.
-static ALL_STATUSES: [SfStatus; 71] = [
+static ALL_STATUSES: [SfStatus; 79] = [
     SfStatus::Ok,
     SfStatus::AboveHorizon,
     SfStatus::BehindCamera,
@@ -230,6 +249,12 @@ static ALL_STATUSES: [SfStatus; 71] = [
     SfStatus::PoseTargetHNotBelowCamera,
     SfStatus::PoseTargetAtCamera,
     SfStatus::PoseTargetLooksStraightDown,
+    SfStatus::PoseCameraLonOutOfRange,
+    SfStatus::PoseCameraHOutOfRange,
+    SfStatus::PoseYawOutOfRange,
+    SfStatus::PoseRollOutOfRange,
+    SfStatus::PoseTargetLonOutOfRange,
+    SfStatus::PoseTargetHOutOfRange,
     SfStatus::SurfaceModelInvalid,
     SfStatus::SurfaceNormalInvalid,
     SfStatus::SurfaceHeightGivenInvalid,
@@ -237,6 +262,8 @@ static ALL_STATUSES: [SfStatus; 71] = [
     SfStatus::SurfaceRefractionNotFinite,
     SfStatus::SurfaceRefractionOutOfRange,
     SfStatus::SurfaceRefractionNeedsEllipsoid,
+    SfStatus::SurfaceHeightOutOfRange,
+    SfStatus::SurfaceRefractionAboveFlatteningBound,
     SfStatus::UncertaintySigmaPxNotFinite,
     SfStatus::UncertaintySigmaPxNegative,
     SfStatus::UncertaintySigmaYawNotFinite,
@@ -323,13 +350,21 @@ impl SfStatus {
             S::PoseTargetHNotBelowCamera => c"pose.target.h: the target must be below the camera (target.h < camera.h)",
             S::PoseTargetAtCamera => c"pose.target: the target coincides with the camera",
             S::PoseTargetLooksStraightDown => c"pose.target: the optical axis is along the up normal (|z x k| < 1e-8): no roll reference; use an explicit pose",
+            S::PoseCameraLonOutOfRange => c"pose.camera.lon: must be in [-360, 360]",
+            S::PoseCameraHOutOfRange => c"pose.camera.h: must be in [-10000, 100000] metres",
+            S::PoseYawOutOfRange => c"pose.yaw: must be in [-360, 360]",
+            S::PoseRollOutOfRange => c"pose.roll: must be in [-360, 360]",
+            S::PoseTargetLonOutOfRange => c"pose.target.lon: must be in [-360, 360]",
+            S::PoseTargetHOutOfRange => c"pose.target.h: must be in [-10000, 100000] metres",
             S::SurfaceModelInvalid => c"surface.model: must be SF_SURFACE_MODEL_ELLIPSOID or SF_SURFACE_MODEL_PLANE",
             S::SurfaceNormalInvalid => c"surface.normal: must be SF_NORMAL_GEODETIC or SF_NORMAL_GEOCENTRIC",
             S::SurfaceHeightGivenInvalid => c"surface.height_given: must be 0 or 1",
             S::SurfaceHeightNotFinite => c"surface.height: must be a finite number",
             S::SurfaceRefractionNotFinite => c"surface.refraction: must be a finite number",
-            S::SurfaceRefractionOutOfRange => c"surface.refraction: must be in [0, 1)",
+            S::SurfaceRefractionOutOfRange => c"surface.refraction: must be in [0, 0.9]",
             S::SurfaceRefractionNeedsEllipsoid => c"surface.refraction: refraction is modelled on the \"ellipsoid\" surface only; set it to 0 for \"plane\"",
+            S::SurfaceHeightOutOfRange => c"surface.height: must be in [-10000, 100000] metres",
+            S::SurfaceRefractionAboveFlatteningBound => c"surface.refraction: must be at most 0.95 - f for the ellipsoid's flattening f",
             S::UncertaintySigmaPxNotFinite => c"uncertainty.sigma_px: must be a finite number",
             S::UncertaintySigmaPxNegative => c"uncertainty.sigma_px: must be >= 0",
             S::UncertaintySigmaYawNotFinite => c"uncertainty.sigma_yaw: must be a finite number",
@@ -371,22 +406,27 @@ impl SfStatus {
             S::CameraDistortionNotFinite => c"camera.distortion",
             S::PoseKindInvalid => c"pose.kind",
             S::PoseCameraLatNotFinite | S::PoseCameraLatOutOfRange => c"pose.camera.lat",
-            S::PoseCameraLonNotFinite => c"pose.camera.lon",
-            S::PoseCameraHNotFinite | S::PoseCameraHNotAboveSurface => c"pose.camera.h",
-            S::PoseYawNotFinite => c"pose.yaw",
+            S::PoseCameraLonNotFinite | S::PoseCameraLonOutOfRange => c"pose.camera.lon",
+            S::PoseCameraHNotFinite | S::PoseCameraHNotAboveSurface | S::PoseCameraHOutOfRange => {
+                c"pose.camera.h"
+            }
+            S::PoseYawNotFinite | S::PoseYawOutOfRange => c"pose.yaw",
             S::PosePitchNotFinite | S::PosePitchOutOfRange => c"pose.pitch",
-            S::PoseRollNotFinite => c"pose.roll",
+            S::PoseRollNotFinite | S::PoseRollOutOfRange => c"pose.roll",
             S::PoseTargetLatNotFinite | S::PoseTargetLatOutOfRange => c"pose.target.lat",
-            S::PoseTargetLonNotFinite => c"pose.target.lon",
-            S::PoseTargetHNotFinite | S::PoseTargetHNotBelowCamera => c"pose.target.h",
+            S::PoseTargetLonNotFinite | S::PoseTargetLonOutOfRange => c"pose.target.lon",
+            S::PoseTargetHNotFinite | S::PoseTargetHNotBelowCamera | S::PoseTargetHOutOfRange => {
+                c"pose.target.h"
+            }
             S::PoseTargetAtCamera | S::PoseTargetLooksStraightDown => c"pose.target",
             S::SurfaceModelInvalid => c"surface.model",
             S::SurfaceNormalInvalid => c"surface.normal",
             S::SurfaceHeightGivenInvalid => c"surface.height_given",
-            S::SurfaceHeightNotFinite => c"surface.height",
+            S::SurfaceHeightNotFinite | S::SurfaceHeightOutOfRange => c"surface.height",
             S::SurfaceRefractionNotFinite
             | S::SurfaceRefractionOutOfRange
-            | S::SurfaceRefractionNeedsEllipsoid => c"surface.refraction",
+            | S::SurfaceRefractionNeedsEllipsoid
+            | S::SurfaceRefractionAboveFlatteningBound => c"surface.refraction",
             S::UncertaintySigmaPxNotFinite | S::UncertaintySigmaPxNegative => {
                 c"uncertainty.sigma_px"
             }
@@ -452,23 +492,33 @@ pub fn config_status(e: &ConfigError) -> SfStatus {
         ("pose.camera.lat", K::NotFinite) => S::PoseCameraLatNotFinite,
         ("pose.camera.lat", K::OutOfRange(_)) => S::PoseCameraLatOutOfRange,
         ("pose.camera.lon", K::NotFinite) => S::PoseCameraLonNotFinite,
+        ("pose.camera.lon", K::OutOfRange(_)) => S::PoseCameraLonOutOfRange,
         ("pose.camera.h", K::NotFinite) => S::PoseCameraHNotFinite,
+        ("pose.camera.h", K::OutOfRange(_)) => S::PoseCameraHOutOfRange,
         ("pose.camera.h", K::CameraNotAboveSurface) => S::PoseCameraHNotAboveSurface,
         ("pose.yaw", K::NotFinite) => S::PoseYawNotFinite,
+        ("pose.yaw", K::OutOfRange(_)) => S::PoseYawOutOfRange,
         ("pose.pitch", K::NotFinite) => S::PosePitchNotFinite,
         ("pose.pitch", K::OutOfRange(_)) => S::PosePitchOutOfRange,
         ("pose.roll", K::NotFinite) => S::PoseRollNotFinite,
+        ("pose.roll", K::OutOfRange(_)) => S::PoseRollOutOfRange,
         ("pose.target.lat", K::NotFinite) => S::PoseTargetLatNotFinite,
         ("pose.target.lat", K::OutOfRange(_)) => S::PoseTargetLatOutOfRange,
         ("pose.target.lon", K::NotFinite) => S::PoseTargetLonNotFinite,
+        ("pose.target.lon", K::OutOfRange(_)) => S::PoseTargetLonOutOfRange,
         ("pose.target.h", K::NotFinite) => S::PoseTargetHNotFinite,
+        ("pose.target.h", K::OutOfRange(_)) => S::PoseTargetHOutOfRange,
         ("pose.target.h", K::TargetNotBelowCamera) => S::PoseTargetHNotBelowCamera,
         ("pose.target", K::TargetAtCamera) => S::PoseTargetAtCamera,
         ("pose.target", K::LooksStraightDown) => S::PoseTargetLooksStraightDown,
         ("surface.height", K::NotFinite) => S::SurfaceHeightNotFinite,
+        ("surface.height", K::OutOfRange(_)) => S::SurfaceHeightOutOfRange,
         ("surface.refraction", K::NotFinite) => S::SurfaceRefractionNotFinite,
         ("surface.refraction", K::OutOfRange(_)) => S::SurfaceRefractionOutOfRange,
         ("surface.refraction", K::RefractionNeedsEllipsoid) => S::SurfaceRefractionNeedsEllipsoid,
+        ("surface.refraction", K::RefractionAboveFlatteningBound) => {
+            S::SurfaceRefractionAboveFlatteningBound
+        }
         ("uncertainty.sigma_px", K::NotFinite) => S::UncertaintySigmaPxNotFinite,
         ("uncertainty.sigma_px", K::OutOfRange(_)) => S::UncertaintySigmaPxNegative,
         ("uncertainty.sigma_yaw", K::NotFinite) => S::UncertaintySigmaYawNotFinite,

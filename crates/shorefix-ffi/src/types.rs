@@ -158,7 +158,8 @@ pub struct SfSurface {
     pub height_given: u32,
     /// Ellipsoidal height of the water, metres (read when `height_given` = 1).
     pub height_m: f64,
-    /// Terrestrial refraction coefficient k, in [0, 1), ellipsoid model only
+    /// Terrestrial refraction coefficient k, in [0, 0.9] and at most
+    /// 0.95 − f for the ellipsoid's flattening f, ellipsoid model only
     /// (default 0; 0.13 is the standard value).
     pub refraction: f64,
 }

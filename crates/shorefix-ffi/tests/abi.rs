@@ -235,13 +235,63 @@ fn mutations() -> Vec<Mutation> {
             |c| c.surface.model = SfSurfaceModel::Plane as u32,
             S::SurfaceRefractionNeedsEllipsoid,
         ),
+        (
+            "cam lon 1e20",
+            |c| c.pose.camera.lon_deg = 1e20,
+            S::PoseCameraLonOutOfRange,
+        ),
+        (
+            "cam h 1e5 + 1",
+            |c| c.pose.camera.h_m = 100_001.0,
+            S::PoseCameraHOutOfRange,
+        ),
+        (
+            "yaw 1e300",
+            |c| {
+                c.pose.kind = SfPoseKind::Explicit as u32;
+                c.pose.yaw_deg = 1e300;
+                c.pose.pitch_deg = -1.0;
+            },
+            S::PoseYawOutOfRange,
+        ),
+        (
+            "roll 361",
+            |c| c.pose.roll_deg = 361.0,
+            S::PoseRollOutOfRange,
+        ),
+        (
+            "tgt lon -400",
+            |c| c.pose.target.lon_deg = -400.0,
+            S::PoseTargetLonOutOfRange,
+        ),
+        (
+            "tgt h -1e20",
+            |c| c.pose.target.h_m = -1e20,
+            S::PoseTargetHOutOfRange,
+        ),
+        (
+            "height -1e6",
+            |c| {
+                c.surface.height_given = 1;
+                c.surface.height_m = -1e6;
+            },
+            S::SurfaceHeightOutOfRange,
+        ),
+        (
+            "k 0.9 on f = 0.1",
+            |c| {
+                c.ellipsoid.inv_f = 10.0;
+                c.surface.refraction = 0.9;
+            },
+            S::SurfaceRefractionAboveFlatteningBound,
+        ),
     ]
 }
 
 #[test]
 fn status_codes_are_distinct_and_far_from_zero_and_errno() {
     let all = SfStatus::all();
-    assert_eq!(all.len(), 71);
+    assert_eq!(all.len(), 79);
     for (i, a) in all.iter().enumerate() {
         assert!(*a as u32 >= 4000 && (*a as u32) < 4400, "{a:?}");
         assert_eq!(SfStatus::from_code(*a as u32), Some(*a));
@@ -600,6 +650,68 @@ fn geodesy_matches_the_core() {
                 SfStatus::Ok
             );
             assert_eq!(bow.assume_init(), SfGeodetic::from(ell.bowring_1976(p)));
+        }
+    }
+}
+
+/// ECEF → geodetic with huge, tiny, NaN and infinite coordinates: a finite,
+/// right answer (the core's, which `numeric_edges.rs` checks against a
+/// bisection) or `SF_STATUS_INVALID_INPUT` with the output untouched — never
+/// OK with NaN (1e155 m gave that).
+#[test]
+fn ecef_to_geodetic_refuses_what_it_cannot_convert() {
+    let g = SfEllipsoid {
+        a_m: SF_WGS84_A_M,
+        inv_f: SF_WGS84_INV_F,
+    };
+    let ell = g.to_core().unwrap();
+    type Reverse =
+        unsafe extern "C" fn(*const SfEllipsoid, f64, f64, f64, *mut SfGeodetic) -> SfStatus;
+    let both: [Reverse; 2] = [sf_ecef_to_geodetic, sf_ecef_to_geodetic_bowring_1976];
+    for f in both {
+        for p in [
+            [1e155, 5e154, 3e154],
+            [1.5e12, 0.0, 0.0],
+            [0.0, -1e300, 0.0],
+            [f64::MAX, f64::MAX, f64::MAX],
+            [f64::NAN, 0.0, 0.0],
+            [0.0, f64::INFINITY, 0.0],
+            [0.0, 0.0, f64::NEG_INFINITY],
+        ] {
+            let sentinel = SfGeodetic {
+                lat_deg: 1.5,
+                lon_deg: 2.5,
+                h_m: 3.5,
+            };
+            let mut out = sentinel;
+            // SAFETY: valid pointers.
+            let st = unsafe { f(&g, p[0], p[1], p[2], &mut out) };
+            assert_eq!(st, SfStatus::InvalidInput, "{p:?}");
+            assert_eq!(out, sentinel, "{p:?}: written on failure");
+        }
+    }
+    for p in [
+        [1e12, 5e11, 3e11],
+        [4e6, 3e6, 3.5e6],
+        [1e-200, 1e-200, 1e-200],
+        [5e-324, 0.0, -5e-324],
+        [0.0, 0.0, 0.0],
+    ] {
+        let mut out = MaybeUninit::<SfGeodetic>::uninit();
+        // SAFETY: valid pointers; read only after Ok.
+        unsafe {
+            assert_eq!(
+                sf_ecef_to_geodetic(&g, p[0], p[1], p[2], out.as_mut_ptr()),
+                SfStatus::Ok,
+                "{p:?}"
+            );
+            let got = out.assume_init();
+            assert!(
+                got.lat_deg.is_finite() && got.lon_deg.is_finite() && got.h_m.is_finite(),
+                "{p:?} -> {got:?}"
+            );
+            let want = ell.to_geodetic(shorefix_core::DVec3::new(p[0], p[1], p[2]));
+            assert_eq!(got, SfGeodetic::from(want), "{p:?}");
         }
     }
 }
