@@ -12,7 +12,8 @@
 //
 // Pipeline per pixel (u, v) = (column, row):
 //  1. distortion inverse: Newton on OpenCV's forward model (SPEC §1), at most
-//     `dims.w` steps, from the same start as the core's `Lens::undistort`;
+//     `dims.w` steps, from the same starts as the core's `Lens::undistort`,
+//     every iterate on the lens's branch `cam.branch` as in the core;
 //  2. ray d = unit(R (x', y', 1)), R: camera → frame (columns x, y, z);
 //  3. surface crossing:
 //     - ellipsoid: the quadric with semi-axes (a + H, b + H) written in the
@@ -47,6 +48,11 @@ struct Camera {
     dist_a: vec4<f32>,
     // OpenCV k3, k4, k5, k6.
     dist_b: vec4<f32>,
+    // The lens's branch (the core's `Camera::branch`), normalised: x = r_f²,
+    // the squared radius of the undistorted disc the lens is inverted on
+    // (up to its first fold or pole); y = r_d(r_f)², the squared distorted
+    // radius the disc reaches; f32 max when unbounded. zw unused.
+    branch: vec4<f32>,
     // Camera → frame rotation, columns: camera x, y, z in frame ENU (w unused).
     rot_x: vec4<f32>,
     rot_y: vec4<f32>,
@@ -77,7 +83,8 @@ struct Camera {
     // width, height (pixels), surface model (0 ellipsoid, 1 plane),
     // undistortion Newton step limit.
     dims: vec4<u32>,
-    // 1 when the lens has distortion, else 0; yzw unused.
+    // x: 1 when the lens has distortion, else 0; y: 1 when it has no
+    // tangential terms (p1 = p2 = 0), else 0; zw unused.
     flags: vec4<u32>,
 }
 
@@ -204,42 +211,46 @@ fn distort(x: f32, y: f32) -> Distorted {
 }
 
 // Undistorted normalised (x, y) and ∂(x, y)/∂(u, v) (row-major vec4), or
-// ok = false (no convergence, the rational model's pole, a fold of the lens).
+// ok = false (no convergence, the rational model's pole, a fold of the lens,
+// no point on the lens's branch).
 struct Undistorted {
     xy: vec2<f32>,
     jac: vec4<f32>,
     ok: bool,
 }
 
-fn undistort(u: f32, v: f32) -> Undistorted {
+// Halvings of a Newton step that would leave the branch before giving up
+// (the core's UNDISTORT_BACKTRACK_MAX, to f32's 24 bits).
+const BACKTRACK_MAX: i32 = 30;
+// Steps of the radial solve (the core's `Lens::radial_start`).
+const RADIAL_MAX_ITER: i32 = 60;
+
+// True when undistorted (x, y) is on the lens's branch (the core's
+// `Branch::contains`).
+fn on_branch(x: f32, y: f32) -> bool {
+    return x * x + y * y < cam.branch.x;
+}
+
+// Newton on the forward model from (x0, y0) for distorted (xd, yd), every
+// iterate on the branch (a step that would leave it is halved until it does
+// not, as in the core's `Lens::newton`); `a` = ∂(x_d, y_d)/∂(u, v).
+fn newton(x0: f32, y0: f32, xd: f32, yd: f32, a: vec4<f32>) -> Undistorted {
+    let fail = Undistorted(vec2<f32>(0.0, 0.0), a, false);
+    if (!on_branch(x0, y0)) {
+        return fail;
+    }
     let fx = cam.intrinsics.x;
     let fy = cam.intrinsics.y;
     let skew = cam.intrinsics2.x;
-    let yd = ((v - cam.intrinsics.w) - cam.intrinsics2.z) / fy;
-    let xd = ((u - cam.intrinsics.z) - cam.intrinsics2.y - skew * yd) / fx;
-    // ∂(x_d, y_d)/∂(u, v) of the affine part of K⁻¹.
-    let a = vec4<f32>(1.0 / fx, -skew / (fx * fy), 0.0, 1.0 / fy);
-    if (cam.flags.x == 0u) {
-        return Undistorted(vec2<f32>(xd, yd), a, true);
-    }
     let tol = cam.intrinsics2.w;
-    // The core's start (`Lens::undistort`), so both converge from the same
-    // point: one fixed-point step of the radial polynomial,
-    // x ≈ x_d / (1 + k1 r_d² + k2 r_d⁴ + k3 r_d⁶), when that factor is tame.
-    let rd2 = xd * xd + yd * yd;
-    let q0 = 1.0 + rd2 * (cam.dist_a.x + rd2 * (cam.dist_a.y + rd2 * cam.dist_b.x));
-    var x = xd;
-    var y = yd;
-    if (q0 > 0.5 && q0 < 2.0) {
-        x = xd / q0;
-        y = yd / q0;
-    }
+    var x = x0;
+    var y = y0;
     for (var i = 0u; i < cam.dims.w; i = i + 1u) {
         let f = distort(x, y);
         let j = f.j;
         let det = j.x * j.w - j.y * j.z;
         if (f.pd.z <= 0.0 || !(det > 0.0)) {
-            break;
+            return fail;
         }
         let ex = f.pd.x - xd;
         let ey = f.pd.y - yd;
@@ -257,12 +268,123 @@ fn undistort(u: f32, v: f32) -> Undistorted {
                 inv.z * a.x + inv.w * a.z,
                 inv.z * a.y + inv.w * a.w,
             );
-            return Undistorted(vec2<f32>(x - dx, y - dy), jac, true);
+            var last = vec2<f32>(x - dx, y - dy);
+            if (!on_branch(last.x, last.y)) {
+                last = vec2<f32>(x, y);
+            }
+            return Undistorted(last, jac, true);
         }
-        x = x - dx;
-        y = y - dy;
+        var t = 1.0;
+        var nx = x - dx;
+        var ny = y - dy;
+        var halvings = 0;
+        while (!on_branch(nx, ny)) {
+            if (halvings == BACKTRACK_MAX) {
+                return fail;
+            }
+            halvings = halvings + 1;
+            t = 0.5 * t;
+            nx = x - t * dx;
+            ny = y - t * dy;
+        }
+        x = nx;
+        y = ny;
     }
-    return Undistorted(vec2<f32>(0.0, 0.0), a, false);
+    return fail;
+}
+
+// The radial part's r_d(r) = r N(r²)/D(r²) and dr_d/dr.
+fn radial(r: f32) -> vec2<f32> {
+    let k1 = cam.dist_a.x;
+    let k2 = cam.dist_a.y;
+    let k3 = cam.dist_b.x;
+    let k4 = cam.dist_b.y;
+    let k5 = cam.dist_b.z;
+    let k6 = cam.dist_b.w;
+    let s = r * r;
+    let num = 1.0 + s * (k1 + s * (k2 + s * k3));
+    let den = 1.0 + s * (k4 + s * (k5 + s * k6));
+    let dnum = k1 + s * (2.0 * k2 + 3.0 * s * k3);
+    let dden = k4 + s * (2.0 * k5 + 3.0 * s * k6);
+    return vec2<f32>(r * num / den, num / den + 2.0 * s * (dnum * den - num * dden) / (den * den));
+}
+
+// The core's `Lens::radial_start`: r on the branch with r_d(r) = |(x_d, y_d)|
+// by Newton kept inside a bracket (bisecting where a step leaves it), and
+// (x, y) = (x_d, y_d) r / r_d; z = 1 when found, else 0.
+fn radial_start(xd: f32, yd: f32) -> vec3<f32> {
+    let rd = sqrt(xd * xd + yd * yd);
+    if (rd == 0.0) {
+        return vec3<f32>(0.0, 0.0, 1.0);
+    }
+    var hi = 1.0;
+    if (cam.branch.x < 3.0e38) {
+        hi = sqrt(cam.branch.x);
+    } else {
+        hi = max(rd, 1.0);
+        for (var k = 0; k < 64 && !(radial(hi).x > rd); k = k + 1) {
+            hi = 2.0 * hi;
+        }
+    }
+    if (!(radial(hi).x > rd)) {
+        return vec3<f32>(0.0, 0.0, 0.0);
+    }
+    var lo = 0.0;
+    let tol = 0.25 * cam.intrinsics2.w / max(cam.intrinsics.x, cam.intrinsics.y);
+    var r = select(0.5 * hi, rd, rd < hi);
+    for (var i = 0; i < RADIAL_MAX_ITER; i = i + 1) {
+        let f = radial(r);
+        let g = f.x - rd;
+        if (abs(g) <= tol || !(hi > lo)) {
+            break;
+        }
+        if (g < 0.0) {
+            lo = r;
+        } else {
+            hi = r;
+        }
+        let next = r - g / f.y;
+        r = select(0.5 * (lo + hi), next, next > lo && next < hi);
+    }
+    return vec3<f32>(xd * (r / rd), yd * (r / rd), 1.0);
+}
+
+fn undistort(u: f32, v: f32) -> Undistorted {
+    let fx = cam.intrinsics.x;
+    let fy = cam.intrinsics.y;
+    let skew = cam.intrinsics2.x;
+    let yd = ((v - cam.intrinsics.w) - cam.intrinsics2.z) / fy;
+    let xd = ((u - cam.intrinsics.z) - cam.intrinsics2.y - skew * yd) / fx;
+    // ∂(x_d, y_d)/∂(u, v) of the affine part of K⁻¹.
+    let a = vec4<f32>(1.0 / fx, -skew / (fx * fy), 0.0, 1.0 / fy);
+    if (cam.flags.x == 0u) {
+        return Undistorted(vec2<f32>(xd, yd), a, true);
+    }
+    let rd2 = xd * xd + yd * yd;
+    // Past the fold's image circle a radial lens has no point on the branch.
+    if (cam.flags.y == 1u && !(rd2 < cam.branch.y)) {
+        return Undistorted(vec2<f32>(0.0, 0.0), a, false);
+    }
+    // The core's start (`Lens::undistort`), so both converge from the same
+    // point: one fixed-point step of the radial polynomial,
+    // x ≈ x_d / (1 + k1 r_d² + k2 r_d⁴ + k3 r_d⁶), when that factor is tame.
+    let q0 = 1.0 + rd2 * (cam.dist_a.x + rd2 * (cam.dist_a.y + rd2 * cam.dist_b.x));
+    var x = xd;
+    var y = yd;
+    if (q0 > 0.5 && q0 < 2.0) {
+        x = xd / q0;
+        y = yd / q0;
+    }
+    let first = newton(x, y, xd, yd, a);
+    if (first.ok) {
+        return first;
+    }
+    // Then, as the core does, from the radial solve.
+    let start = radial_start(xd, yd);
+    if (start.z == 0.0) {
+        return first;
+    }
+    return newton(start.x, start.y, xd, yd, a);
 }
 
 // ---------------------------------------------------------------------------

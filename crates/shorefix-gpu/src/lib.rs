@@ -660,7 +660,7 @@ mod tests {
                 .unwrap_or_else(|| panic!("struct {name} in lut.wgsl"))
         };
         for (name, size, fields) in [
-            ("Camera", core::mem::size_of::<CameraUniform>(), 20),
+            ("Camera", core::mem::size_of::<CameraUniform>(), 21),
             ("Tile", core::mem::size_of::<TileUniform>(), 1),
         ] {
             let (handle, ty) = find(name);

@@ -15,6 +15,7 @@
 //!
 //! | field | from |
 //! |---|---|
+//! | `branch` | [`Camera::branch`]: the disc of the undistorted plane the lens is inverted on (r_f², r_d(r_f)²) |
 //! | `rot_*` | Mᶠᵀ · [`Camera::rotation`] (camera → frame, columns x, y, z) |
 //! | `centre` | [`Enu::to_local`](shorefix_core::Enu::to_local)([`Camera::centre`]), κ = [`Camera::kappa`] |
 //! | `up` | Mᶠᵀ · [`Camera::up`] |
@@ -79,6 +80,9 @@ pub struct CameraUniform {
     pub dist_a: [f32; 4],
     /// k3, k4, k5, k6.
     pub dist_b: [f32; 4],
+    /// The lens's branch ([`Camera::branch`]): r_f², r_d(r_f)² (normalised,
+    /// [`f32::MAX`] for an unbounded one), z, w unused.
+    pub branch: [f32; 4],
     /// Camera x axis in frame ENU.
     pub rot_x: [f32; 4],
     /// Camera y axis in frame ENU.
@@ -110,7 +114,8 @@ pub struct CameraUniform {
     pub origin_deg: [f32; 4],
     /// width, height, surface model, undistortion step limit.
     pub dims: [u32; 4],
-    /// x: 1 when the lens has distortion.
+    /// x: 1 when the lens has distortion; y: 1 when it has no tangential
+    /// terms (a pixel past r_d(r_f) then has no point on the branch).
     pub flags: [u32; 4],
 }
 
@@ -149,6 +154,15 @@ impl CameraUniform {
         let (cx_hi, cx_lo) = split(lens.cx);
         let (cy_hi, cy_lo) = split(lens.cy);
         let k = lens.distortion.0;
+        let branch = camera.branch();
+        // f32::MAX for "unbounded": every f32 r² compares below it.
+        let bound = |x: f64| {
+            if x < f64::from(f32::MAX) {
+                x as f32
+            } else {
+                f32::MAX
+            }
+        };
 
         let rot = mt * camera.rotation();
         let c = frame.to_local(camera.centre());
@@ -203,6 +217,7 @@ impl CameraUniform {
             intrinsics2: [lens.skew as f32, cx_lo, cy_lo, UNDISTORT_TOL_PX],
             dist_a: [k[0] as f32, k[1] as f32, k[2] as f32, k[3] as f32],
             dist_b: [k[4] as f32, k[5] as f32, k[6] as f32, k[7] as f32],
+            branch: [bound(branch.r2_max), bound(branch.rd2_max), 0.0, 0.0],
             rot_x: v4(rot.x_axis, 0.0),
             rot_y: v4(rot.y_axis, 0.0),
             rot_z: v4(rot.z_axis, 0.0),
@@ -223,7 +238,12 @@ impl CameraUniform {
                 model,
                 shorefix_core::lens::UNDISTORT_MAX_ITER as u32,
             ],
-            flags: [u32::from(!lens.distortion.is_none()), 0, 0, 0],
+            flags: [
+                u32::from(!lens.distortion.is_none()),
+                u32::from(lens.distortion.is_radial()),
+                0,
+                0,
+            ],
         }
     }
 }
@@ -234,8 +254,8 @@ mod tests {
 
     #[test]
     fn layout_is_vec4_packed() {
-        // 20 fields of 16 bytes, no padding: the WGSL struct's size.
-        assert_eq!(core::mem::size_of::<CameraUniform>(), 20 * 16);
+        // 21 fields of 16 bytes, no padding: the WGSL struct's size.
+        assert_eq!(core::mem::size_of::<CameraUniform>(), 21 * 16);
         assert_eq!(core::mem::size_of::<TileUniform>(), 16);
     }
 
