@@ -255,10 +255,22 @@ pub(crate) fn pixel_count(width: u32, height: u32) -> Result<usize, LutError> {
             "map size {width}x{height}: width and height must be at least 1"
         )));
     }
-    (width as usize)
-        .checked_mul(height as usize)
-        .ok_or_else(|| LutError::Size(format!("map size {width}x{height} is too large")))
+    let n = u64::from(width) * u64::from(height);
+    if n > MAX_MAP_PIXELS {
+        return Err(LutError::Size(format!(
+            "camera.width: a {width} x {height} map has {n} pixels, more than a map may have \
+             ({MAX_MAP_PIXELS}, 16384 x 16384)"
+        )));
+    }
+    usize::try_from(n)
+        .map_err(|_| LutError::Size(format!("map size {width}x{height} is too large")))
 }
+
+/// Most pixels a lookup map may have: 16384 × 16384. Its seven f32
+/// channels are 7.5 GB in memory (the GPU backend and the uncompressed
+/// files hold the whole map), 9.7 GB with the two uncertainty channels, so
+/// every map made can be opened within the readers' decoded-size bound.
+pub const MAX_MAP_PIXELS: u64 = 1 << 28;
 
 /// Every slice holds exactly `n` values, else an error naming the channel.
 pub(crate) fn check_slices(slices: &[&[f32]; 7], n: usize) -> Result<(), LutError> {

@@ -117,7 +117,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     if matches!(g, Generator::Cpu) && sigmas.is_none() {
         return run_cpu_one_pass(&args, &camera, &toml_text, &bar);
     }
-    let mut channels = Channels::for_camera(&camera);
+    let mut channels = Channels::new(camera.lens().width, camera.lens().height)?;
     bar.set_message("computing");
     let start = Instant::now();
     g.fill(&camera, &mut channels, &bar)?;
