@@ -5,6 +5,7 @@
 //! status is still a success), 1 on a usage or input error with one line on
 //! stderr naming what is wrong.
 
+use std::io::Write as _;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -47,16 +48,27 @@ impl<E: std::fmt::Display> From<E> for CliError {
 }
 
 fn main() -> ExitCode {
+    // Temporaries are removed on SIGINT, SIGTERM and SIGHUP (docs/files.md).
+    if let Err(e) = shorefix_io::install_signal_cleanup() {
+        output::warn(&e.0);
+        return ExitCode::from(1);
+    }
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
             use clap::error::ErrorKind;
             if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
-                print!("{e}");
-                return ExitCode::SUCCESS;
+                return match output::emit(&e.render().to_string()) {
+                    Ok(()) => ExitCode::SUCCESS,
+                    Err(CliError(msg)) => {
+                        output::warn(&msg);
+                        ExitCode::from(1)
+                    }
+                };
             }
             if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                eprint!("{e}");
+                let mut err = std::io::stderr().lock();
+                let _ = write!(err, "{}", e.render()).and_then(|()| err.flush());
                 return ExitCode::from(1);
             }
             // clap's message up to its usage block, as one line.
@@ -67,7 +79,7 @@ fn main() -> ExitCode {
                 .take_while(|l| !l.starts_with("Usage:"))
                 .filter(|l| !l.is_empty())
                 .collect();
-            eprintln!("shorefix: {}", line.join(" ").trim_start_matches("error: "));
+            output::warn(line.join(" ").trim_start_matches("error: "));
             return ExitCode::from(1);
         }
     };
@@ -81,7 +93,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(CliError(msg)) => {
-            eprintln!("shorefix: {}", msg.replace('\n', " "));
+            output::warn(&msg.replace('\n', " "));
             ExitCode::from(1)
         }
     }

@@ -113,14 +113,31 @@ impl ProjectLine {
     }
 }
 
-fn emit(text: &str) -> Result<(), CliError> {
+/// Writes `text` to stdout: a closed pipe (`| head`, `| true`) ends quietly,
+/// any other failure (a full device) is an error naming stdout. Every
+/// stdout write of the command line goes through here: `print!` would
+/// panic.
+pub fn emit(text: &str) -> Result<(), CliError> {
     let mut out = std::io::stdout().lock();
     match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
         Ok(()) => Ok(()),
-        // A closed pipe (`| head`) is not an error of ours.
+        // A closed pipe is not an error of ours.
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
         Err(e) => Err(CliError(format!("stdout: {e}"))),
     }
+}
+
+/// [`emit`] of one line (a newline added).
+pub fn emit_line(line: &str) -> Result<(), CliError> {
+    emit(&format!("{line}\n"))
+}
+
+/// Writes `shorefix: MESSAGE` and a newline to stderr; a stderr that cannot
+/// be written (closed, full) is ignored, as there is nowhere left to say so
+/// (`eprintln!` would panic).
+pub fn warn(message: &str) {
+    let mut err = std::io::stderr().lock();
+    let _ = writeln!(err, "shorefix: {message}").and_then(|()| err.flush());
 }
 
 fn json_lines<T: Serialize>(lines: &[T]) -> Result<String, CliError> {

@@ -476,8 +476,10 @@ pub fn load_with_undulation(
 /// height's reference.
 pub fn load_parsed(path: &Path) -> Result<(Camera, String, Parsed), FileError> {
     let in_file = |e: FileError| FileError(format!("{}: {e}", path.display()));
-    let text =
-        std::fs::read_to_string(path).map_err(|e| FileError(format!("{}: {e}", path.display())))?;
+    // Capped (shorefix_io::CAMERA_FILE_CAP), so a pipe or a device such as
+    // /dev/zero is an error rather than the end of the memory.
+    let text = shorefix_io::read_text_capped(path, shorefix_io::CAMERA_FILE_CAP, "camera file")
+        .map_err(|e| FileError(e.0))?;
     let parsed = parse_file(&text, path.parent()).map_err(in_file)?;
     let camera = Camera::new(&parsed.config).map_err(|e| in_file(FileError(e.to_string())))?;
     Ok((camera, text, parsed))

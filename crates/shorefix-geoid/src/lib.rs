@@ -35,6 +35,13 @@ impl fmt::Display for GeoidError {
 }
 impl std::error::Error for GeoidError {}
 
+/// Reads a whole grid file, at most [`shorefix_io::GEOID_GRID_CAP`] bytes
+/// (a larger file is refused before it is read).
+fn read_grid(path: &Path) -> Result<Vec<u8>, GeoidError> {
+    shorefix_io::read_capped(path, shorefix_io::GEOID_GRID_CAP, "geoid grid")
+        .map_err(|e| GeoidError(e.0))
+}
+
 /// GTX's no-data marker.
 const NODATA: f32 = -88.8888;
 /// Tolerance of "this grid spans the whole globe in longitude", degrees.
@@ -74,7 +81,7 @@ impl Grid {
 
     fn open_gtx(path: &Path) -> Result<Self, GeoidError> {
         let bad = |what: &str| GeoidError(format!("{}: {what}", path.display()));
-        let bytes = std::fs::read(path).map_err(|e| bad(&e.to_string()))?;
+        let bytes = read_grid(path)?;
         let f64_at = |i: usize| -> Result<f64, GeoidError> {
             let b = bytes.get(i..i + 8).ok_or_else(|| bad("truncated header"))?;
             let mut a = [0u8; 8];
@@ -99,7 +106,15 @@ impl Grid {
             return Err(bad("invalid GTX header"));
         }
         let (rows, cols) = (rows as usize, cols as usize);
-        let expected = 40 + rows * cols * 4;
+        let expected = rows
+            .checked_mul(cols)
+            .and_then(|n| n.checked_mul(4))
+            .and_then(|n| n.checked_add(40));
+        let Some(expected) = expected else {
+            return Err(bad(&format!(
+                "invalid GTX header: {rows} x {cols} nodes is more than a file holds"
+            )));
+        };
         if bytes.len() != expected {
             return Err(bad(&format!(
                 "size {} bytes, header says {expected}",
@@ -154,8 +169,8 @@ impl Grid {
         use tiff::decoder::{Decoder, DecodingResult};
         use tiff::tags::Tag;
         let bad = |what: String| GeoidError(format!("{}: {what}", path.display()));
-        let file = std::fs::File::open(path).map_err(|e| bad(e.to_string()))?;
-        let mut dec = Decoder::new(std::io::BufReader::new(file))
+        let bytes = read_grid(path)?;
+        let mut dec = Decoder::new(std::io::Cursor::new(bytes))
             .map_err(|e| bad(format!("not a TIFF: {e}")))?;
         let (cols, rows) = dec.dimensions().map_err(|e| bad(e.to_string()))?;
         let (cols, rows) = (cols as usize, rows as usize);

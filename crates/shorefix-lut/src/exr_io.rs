@@ -462,43 +462,21 @@ pub fn write_cpu_exr(
 /// How often a map being written is pushed to the disk ([`write_atomic`]).
 const WRITEBACK_EVERY: std::time::Duration = std::time::Duration::from_millis(100);
 
-/// Runs `body` on a buffered temporary file beside `path`, then fsyncs and
-/// renames it to `path`. On any error the temporary file is removed (the
-/// `tempfile` guard deletes it on drop) and `path` is not touched.
+/// Runs `body` on a buffered, seekable file and puts it in place at `path`
+/// ([`shorefix_io::Output`]: a random exclusive temporary beside the target
+/// — beside the file a symlink names — fsynced and renamed over it, the
+/// folder fsynced; a character device or FIFO written into from an unnamed
+/// spool). On any error the temporary is removed and `path` is not touched.
 pub(crate) fn write_atomic(
     path: &Path,
     body: impl FnOnce(&mut BufWriter<&mut File>) -> Result<(), LutError>,
 ) -> Result<(), LutError> {
-    let io =
-        |what: &str, e: std::io::Error| LutError::Io(format!("{}: {what}: {e}", path.display()));
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let name = path
-        .file_name()
-        .ok_or_else(|| LutError::Io(format!("{}: not a file path", path.display())))?;
-    let mut tmp = tempfile::Builder::new()
-        .prefix(&format!(".{}.", name.to_string_lossy()))
-        .suffix(".tmp")
-        .tempfile_in(dir)
-        .map_err(|e| io("cannot create a temporary file in its directory", e))?;
-    // tempfile creates 0600; a map is an ordinary file: keep the mode of the
-    // file it replaces, else rw-r--r--.
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let mode = std::fs::metadata(path)
-            .map(|m| m.permissions().mode() & 0o7777)
-            .unwrap_or(0o644);
-        tmp.as_file()
-            .set_permissions(std::fs::Permissions::from_mode(mode))
-            .map_err(|e| io("setting permissions", e))?;
-    }
+    let io = |e: shorefix_io::Error| LutError::Io(e.0);
+    let mut out = shorefix_io::Output::create(path).map_err(io)?;
     // While the body writes, a second handle pushes what is written so far
     // to the disk every WRITEBACK_EVERY, so that the closing fsync finds
     // little left to do (its errors are the closing fsync's to report).
-    let early = tmp.as_file().try_clone().ok();
+    let early = out.file().try_clone().ok();
     let (stop, stopped) = std::sync::mpsc::channel::<()>();
     let writeback = early.map(|f| {
         std::thread::spawn(move || {
@@ -510,24 +488,17 @@ pub(crate) fn write_atomic(
         })
     });
     let written = (|| {
-        let mut w = BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
+        let mut w = BufWriter::with_capacity(1 << 20, out.file_mut());
         body(&mut w)?;
-        w.flush().map_err(|e| io("writing", e))
+        w.flush()
+            .map_err(|e| LutError::Io(format!("{}: writing: {e}", path.display())))
     })();
     drop(stop);
     if let Some(t) = writeback {
         let _ = t.join();
     }
     written?;
-    tmp.as_file().sync_all().map_err(|e| io("fsync", e))?;
-    tmp.persist(path)
-        .map_err(|e| io("renaming into place", e.error))?;
-    // Make the rename itself durable; not possible everywhere (e.g. Windows
-    // cannot open a directory), and the map is complete either way.
-    if let Ok(d) = File::open(dir) {
-        let _ = d.sync_all();
-    }
-    Ok(())
+    out.commit().map_err(io)
 }
 
 /// Encodes the map into `w` (any seekable writer): exr writes the header,

@@ -14,9 +14,10 @@
 //! from the calibration; `sigma_px` = s₀ × the RMS of the points' σ (the pixel
 //! σ the residuals show); `sigma_water` and an unfreed `sigma_camera_h` kept
 //! from the input's `[uncertainty]` table, else 0. Written atomically (a
-//! temporary file in the same folder, then renamed).
+//! temporary file in the same folder, then renamed; `docs/files.md`). The
+//! output may be the input camera file (calibration in place), never the
+//! points file.
 
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
@@ -61,30 +62,9 @@ pub struct Args {
 /// Reads a points file (see the module docs); errors name the file, the row
 /// and the column.
 pub fn read_points(path: &Path) -> Result<Points, CliError> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| CliError(format!("{}: {e}", path.display())))?;
+    let text = shorefix_io::read_text_capped(path, shorefix_io::POINTS_FILE_CAP, "points file")
+        .map_err(|e| CliError(e.0))?;
     parse_points(&text).map_err(|e| CliError(format!("{}: {e}", path.display())))
-}
-
-/// Writes `bytes` to `path` atomically: a temporary file beside it, flushed
-/// to disk, then renamed over `path`.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    let name = path
-        .file_name()
-        .ok_or_else(|| CliError(format!("{}: not a file name", path.display())))?;
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = std::fs::File::create(&tmp)
-        .and_then(|mut f| f.write_all(bytes).and_then(|()| f.sync_all()))
-        .and_then(|()| std::fs::rename(&tmp, path));
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(CliError(format!("{}: {e}", path.display())));
-    }
-    Ok(())
 }
 
 #[derive(Serialize)]
@@ -135,7 +115,12 @@ struct SummaryJson {
 
 /// Runs `calibrate`.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let (camera, text) = super::load_camera(&args.camera)?;
+    let (camera, text, parsed) = super::load_camera_parsed(&args.camera)?;
+    // The camera file may be calibrated in place; the points are survey
+    // data and never replaced.
+    let mut inputs = vec![("points file", args.points.as_path())];
+    inputs.extend(super::grid_input(&parsed).map(|g| ("geoid grid", g)));
+    super::check_output(&args.output, &inputs)?;
     let input_sigmas = shorefix_config::uncertainty(&text)
         .map_err(|e| CliError(format!("{}: {e}", args.camera.display())))?;
     let pts = read_points(&args.points)?;
@@ -243,7 +228,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let toml = shorefix_config::to_toml(&cal.config, Some(&sigmas), &comment);
     // The file must load as what was solved.
     shorefix_config::load_str(&toml).map_err(|e| CliError(format!("internal: {e}")))?;
-    write_atomic(&args.output, toml.as_bytes())?;
+    shorefix_io::write_file(&args.output, toml.as_bytes()).map_err(|e| CliError(e.0))?;
 
     let kinds = pts
         .control
@@ -343,14 +328,5 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
         text.push_str(&format!("\nwrote {out}\n"));
     }
-    let mut stdout = std::io::stdout().lock();
-    match stdout
-        .write_all(text.as_bytes())
-        .and_then(|()| stdout.flush())
-    {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
-            Err(CliError(format!("stdout: {e}")))
-        }
-        _ => Ok(()),
-    }
+    crate::output::emit(&text)
 }

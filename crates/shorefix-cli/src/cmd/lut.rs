@@ -88,6 +88,14 @@ pub struct Args {
     pub uncertainty: bool,
 }
 
+/// Refuses an output that cannot be written or is an input (the camera
+/// file, its geoid grid) before the map is computed.
+fn check_output(args: &Args, parsed: &shorefix_config::Parsed) -> Result<(), CliError> {
+    let mut inputs = vec![("camera file", args.camera.as_path())];
+    inputs.extend(super::grid_input(parsed).map(|g| ("geoid grid", g)));
+    super::check_output(&args.output, &inputs)
+}
+
 /// Runs `lut`.
 pub fn run(args: Args) -> Result<(), CliError> {
     if let Some(levels) = args.water_levels.as_deref() {
@@ -99,7 +107,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
         return run_levels(&args, levels);
     }
-    let (camera, toml_text) = super::load_camera(&args.camera)?;
+    let (camera, toml_text, parsed) = super::load_camera_parsed(&args.camera)?;
+    check_output(&args, &parsed)?;
     let sigmas = if args.uncertainty {
         let s = shorefix_config::uncertainty(&toml_text)
             .map_err(|e| CliError(format!("--uncertainty: {}: {e}", args.camera.display())))?;
@@ -143,7 +152,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     bar.finish_and_clear();
     let write_time = write_start.elapsed();
 
-    println!(
+    crate::output::emit_line(&format!(
         "{}, {} backend{}, compute {}, write {} ({}), total {}",
         map_summary(
             &args.output,
@@ -161,8 +170,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         secs(write_time),
         args.compression,
         secs(start.elapsed()),
-    );
-    Ok(())
+    ))
 }
 
 /// The CPU backend's map without uncertainty channels: computed and written
@@ -184,13 +192,12 @@ fn run_cpu_one_pass(
     )?;
     bar.finish_and_clear();
     let lens = camera.lens();
-    println!(
+    crate::output::emit_line(&format!(
         "{}, cpu backend, compute + write in one pass ({}), total {}",
         map_summary(&args.output, lens.width, lens.height, &s),
         args.compression,
         secs(start.elapsed()),
-    );
-    Ok(())
+    ))
 }
 
 /// "MAP: W×H = N pixels, V % valid, range LO … HI m" of a summary line.
@@ -243,14 +250,14 @@ impl Generator {
     /// `auto`).
     fn choose(backend: Backend) -> Result<Self, CliError> {
         let cpu = |why: &str| {
-            eprintln!(
-                "shorefix: backend: cpu ({} threads){why}",
+            crate::output::warn(&format!(
+                "backend: cpu ({} threads){why}",
                 rayon::current_num_threads()
-            );
+            ));
             Generator::Cpu
         };
         let gpu = |g: shorefix_gpu::GpuGenerator| {
-            eprintln!("shorefix: backend: gpu ({})", g.adapter_name());
+            crate::output::warn(&format!("backend: gpu ({})", g.adapter_name()));
             Generator::Gpu(Box::new(g))
         };
         match backend {
@@ -358,6 +365,7 @@ fn parse_levels(
 /// `lut --water-levels`: one part per level.
 fn run_levels(args: &Args, list: &str) -> Result<(), CliError> {
     let (camera, toml_text, parsed) = super::load_camera_parsed(&args.camera)?;
+    check_output(args, &parsed)?;
     let reference = parsed.surface_reference;
     let undulation = parsed.undulation;
     let levels = parse_levels(
@@ -397,11 +405,8 @@ fn run_levels(args: &Args, list: &str) -> Result<(), CliError> {
         &mut |_| {},
     )?;
     bar.finish_and_clear();
-    for l in &lines {
-        println!("{l}");
-    }
     let lens = camera.lens();
-    println!(
+    lines.push(format!(
         "{}: {} levels, {}x{} = {pixels} pixels each, {} backend, {}, total {}",
         args.output.display(),
         levels.len(),
@@ -410,6 +415,6 @@ fn run_levels(args: &Args, list: &str) -> Result<(), CliError> {
         g.name(),
         args.compression,
         secs(start.elapsed()),
-    );
-    Ok(())
+    ));
+    crate::output::emit(&(lines.join("\n") + "\n"))
 }

@@ -28,10 +28,34 @@ pub fn load_camera_parsed(
         grid: Some(grid),
     }) = &parsed.undulation
     {
-        eprintln!(
-            "shorefix: geoid undulation N = {n_m:.4} m at the camera, from {}",
+        crate::output::warn(&format!(
+            "geoid undulation N = {n_m:.4} m at the camera, from {}",
             grid.display()
-        );
+        ));
     }
     Ok((camera, text, parsed))
+}
+
+/// Checks `-o` before anything is computed: a folder, a socket, a block
+/// device or a dangling symlink is refused ([`shorefix_io::destination`]),
+/// and so is the same file (device and inode, so also through a symlink or
+/// a hard link) as any `(what, path)` of `inputs` ("camera file",
+/// `--frame`, …); the error names both.
+pub fn check_output(output: &Path, inputs: &[(&str, &Path)]) -> Result<(), CliError> {
+    shorefix_io::destination(output).map_err(|e| CliError(format!("-o {e}")))?;
+    for (what, input) in inputs {
+        if shorefix_io::same_file(output, input) {
+            return Err(CliError(format!(
+                "-o {}: is the same file as the {what} {} (an output never replaces an input)",
+                output.display(),
+                input.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The geoid grid a camera file read, as an input not to overwrite.
+pub fn grid_input(parsed: &shorefix_config::Parsed) -> Option<&Path> {
+    parsed.undulation.as_ref()?.grid.as_deref()
 }

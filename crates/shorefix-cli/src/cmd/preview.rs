@@ -307,7 +307,12 @@ fn coord(x: f64, step: f64, pos: char, neg: char) -> String {
 
 /// Runs `preview`.
 pub fn run(args: Args) -> Result<(), CliError> {
-    let (cam, _) = super::load_camera(&args.camera)?;
+    let (cam, _, parsed) = super::load_camera_parsed(&args.camera)?;
+    let mut inputs = vec![("camera file", args.camera.as_path())];
+    inputs.extend(args.frame.as_deref().map(|f| ("--frame image", f)));
+    inputs.extend(args.points.as_deref().map(|p| ("--points file", p)));
+    inputs.extend(super::grid_input(&parsed).map(|g| ("geoid grid", g)));
+    super::check_output(&args.output, &inputs)?;
     if let Some(g) = args.graticule {
         if !(g.is_finite() && g > 0.0) {
             return Err(CliError(format!(
@@ -335,9 +340,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
 
     let mut img = match &args.frame {
         Some(path) => {
-            let frame = image::open(path)
-                .map_err(|e| CliError(format!("--frame {}: {e}", path.display())))?
-                .to_rgb8();
+            let frame = read_frame(path)?;
             if frame.dimensions() != (w, h) {
                 return Err(CliError(format!(
                     "--frame {}: the image is {}x{}, the camera is {w}x{h}",
@@ -606,13 +609,24 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let mut png = Vec::new();
     img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
         .map_err(|e| CliError(format!("PNG: {e}")))?;
-    super::calibrate::write_atomic(&args.output, &png)?;
-    println!(
+    shorefix_io::write_file(&args.output, &png).map_err(|e| CliError(e.0))?;
+    crate::output::emit_line(&format!(
         "wrote {} ({w}x{h}): {}",
         args.output.display(),
         summary.join("; ")
-    );
-    Ok(())
+    ))
+}
+
+/// Reads the `--frame` image (PNG or JPEG) whole, at most
+/// [`shorefix_io::FRAME_CAP`] bytes, and decodes it to RGB.
+fn read_frame(path: &std::path::Path) -> Result<RgbImage, CliError> {
+    let bad = |e: &dyn std::fmt::Display| CliError(format!("--frame {}: {e}", path.display()));
+    let bytes = shorefix_io::read_capped(path, shorefix_io::FRAME_CAP, "frame")
+        .map_err(|e| CliError(format!("--frame {e}")))?;
+    let reader = image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|e| bad(&e))?;
+    Ok(reader.decode().map_err(|e| bad(&e))?.to_rgb8())
 }
 
 /// The lat/lon bounds of the located samples within `cap` metres of the nadir.
