@@ -443,3 +443,74 @@ fn text(p: *const c_char) -> String {
     // SAFETY: sf_status_str returns a static NUL-terminated string.
     unsafe { CStr::from_ptr(p) }.to_str().unwrap().to_owned()
 }
+
+/// One OpenEXR attribute: name, type name, size, bytes.
+fn attr(out: &mut Vec<u8>, name: &str, ty: &str, data: &[u8]) {
+    out.extend_from_slice(name.as_bytes());
+    out.push(0);
+    out.extend_from_slice(ty.as_bytes());
+    out.push(0);
+    out.extend_from_slice(&(data.len() as i32).to_le_bytes());
+    out.extend_from_slice(data);
+}
+
+/// The review's 1 180-byte map: a ZIP scanline header declaring 100 000 ×
+/// 100 000 pixels of the seven channels, its camera of that size, and no
+/// pixel data. Opening it used to make the EXR reader allocate tens of
+/// gigabytes and abort the calling program.
+#[test]
+fn a_header_declaring_a_huge_map_is_a_size_status_not_an_abort() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let camera = std::fs::read_to_string(root.join("examples/cameras/gdynia.toml"))
+        .unwrap()
+        .replace("width = 1920", "width = 100000")
+        .replace("height = 1080", "height = 100000");
+    let mut names = [
+        "lat",
+        "lon",
+        "east",
+        "north",
+        "range",
+        "footprint_along",
+        "footprint_cross",
+    ];
+    names.sort_unstable();
+    let mut ch = Vec::new();
+    for n in names {
+        ch.extend_from_slice(n.as_bytes());
+        ch.push(0);
+        for v in [2i32, 0, 1, 1] {
+            ch.extend_from_slice(&v.to_le_bytes());
+        }
+    }
+    ch.push(0);
+    let b: Vec<u8> = [0i32, 0, 99_999, 99_999]
+        .iter()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+    let origin: Vec<u8> = [54.533f64, 18.563, 31.4]
+        .iter()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+    let mut f = vec![0x76, 0x2f, 0x31, 0x01, 2, 0, 0, 0];
+    attr(&mut f, "channels", "chlist", &ch);
+    attr(&mut f, "compression", "compression", &[3]);
+    attr(&mut f, "dataWindow", "box2i", &b);
+    attr(&mut f, "displayWindow", "box2i", &b);
+    attr(&mut f, "lineOrder", "lineOrder", &[0]);
+    attr(&mut f, "pixelAspectRatio", "float", &1f32.to_le_bytes());
+    attr(&mut f, "screenWindowCenter", "v2f", &[0; 8]);
+    attr(&mut f, "screenWindowWidth", "float", &1f32.to_le_bytes());
+    attr(&mut f, "shorefix.version", "string", b"0.1.0");
+    attr(&mut f, "shorefix.camera", "string", camera.as_bytes());
+    attr(&mut f, "shorefix.origin", "v3d", &origin);
+    f.push(0);
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("bomb.exr");
+    std::fs::write(&p, &f).unwrap();
+    let (s, lut, m) = open(&p);
+    assert!(lut.is_null());
+    assert_eq!(s, SfStatus::LutSize, "{m}");
+    assert!(m.contains("bomb.exr") && m.contains("100000x100000"), "{m}");
+    assert!(!m.contains('\n'), "{m}");
+}

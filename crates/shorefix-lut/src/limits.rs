@@ -6,7 +6,7 @@
 //! made, so a short file that declares a huge image is an error, never an
 //! allocation the machine cannot satisfy.
 
-use crate::MapCompression;
+use crate::{LutError, MapCompression};
 
 /// Largest map width and height, pixels: the camera file's own bound on
 /// `camera.width` and `camera.height` (an image wider than any sensor made).
@@ -91,14 +91,15 @@ impl PartShape {
     }
 }
 
-/// Checks the parts' declared shapes against the limits and the file's
-/// length; the message names the file (`p`) and what is too large.
-pub(crate) fn check_declared(p: &str, parts: &[PartShape], file_len: u64) -> Result<(), String> {
+/// Checks the parts' declared shapes against the limits
+/// ([`LutError::Size`]) and the file's length ([`LutError::Format`]: a
+/// truncated file); the message names the file (`p`) and what is wrong.
+pub(crate) fn check_declared(p: &str, parts: &[PartShape], file_len: u64) -> Result<(), LutError> {
     if parts.len() > MAX_MAP_LEVELS {
-        return Err(format!(
+        return Err(LutError::Size(format!(
             "{p}: {} parts, a map has at most {MAX_MAP_LEVELS} (one per water level)",
             parts.len()
-        ));
+        )));
     }
     for (k, s) in parts.iter().enumerate() {
         let part = if parts.len() > 1 {
@@ -107,19 +108,19 @@ pub(crate) fn check_declared(p: &str, parts: &[PartShape], file_len: u64) -> Res
             String::new()
         };
         if s.width > u64::from(MAX_MAP_SIDE) || s.height > u64::from(MAX_MAP_SIDE) {
-            return Err(format!(
+            return Err(LutError::Size(format!(
                 "{p}{part}: map is {}x{} pixels, at most {MAX_MAP_SIDE} each way",
                 s.width, s.height
-            ));
+            )));
         }
     }
     let decoded = parts
         .iter()
         .fold(0u64, |t, s| t.saturating_add(s.decoded_bytes()));
     if decoded > MAX_MAP_DECODED_BYTES {
-        return Err(format!(
+        return Err(LutError::Size(format!(
             "{p}: the map declares {decoded} bytes of samples, at most {MAX_MAP_DECODED_BYTES} (16 GiB) are read"
-        ));
+        )));
     }
     let multipart = parts.len() > 1;
     // The magic number and the version field.
@@ -133,9 +134,9 @@ pub(crate) fn check_declared(p: &str, parts: &[PartShape], file_len: u64) -> Res
                 s.width, s.height, s.channels, s.compression
             )
         });
-        return Err(format!(
+        return Err(LutError::Format(format!(
             "{p}: truncated: the file is {file_len} bytes, its header{s} needs at least {least}"
-        ));
+        )));
     }
     Ok(())
 }
@@ -168,13 +169,15 @@ mod tests {
             lines: 16,
             compression: MapCompression::None,
         };
-        assert!(check_declared("m", &[s], 28_000_000).is_err());
+        let e = check_declared("m", &[s], 28_000_000).expect_err("short");
+        assert!(matches!(e, LutError::Format(_)), "{e:?}");
         assert!(check_declared("m", &[s], 28_100_000).is_ok());
         let big = PartShape {
             width: 100_000,
             ..s
         };
         let e = check_declared("m", &[big], u64::MAX).expect_err("too wide");
-        assert!(e.contains("100000x1000"), "{e}");
+        assert!(matches!(e, LutError::Size(_)), "{e:?}");
+        assert!(e.to_string().contains("100000x1000"), "{e}");
     }
 }

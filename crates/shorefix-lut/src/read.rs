@@ -177,7 +177,7 @@ pub(crate) fn for_each_layer(
         });
         checked.push((h, level, crc));
     }
-    check_declared(&p, &shapes, file_len).map_err(LutError::Size)?;
+    check_declared(&p, &shapes, file_len)?;
 
     let mut reader = Some(reader);
     for (k, (header, level, crc)) in checked.into_iter().enumerate() {

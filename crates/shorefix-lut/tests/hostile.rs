@@ -169,7 +169,13 @@ fn hostile_maps_are_one_line_errors_within_a_memory_limit() {
     );
     // Within every limit, 1.9 GB of samples, but the file is its header.
     let fits = sized(8192, 8192);
-    for (c, name) in [(0u8, "none"), (2, "zips"), (3, "zip"), (4, "piz"), (1, "rle")] {
+    for (c, name) in [
+        (0u8, "none"),
+        (2, "zips"),
+        (3, "zip"),
+        (4, "piz"),
+        (1, "rle"),
+    ] {
         put(
             &format!("short-{name}.exr"),
             &header(&fits, [0, 0, 8191, 8191], &seven(), c),

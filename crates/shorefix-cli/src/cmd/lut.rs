@@ -77,9 +77,9 @@ pub struct Args {
     #[arg(long, default_value_t = MapCompression::Zip)]
     pub compression: MapCompression,
     /// Water levels, metres, comma-separated and strictly increasing: one
-    /// map layer (EXR part) per level. In the camera file's convention for
-    /// the surface: above its `[surface] datum` when the file gives
-    /// `level` + `datum`, else ellipsoidal heights.
+    /// map layer (EXR part) per level, at most 64. In the camera file's
+    /// convention for the surface: above its `[surface] datum` when the file
+    /// gives `level` + `datum`, else ellipsoidal heights.
     #[arg(long, value_name = "L1,L2,…", allow_hyphen_values = true)]
     pub water_levels: Option<String>,
     /// Also write `sigma_along` and `sigma_cross` (metres, 1σ) from the
@@ -329,6 +329,13 @@ fn parse_levels(
     } else {
         0.0
     };
+    let count = list.split(',').count();
+    if count > shorefix_lut::MAX_MAP_LEVELS {
+        return Err(bad(format!(
+            "{count} levels, at most {} (opening a map holds 20 bytes per pixel per level: 166 MB a level at 3840x2160)",
+            shorefix_lut::MAX_MAP_LEVELS
+        )));
+    }
     let mut out: Vec<MapLevel> = Vec::new();
     for tok in list.split(',') {
         let tok = tok.trim();
