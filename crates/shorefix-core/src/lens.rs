@@ -466,7 +466,7 @@ impl Lens {
     /// Pixel → undistorted normalised coordinates on `branch` (the lens's
     /// own, [`Distortion::branch`]): Newton's method on the forward model
     /// until the reprojection error is below [`UNDISTORT_TOL_PX`] in both u
-    /// and v (SPEC §2 item 1), every iterate kept on the branch (a step that
+    /// and v, every iterate kept on the branch (a step that
     /// would leave it is halved until it does not).
     ///
     /// Newton starts from one fixed-point step of the radial polynomial; when
@@ -500,7 +500,7 @@ impl Lens {
     /// * else the cold start of [`Lens::undistort_within`].
     ///
     /// The stopping rule and the branch are [`Lens::undistort_within`]'s, so
-    /// the answer meets the same SPEC §2 tolerance and differs from it only
+    /// the answer meets the same tolerance and differs from it only
     /// below it (≲ 1e-9 px); when a warm start fails (off the branch, a fold,
     /// no convergence) the cold starts are tried before giving up.
     pub fn undistort_scan_within(
