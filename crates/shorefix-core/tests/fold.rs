@@ -350,3 +350,75 @@ fn project_past_the_fold_is_outside_the_image() {
         }
     }
 }
+
+/// With tangential terms (p1, p2) the branch is the radial part's disc:
+/// every located pixel's undistorted point lies on it and reprojects to the
+/// pixel, pixels far past the fold's image have no point, and the row and
+/// lane walks give `locate`'s answer or its status at every pixel.
+#[test]
+fn tangential_terms_keep_to_the_branch() {
+    let c = Case {
+        name: "two turns, tangential",
+        k: [-1.0, 0.4, 0.0021, -0.0013, 0.0, 0.0, 0.0, 0.0],
+        f: 2000.0,
+        turns: 2,
+        fold_in_frame: true,
+    };
+    for model in [SurfaceModel::Plane, SurfaceModel::Ellipsoid] {
+        let cam = Camera::new(&config(&c, model)).expect("valid camera");
+        let branch = *cam.branch();
+        let lens = *cam.lens();
+        let (mut ok, mut none) = (0, 0);
+        for (u, v) in grid() {
+            match (cam.undistort(u, v), cam.locate(u, v)) {
+                (Some(und), Ok(_)) => {
+                    assert!(
+                        branch.contains(und.x, und.y),
+                        "({u}, {v}): {und:?} off the branch"
+                    );
+                    let (pu, pv) = lens.project(und.x, und.y).expect("forward");
+                    assert!((pu - u).abs() < 1e-8 && (pv - v).abs() < 1e-8, "({u}, {v})");
+                    ok += 1;
+                }
+                (None, Err(LocateError::NoConvergence)) => {
+                    let (xd, yd) = ((u - 999.5) / c.f, (v - 499.5) / c.f);
+                    assert!(
+                        xd * xd + yd * yd > 0.98 * branch.rd2_max,
+                        "({u}, {v}) inside the fold's image has no point"
+                    );
+                    none += 1;
+                }
+                other => panic!("({u}, {v}): {other:?}"),
+            }
+        }
+        assert!(ok > 0 && none > 0, "{model:?}: {ok} located, {none} not");
+        let (mut mismatched, mut compared) = (0, 0);
+        for j0 in (0..H - LANES as u32).step_by(61) {
+            let v: [f64; LANES] = std::array::from_fn(|k| f64::from(j0) + k as f64);
+            let mut lane_hints = [ScanHint::default(); LANES];
+            let mut row_hint = ScanHint::default();
+            for i in 0..W {
+                let u = f64::from(i);
+                let lanes = cam.locate_lanes([u; LANES], v, &mut lane_hints);
+                let row = cam.locate_near(u, v[0], &mut row_hint);
+                for (k, got) in lanes.iter().chain([&row]).enumerate() {
+                    let want = cam.locate(u, v[k % LANES]);
+                    compared += 1;
+                    match (got, &want) {
+                        (Ok(a), Ok(b)) => {
+                            let err = (a.east_m - b.east_m).hypot(a.north_m - b.north_m);
+                            assert!(err <= 1e-3, "({u}, {}) path {k}: {err} m", v[k % LANES]);
+                        }
+                        (Err(a), Err(b)) if a == b => {}
+                        _ => {
+                            mismatched += 1;
+                            eprintln!("({u}, {}) path {k}: {got:?} vs {want:?}", v[k % LANES]);
+                        }
+                    }
+                }
+            }
+        }
+        eprintln!("{model:?}: {ok} located, {none} not; walks: {mismatched} of {compared} differ");
+        assert_eq!(mismatched, 0, "{model:?}");
+    }
+}
