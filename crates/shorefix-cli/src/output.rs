@@ -127,9 +127,17 @@ pub fn emit(text: &str) -> Result<(), CliError> {
     }
 }
 
-/// [`emit`] of one line (a newline added).
-pub fn emit_line(line: &str) -> Result<(), CliError> {
-    emit(&format!("{line}\n"))
+/// A writing command's report (summary, residuals): [`emit`], unless the
+/// command's output file *is* stdout (`-o /dev/stdout` into a pipe or a
+/// terminal): then the report goes to stderr, so as not to be mixed into
+/// the file's bytes.
+pub fn emit_report(text: &str, output: &std::path::Path) -> Result<(), CliError> {
+    if shorefix_io::same_file(output, std::path::Path::new("/dev/stdout")) {
+        let mut err = std::io::stderr().lock();
+        let _ = err.write_all(text.as_bytes()).and_then(|()| err.flush());
+        return Ok(());
+    }
+    emit(text)
 }
 
 /// Writes `shorefix: MESSAGE` and a newline to stderr; a stderr that cannot

@@ -500,3 +500,49 @@ fn stdout_on_a_closed_pipe_ends_quietly() {
     }
     assert!(map.is_file() && png.is_file());
 }
+
+#[test]
+fn an_output_to_stdout_gets_the_bytes_alone_and_the_report_goes_to_stderr() {
+    let (_dir, d) = setup();
+    let p = |n: &str| d.join(n).to_string_lossy().into_owned();
+    let bytes = |args: &[&str]| {
+        let out = Command::cargo_bin("shorefix")
+            .expect("binary")
+            .args(args)
+            .output()
+            .expect("runs");
+        let err = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
+        (out.stdout, err)
+    };
+    let (png, err) = bytes(&["preview", &p("cam.toml"), "-o", "/dev/stdout"]);
+    assert!(
+        png.ends_with(b"IEND\xaeB`\x82"),
+        "trailing bytes after the PNG"
+    );
+    assert!(err.contains("wrote /dev/stdout (64x36)"), "{err}");
+    let (toml, err) = bytes(&[
+        "calibrate",
+        &p("gdynia.toml"),
+        &p("points.csv"),
+        "-o",
+        "/dev/stdout",
+    ]);
+    let text = String::from_utf8(toml).expect("utf-8");
+    shorefix_config::load_str(&text).expect("stdout is the camera file alone");
+    assert!(err.contains("wrote /dev/stdout"), "{err}");
+    let (exr, err) = bytes(&[
+        "lut",
+        &p("cam.toml"),
+        "--backend",
+        "cpu",
+        "-o",
+        "/dev/stdout",
+    ]);
+    assert!(exr.starts_with(&[0x76, 0x2f, 0x31, 0x01]));
+    assert!(
+        !String::from_utf8_lossy(&exr).contains("pixels"),
+        "the summary is in the map"
+    );
+    assert!(err.contains("/dev/stdout: 64x36 = 2304 pixels"), "{err}");
+}

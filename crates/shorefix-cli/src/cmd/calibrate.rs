@@ -328,5 +328,5 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
         text.push_str(&format!("\nwrote {out}\n"));
     }
-    crate::output::emit(&text)
+    crate::output::emit_report(&text, &args.output)
 }

@@ -152,25 +152,28 @@ pub fn run(args: Args) -> Result<(), CliError> {
     bar.finish_and_clear();
     let write_time = write_start.elapsed();
 
-    crate::output::emit_line(&format!(
-        "{}, {} backend{}, compute {}, write {} ({}), total {}",
-        map_summary(
-            &args.output,
-            channels.width,
-            channels.height,
-            &channels.stats()
+    crate::output::emit_report(
+        &format!(
+            "{}, {} backend{}, compute {}, write {} ({}), total {}\n",
+            map_summary(
+                &args.output,
+                channels.width,
+                channels.height,
+                &channels.stats()
+            ),
+            used,
+            if sigmas.is_some() {
+                ", sigma_along/sigma_cross on cpu"
+            } else {
+                ""
+            },
+            secs(compute_time),
+            secs(write_time),
+            args.compression,
+            secs(start.elapsed()),
         ),
-        used,
-        if sigmas.is_some() {
-            ", sigma_along/sigma_cross on cpu"
-        } else {
-            ""
-        },
-        secs(compute_time),
-        secs(write_time),
-        args.compression,
-        secs(start.elapsed()),
-    ))
+        &args.output,
+    )
 }
 
 /// The CPU backend's map without uncertainty channels: computed and written
@@ -192,12 +195,15 @@ fn run_cpu_one_pass(
     )?;
     bar.finish_and_clear();
     let lens = camera.lens();
-    crate::output::emit_line(&format!(
-        "{}, cpu backend, compute + write in one pass ({}), total {}",
-        map_summary(&args.output, lens.width, lens.height, &s),
-        args.compression,
-        secs(start.elapsed()),
-    ))
+    crate::output::emit_report(
+        &format!(
+            "{}, cpu backend, compute + write in one pass ({}), total {}\n",
+            map_summary(&args.output, lens.width, lens.height, &s),
+            args.compression,
+            secs(start.elapsed()),
+        ),
+        &args.output,
+    )
 }
 
 /// "MAP: W×H = N pixels, V % valid, range LO … HI m" of a summary line.
@@ -423,5 +429,5 @@ fn run_levels(args: &Args, list: &str) -> Result<(), CliError> {
         args.compression,
         secs(start.elapsed()),
     ));
-    crate::output::emit(&(lines.join("\n") + "\n"))
+    crate::output::emit_report(&(lines.join("\n") + "\n"), &args.output)
 }

@@ -610,11 +610,14 @@ pub fn run(args: Args) -> Result<(), CliError> {
     img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
         .map_err(|e| CliError(format!("PNG: {e}")))?;
     shorefix_io::write_file(&args.output, &png).map_err(|e| CliError(e.0))?;
-    crate::output::emit_line(&format!(
-        "wrote {} ({w}x{h}): {}",
-        args.output.display(),
-        summary.join("; ")
-    ))
+    crate::output::emit_report(
+        &format!(
+            "wrote {} ({w}x{h}): {}\n",
+            args.output.display(),
+            summary.join("; ")
+        ),
+        &args.output,
+    )
 }
 
 /// Reads the `--frame` image (PNG or JPEG) whole, at most
