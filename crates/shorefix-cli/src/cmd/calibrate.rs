@@ -51,7 +51,9 @@ pub struct Args {
     /// Parameters to solve besides yaw, pitch and roll (comma-separated).
     #[arg(long, value_enum, value_delimiter = ',')]
     pub free: Vec<FreeParam>,
-    /// Where to write the calibrated camera file.
+    /// Where to write the calibrated camera file (may be the input camera
+    /// file, never the points file): a file is replaced atomically, a device
+    /// or FIFO written into (docs/files.md).
     #[arg(short = 'o', long = "output", value_name = "CALIBRATED.toml")]
     pub output: PathBuf,
     /// One JSON object per point, then one with the parameters, instead of tables.

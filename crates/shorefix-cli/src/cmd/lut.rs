@@ -67,7 +67,8 @@ pub enum Backend {
 pub struct Args {
     /// Camera file (TOML, SPEC §3).
     pub camera: PathBuf,
-    /// The map to write (OpenEXR, SPEC §4); replaced atomically.
+    /// The map to write (OpenEXR): a file is replaced atomically, a device
+    /// or FIFO written into, an input never overwritten (docs/files.md).
     #[arg(short = 'o', long = "output", value_name = "MAP.exr")]
     pub output: PathBuf,
     /// Generator: auto (GPU if an adapter exists, else CPU), gpu or cpu.

@@ -85,7 +85,8 @@ pub struct Args {
     /// Graticule spacing, degrees (default: chosen from the visible area).
     #[arg(long, value_name = "DEG")]
     pub graticule: Option<f64>,
-    /// Where to write the PNG.
+    /// Where to write the PNG: a file is replaced atomically, a device or
+    /// FIFO written into, an input never overwritten (docs/files.md).
     #[arg(short = 'o', long = "output", value_name = "OUT.png")]
     pub output: PathBuf,
     /// Colour the sea by its water-level sensitivity |∂(east,north)/∂level|
