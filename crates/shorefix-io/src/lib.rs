@@ -102,37 +102,36 @@ pub fn read_capped(path: &Path, cap: u64, what: &str) -> Result<Vec<u8>, Error> 
     if meta.is_dir() {
         return Err(err(path, format!("is a folder, not a {what}")));
     }
-    let mut want = 64 * 1024;
+    // Room for the whole of a regular file (and the byte that shows it grew
+    // past its length); a stream starts at 64 KiB.
+    let mut want: u64 = 64 * 1024;
     if meta.is_file() {
         if meta.len() > cap {
             return Err(too_big());
         }
-        want = meta.len() as usize + 1;
+        want = meta.len() + 1;
     }
+    let limit = cap + 1;
     let mut buf: Vec<u8> = Vec::new();
-    let mut r = file.take(cap + 1);
+    let mut r = file.take(limit);
     loop {
-        if buf.len() == buf.capacity() {
-            // Grow by doubling but never past cap + 1: a stream at the cap
-            // costs the cap, not twice it.
-            let next = (buf.capacity().max(want / 2) * 2).min(cap as usize + 1);
-            let extra = next.saturating_sub(buf.len()).max(1);
-            buf.try_reserve_exact(extra)
-                .map_err(|_| err(path, format!("out of memory reading the {what}")))?;
-        }
-        let len = buf.len();
-        buf.resize(buf.capacity(), 0);
-        match r.read(&mut buf[len..]) {
-            Ok(0) => {
-                buf.truncate(len);
-                break;
-            }
-            Ok(n) => buf.truncate(len + n),
-            Err(e) if e.kind() == io::ErrorKind::Interrupted => buf.truncate(len),
-            Err(e) => return Err(err(path, e)),
-        }
+        // Grow by doubling, never past cap + 1 bytes: a stream at the cap
+        // costs the cap, not twice it.
+        let next = want.max(2 * buf.len() as u64).min(limit) as usize;
+        buf.try_reserve_exact(next - buf.len())
+            .map_err(|_| err(path, format!("out of memory reading the {what}")))?;
+        let room = (buf.capacity() - buf.len()) as u64;
+        // read_to_end into exactly `room` bytes: it stops when they are
+        // filled (the inner take ends) or at the end of the input.
+        let n = (&mut r)
+            .take(room)
+            .read_to_end(&mut buf)
+            .map_err(|e| err(path, e))? as u64;
         if buf.len() as u64 > cap {
             return Err(too_big());
+        }
+        if n < room || buf.len() as u64 >= limit {
+            break;
         }
     }
     Ok(buf)
