@@ -12,9 +12,12 @@
 //! turning points of r_d(r), a rational one and one folding outside the
 //! frame).
 //!
-//! The mask is compared at every pixel but those whose distorted radius is
-//! within 0.01 px of the fold's image circle r_d(r_f): there the f32 kernel's
-//! own tolerance (4e-3 px) cannot tell on which side a pixel lies.
+//! The mask is also checked against a reference written here: r_d(r_f), the
+//! largest distorted radius before r_d(r) first stops rising, by a scan of
+//! r in steps of 1e-5; a pixel is NaN exactly when its distorted radius is
+//! r_d(r_f) or more. Both checks skip the pixels whose distorted radius is
+//! within 0.01 px of that circle: there the f32 kernel's own tolerance
+//! (4e-3 px) cannot tell on which side a pixel lies.
 //!
 //! Without a GPU adapter the test prints "skipped" and passes, except under
 //! `CI=true`, where it fails (Mesa's lavapipe is an adapter).
@@ -42,6 +45,27 @@ fn gpu() -> Option<&'static GpuGenerator> {
         Err(e) => panic!("GPU adapter present but unusable: {e}"),
     })
     .as_ref()
+}
+
+/// r_d(r_f) for OpenCV coefficients `k` (no tangential terms): the last
+/// value of r_d(r) = r N(r²)/D(r²) before it stops rising, r scanned in steps
+/// of 1e-5 up to 3 (near its maximum r_d is flat, so the step costs below
+/// 1e-9 of it); infinite when it rises all the way.
+fn rd_fold_reference(k: &[f64; 8]) -> f64 {
+    let [k1, k2, _, _, k3, k4, k5, k6] = *k;
+    let rd = |r: f64| {
+        let (r2, r4, r6) = (r * r, r.powi(4), r.powi(6));
+        r * (1.0 + k1 * r2 + k2 * r4 + k3 * r6) / (1.0 + k4 * r2 + k5 * r4 + k6 * r6)
+    };
+    let mut prev = 0.0;
+    for i in 1..=300_000 {
+        let f = rd(1e-5 * f64::from(i));
+        if !(f > prev) {
+            return prev;
+        }
+        prev = f;
+    }
+    f64::INFINITY
 }
 
 /// A camera 100 m straight down, `w` × `h` pixels, focal length `f`.
@@ -72,8 +96,8 @@ fn check(gpu: &GpuGenerator, name: &str, cam: &Camera) -> (usize, f64) {
             .expect("GPU map");
     }
     let (east, north) = (&planes[2], &planes[3]);
-    // The fold's image circle, pixels from the principal point.
-    let rd_fold = cam.branch().rd2_max.sqrt();
+    // The fold's image circle (normalised radius).
+    let rd_fold = rd_fold_reference(&lens.distortion.0);
     let (mut nan, mut undecided, mut worst) = (0, 0, 0.0f64);
     let (mut over_mm, mut over_mm_farthest_px) = (0, 0.0f64);
     for (k, (&e, &n)) in east.iter().zip(north).enumerate() {
@@ -81,6 +105,15 @@ fn check(gpu: &GpuGenerator, name: &str, cam: &Camera) -> (usize, f64) {
         let (xd, yd) = ((u - lens.cx) / lens.fx, (v - lens.cy) / lens.fy);
         let from_fold_px = ((xd.hypot(yd) - rd_fold) * lens.fx).abs();
         let near_fold = from_fold_px <= 0.01;
+        assert!(
+            near_fold || e.is_nan() == (xd.hypot(yd) >= rd_fold),
+            "{name}: ({u}, {v}) GPU ({e}, {n}), {from_fold_px} px {} the fold's image",
+            if xd.hypot(yd) >= rd_fold {
+                "outside"
+            } else {
+                "inside"
+            }
+        );
         match cam.locate(u, v) {
             Ok(fix) if !e.is_nan() => {
                 let err = (f64::from(e) - fix.east_m).hypot(f64::from(n) - fix.north_m);
