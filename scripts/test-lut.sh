@@ -14,9 +14,9 @@ if ! command -v exrheader >/dev/null 2>&1; then
     apt-get update -qq
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq openexr >/dev/null
 fi
-if ! python3 -c 'import OpenEXR, numpy' >/dev/null 2>&1; then
-    echo "test-lut: installing the Python packages openexr and numpy"
-    python3 -m pip install --quiet openexr numpy
+if ! python3 -c 'import OpenEXR, numpy, crc32c' >/dev/null 2>&1; then
+    echo "test-lut: installing the Python packages openexr, numpy and crc32c"
+    python3 -m pip install --quiet openexr numpy crc32c
 fi
 
 SHOREFIX_REQUIRE_EXRHEADER=1 cargo test --release -p shorefix-lut --test exrheader

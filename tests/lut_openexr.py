@@ -11,6 +11,9 @@ usage: tests/lut_openexr.py [SHOREFIX_BINARY] [CAMERA.toml]
 Defaults: target/release/shorefix, examples/cameras/gdynia.toml. Exit 1 on
 any mismatch.
 
+Every part's `shorefix.checksum` must be the CRC-32C of its samples as
+docs/map.md defines it, computed here with the `crc32c` package.
+
 Tolerances: the map stores each f64 result of the core rounded to the
 nearest f32, and `locate --json` prints the same f64 results (shortest
 round-trip decimal), so every channel must equal the JSON value to within
@@ -25,6 +28,7 @@ import sys
 import tempfile
 import tomllib
 
+import crc32c
 import numpy as np
 import OpenEXR
 
@@ -61,6 +65,19 @@ def compare(exe, cam, chans, us, vs, failures, what):
             if not abs(float(m) - x) <= tol:
                 failures.append(f"{what} ({u}, {v}) {name}: map {float(m)!r} vs locate {x!r}")
     return ok, nan
+
+
+def check_checksum(header, chans, failures, what):
+    """`shorefix.checksum` is the CRC-32C (the `crc32c` package, a C
+    implementation independent of shorefix's) of the samples as docs/map.md
+    defines them: row by row, the channels in name order, little-endian
+    binary32."""
+    names = sorted(chans)
+    planes = np.stack([chans[n].pixels.astype("<f4") for n in names], axis=1)
+    want = "crc32c:%08x" % crc32c.crc32c(planes.tobytes())
+    if header.get("shorefix.checksum") != want:
+        failures.append(f"{what}: shorefix.checksum {header.get('shorefix.checksum')!r}, "
+                        f"the samples give {want!r}")
 
 
 def check_layered(exe, cam, failures):
@@ -109,6 +126,7 @@ def check_layered(exe, cam, failures):
             if sorted(chans) != sorted(CHANNELS):
                 failures.append(f"part {k}: channels {sorted(chans)}")
                 continue
+            check_checksum(hd, chans, failures, f"part {k}")
             # The same camera with its surface at this part's height.
             at = os.path.join(tmp, f"at{k}.toml")
             if "[surface]" in text:
@@ -141,9 +159,10 @@ def main():
         header = f.header()
         chans = f.channels()
 
-    # Header: channel set, FLOAT, attributes.
+    # Header: channel set, FLOAT, attributes, the pixel checksum.
     if sorted(chans) != sorted(CHANNELS):
         failures.append(f"channels {sorted(chans)}")
+    check_checksum(header, chans, failures, "map")
     for name in CHANNELS:
         if chans[name].pixels.dtype != np.float32:
             failures.append(f"{name} is {chans[name].pixels.dtype}, not FLOAT")

@@ -119,7 +119,7 @@ pub struct MapLevel {
     pub level_h: f64,
 }
 
-/// One part of a map file, read and validated ([`read_exr_layers`]).
+/// One part of a map file, read and validated ([`crate::read_exr_layers`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct MapLayer {
     /// The part's seven channels.

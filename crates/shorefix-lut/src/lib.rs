@@ -43,7 +43,12 @@
 //!   level 1 shrank by at most 18 % at most of the deflate time; the 4K map of
 //!   `cliff200` is 112 MB instead of 98 MB all deflated. exr writes the
 //!   header, offset table and chunks, and any OpenEXR reader inflates them.
-//! * [`read_exr`] / [`Lut::open`] — validate and load a map; [`Lut::sample`]
+//! * [`read_exr`] / [`Lut::open`] — validate and load a map: the header
+//!   checked against [`MAX_MAP_SIDE`], [`MAX_MAP_LEVELS`],
+//!   [`MAX_MAP_DECODED_BYTES`] and the file's length before anything is
+//!   allocated for the pixels, then the pixel checksum (`shorefix.checksum`)
+//!   and a sparse check of 9 × 9 pixels against the embedded camera
+//!   (`docs/map.md`); [`Lut::from_bytes`] the same from memory; [`Lut::sample`]
 //!   interpolates it at any sub-pixel (u, v), the f64 position from a
 //!   polynomial fit of [`shorefix_core::Camera::surface_point`] over the
 //!   map's east/north box that is checked to 0.1 mm when the map is opened
@@ -103,6 +108,7 @@
 //! | `shorefix.version` | `string` | the shorefix version that wrote the map ([`shorefix_core::VERSION`]) |
 //! | `shorefix.camera` | `string` | the camera file's TOML text (UTF-8 bytes), so the map is reproducible |
 //! | `shorefix.origin` | `v3d` (three little-endian f64) | the ENU frame origin: latitude (degrees), longitude (degrees), ellipsoidal height (metres) — the camera's nadir on the water surface, [`shorefix_core::Camera::frame_origin`] |
+//! | `shorefix.checksum` | `string` | `crc32c:` and 8 lower-case hex digits: the CRC-32C of the part's decoded samples, row by row, channel by channel in file order, little-endian (`docs/map.md`; [`ATTR_CHECKSUM`]) |
 //! | `shorefix.level` | `double` | layered maps only: the part's water level (metres) in the convention the levels were given in |
 //! | `shorefix.level_h` | `double` | layered maps only: the same level as an ellipsoidal height (metres), the surface height the part was made with |
 //!
