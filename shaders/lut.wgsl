@@ -219,12 +219,6 @@ struct Undistorted {
     ok: bool,
 }
 
-// Halvings of a Newton step that would leave the branch before giving up
-// (the core's UNDISTORT_BACKTRACK_MAX, to f32's 24 bits).
-const BACKTRACK_MAX: i32 = 30;
-// Steps of the radial solve (the core's `Lens::radial_start`).
-const RADIAL_MAX_ITER: i32 = 60;
-
 // True when undistorted (x, y) is on the lens's branch (the core's
 // `Branch::contains`).
 fn on_branch(x: f32, y: f32) -> bool {
@@ -232,13 +226,10 @@ fn on_branch(x: f32, y: f32) -> bool {
 }
 
 // Newton on the forward model from (x0, y0) for distorted (xd, yd), every
-// iterate on the branch (a step that would leave it is halved until it does
-// not, as in the core's `Lens::newton`); `a` = ∂(x_d, y_d)/∂(u, v).
+// iterate on the branch (a step off it ends the run, as in the core's
+// `Lens::newton`); `a` = ∂(x_d, y_d)/∂(u, v).
 fn newton(x0: f32, y0: f32, xd: f32, yd: f32, a: vec4<f32>) -> Undistorted {
     let fail = Undistorted(vec2<f32>(0.0, 0.0), a, false);
-    if (!on_branch(x0, y0)) {
-        return fail;
-    }
     let fx = cam.intrinsics.x;
     let fy = cam.intrinsics.y;
     let skew = cam.intrinsics2.x;
@@ -246,6 +237,9 @@ fn newton(x0: f32, y0: f32, xd: f32, yd: f32, a: vec4<f32>) -> Undistorted {
     var x = x0;
     var y = y0;
     for (var i = 0u; i < cam.dims.w; i = i + 1u) {
+        if (!on_branch(x, y)) {
+            return fail;
+        }
         let f = distort(x, y);
         let j = f.j;
         let det = j.x * j.w - j.y * j.z;
@@ -260,7 +254,8 @@ fn newton(x0: f32, y0: f32, xd: f32, yd: f32, a: vec4<f32>) -> Undistorted {
         let dy = (-j.z * ex + j.x * ey) / det;
         if (abs(eu) < tol && abs(ev) < tol) {
             // Converged to within `tol`: one more Newton step takes the
-            // iterate down to f32 rounding; J changes negligibly over it.
+            // iterate down to f32 rounding (when it stays on the branch);
+            // J changes negligibly over it.
             let inv = vec4<f32>(j.w / det, -j.y / det, -j.z / det, j.x / det);
             let jac = vec4<f32>(
                 inv.x * a.x + inv.y * a.z,
@@ -274,79 +269,50 @@ fn newton(x0: f32, y0: f32, xd: f32, yd: f32, a: vec4<f32>) -> Undistorted {
             }
             return Undistorted(last, jac, true);
         }
-        var t = 1.0;
-        var nx = x - dx;
-        var ny = y - dy;
-        var halvings = 0;
-        while (!on_branch(nx, ny)) {
-            if (halvings == BACKTRACK_MAX) {
-                return fail;
-            }
-            halvings = halvings + 1;
-            t = 0.5 * t;
-            nx = x - t * dx;
-            ny = y - t * dy;
-        }
-        x = nx;
-        y = ny;
+        x = x - dx;
+        y = y - dy;
     }
     return fail;
 }
 
-// The radial part's r_d(r) = r N(r²)/D(r²) and dr_d/dr.
-fn radial(r: f32) -> vec2<f32> {
-    let k1 = cam.dist_a.x;
-    let k2 = cam.dist_a.y;
-    let k3 = cam.dist_b.x;
-    let k4 = cam.dist_b.y;
-    let k5 = cam.dist_b.z;
-    let k6 = cam.dist_b.w;
+// The radial part r_d(r) = r N(r²)/D(r²) (the core's `Distortion::radial`).
+fn radial(r: f32) -> f32 {
     let s = r * r;
-    let num = 1.0 + s * (k1 + s * (k2 + s * k3));
-    let den = 1.0 + s * (k4 + s * (k5 + s * k6));
-    let dnum = k1 + s * (2.0 * k2 + 3.0 * s * k3);
-    let dden = k4 + s * (2.0 * k5 + 3.0 * s * k6);
-    return vec2<f32>(r * num / den, num / den + 2.0 * s * (dnum * den - num * dden) / (den * den));
+    let num = 1.0 + s * (cam.dist_a.x + s * (cam.dist_a.y + s * cam.dist_b.x));
+    let den = 1.0 + s * (cam.dist_b.y + s * (cam.dist_b.z + s * cam.dist_b.w));
+    return r * num / den;
 }
 
-// The core's `Lens::radial_start`: r on the branch with r_d(r) = |(x_d, y_d)|
-// by Newton kept inside a bracket (bisecting where a step leaves it), and
-// (x, y) = (x_d, y_d) r / r_d; z = 1 when found, else 0.
+// The core's `Lens::radial_start`: on a bounded branch, r in [0, r_f] with
+// r_d(r) = |(x_d, y_d)| by bisection, and (x, y) = (x_d, y_d) r / r_d;
+// z = 1 when found, else 0.
 fn radial_start(xd: f32, yd: f32) -> vec3<f32> {
-    let rd = sqrt(xd * xd + yd * yd);
-    if (rd == 0.0) {
-        return vec3<f32>(0.0, 0.0, 1.0);
-    }
-    var hi = 1.0;
-    if (cam.branch.x < 3.0e38) {
-        hi = sqrt(cam.branch.x);
-    } else {
-        hi = max(rd, 1.0);
-        for (var k = 0; k < 64 && !(radial(hi).x > rd); k = k + 1) {
-            hi = 2.0 * hi;
-        }
-    }
-    if (!(radial(hi).x > rd)) {
+    if (!(cam.branch.x < 3.0e38)) {
         return vec3<f32>(0.0, 0.0, 0.0);
     }
+    let rd = sqrt(xd * xd + yd * yd);
     var lo = 0.0;
-    let tol = 0.25 * cam.intrinsics2.w / max(cam.intrinsics.x, cam.intrinsics.y);
-    var r = select(0.5 * hi, rd, rd < hi);
-    for (var i = 0; i < RADIAL_MAX_ITER; i = i + 1) {
-        let f = radial(r);
-        let g = f.x - rd;
-        if (abs(g) <= tol || !(hi > lo)) {
+    var hi = sqrt(cam.branch.x);
+    if (!(rd < radial(hi))) {
+        return vec3<f32>(0.0, 0.0, 0.0);
+    }
+    // f32 bisection: 160 steps take any bracket to adjacent floats.
+    for (var i = 0; i < 160; i = i + 1) {
+        let mid = 0.5 * (lo + hi);
+        if (!(mid > lo && mid < hi)) {
             break;
         }
-        if (g < 0.0) {
-            lo = r;
+        if (radial(mid) < rd) {
+            lo = mid;
         } else {
-            hi = r;
+            hi = mid;
         }
-        let next = r - g / f.y;
-        r = select(0.5 * (lo + hi), next, next > lo && next < hi);
     }
-    return vec3<f32>(xd * (r / rd), yd * (r / rd), 1.0);
+    var scale = 0.0;
+    if (rd > 0.0) {
+        scale = lo / rd;
+    }
+    return vec3<f32>(xd * scale, yd * scale, 1.0);
 }
 
 fn undistort(u: f32, v: f32) -> Undistorted {

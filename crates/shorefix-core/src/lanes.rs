@@ -470,8 +470,8 @@ impl Camera {
             let ny = y - (-j[1][0] * ex + j[0][0] * ey) * inv_det;
             x = Lanes::select(done, x, nx);
             y = Lanes::select(done, y, ny);
-            // A non-finite step, or one that leaves the branch (which
-            // Lens::newton halves), is locate_near's.
+            // A non-finite step, or one that leaves the branch (which ends
+            // Lens::newton's run), is locate_near's.
             for (k, (st, dn)) in state.iter_mut().zip(&done).enumerate() {
                 if *st == Lane::Open
                     && !*dn

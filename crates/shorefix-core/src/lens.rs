@@ -74,35 +74,38 @@ impl Branch {
 /// 1e15 times as far from the axis as it is along it is 90° off the axis to
 /// 1e-15 rad.
 const ROOT_SEARCH_MAX: f64 = 1e30;
-/// Bisection steps of a root of [`first_positive_root`]: a bracket of
-/// [`ROOT_SEARCH_MAX`] comes down to an f64 spacing in about 1100, but each
-/// bracket of the search is a monotone stretch between roots of the
-/// derivative, and the loop stops when the midpoint is an endpoint.
-const ROOT_BISECT_MAX: usize = 1200;
-/// Halvings of a Newton step of the distortion inverse that would leave the
-/// branch, before giving up.
-const UNDISTORT_BACKTRACK_MAX: usize = 60;
-/// Steps of the radial solve that starts the inverse when Newton from the
-/// usual start fails ([`Lens::radial_start`]).
-const RADIAL_MAX_ITER: usize = 200;
+/// Most bisection steps of one root (of [`first_positive_root`], or of the
+/// radial solve [`Lens::radial_start`]): each stops when the midpoint is an
+/// endpoint, after about 60 steps for a root near 1 and at most about 1100
+/// (a bracket of [`ROOT_SEARCH_MAX`] down to the smallest f64 spacing).
+const BISECT_MAX: usize = 1200;
+/// Coefficients of H·D (degree at most 9; see [`Distortion::branch`]).
+const POLY_LEN: usize = 10;
 
 /// Σ c_i s^i by Horner's rule.
-#[inline]
-fn horner(c: &[f64; 7], s: f64) -> f64 {
+#[inline(never)]
+fn horner(c: &[f64; POLY_LEN], s: f64) -> f64 {
     c.iter().rev().fold(0.0, |acc, &a| acc * s + a)
 }
 
-/// The m-th derivative's coefficients of Σ c_i s^i.
-fn derivative(c: &[f64; 7], m: usize) -> [f64; 7] {
-    let mut out = [0.0; 7];
-    for (i, o) in out.iter_mut().enumerate() {
-        let mut f = c.get(i + m).copied().unwrap_or(0.0);
-        for j in 0..m {
-            f *= (i + m - j) as f64;
+/// The bisection of a change of the predicate `f` on [lo, hi] (`above` is
+/// `f(lo)`), until the midpoint is an endpoint: the last point on `lo`'s
+/// side and the first on the other. (One copy for every caller: the core's
+/// flash on a Cortex-M is budgeted.)
+#[inline(never)]
+fn bisect(mut lo: f64, mut hi: f64, above: bool, f: &dyn Fn(f64) -> bool) -> (f64, f64) {
+    for _ in 0..BISECT_MAX {
+        let mid = 0.5 * (lo + hi);
+        if !(mid > lo && mid < hi) {
+            break;
         }
-        *o = f;
+        if f(mid) == above {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
     }
-    out
+    (lo, hi)
 }
 
 /// The smallest s > 0 where the polynomial Σ c_i s^i (with c_0 > 0) is no
@@ -114,60 +117,58 @@ fn derivative(c: &[f64; 7], m: usize) -> [f64; 7] {
 /// it has at most one root there, found by bisection; the derivative's roots
 /// come the same way from the next derivative's, down from the linear one.
 /// All roots lie within Cauchy's bound 1 + max |c_i/c_n| of 0.
-fn first_positive_root(c: &[f64; 7]) -> f64 {
+fn first_positive_root(c: &[f64; POLY_LEN]) -> f64 {
     let Some(n) = c.iter().rposition(|&a| a != 0.0) else {
         return f64::INFINITY;
     };
     let lead = c.get(n).copied().unwrap_or(1.0);
-    let cauchy = c.iter().take(n).fold(0.0f64, |m, &a| m.max(abs(a / lead))) + 1.0;
+    let cauchy = c.iter().fold(1.0, |m, &a| {
+        let r = abs(a / lead) + 1.0;
+        if r > m {
+            r
+        } else {
+            m
+        }
+    });
     let bound = if cauchy < ROOT_SEARCH_MAX {
         cauchy
     } else {
         ROOT_SEARCH_MAX
     };
     // The sorted roots in (0, bound] of the derivative one order up.
-    let mut breaks = [0.0f64; 7];
-    let mut n_breaks = 0;
+    let mut breaks = [f64::INFINITY; POLY_LEN];
     for m in (0..n).rev() {
-        let d = derivative(c, m);
-        let positive = |s: f64| horner(&d, s) > 0.0;
-        let mut roots = [0.0f64; 7];
-        let mut n_roots = 0;
-        let mut a = 0.0;
-        for &b in breaks.iter().take(n_breaks).chain([bound].iter()) {
-            if b <= a {
-                continue;
-            }
-            let pa = positive(a);
-            if pa != positive(b) {
-                let (mut lo, mut hi) = (a, b);
-                for _ in 0..ROOT_BISECT_MAX {
-                    let mid = 0.5 * (lo + hi);
-                    if !(mid > lo && mid < hi) {
-                        break;
-                    }
-                    if positive(mid) == pa {
-                        lo = mid;
-                    } else {
-                        hi = mid;
-                    }
+        // The m-th derivative.
+        let mut d = *c;
+        for _ in 0..m {
+            for i in 0..POLY_LEN {
+                let next = d.get(i + 1).copied().unwrap_or(0.0);
+                if let Some(di) = d.get_mut(i) {
+                    *di = (i + 1) as f64 * next;
                 }
-                if let Some(r) = roots.get_mut(n_roots) {
+            }
+        }
+        let positive = |s: f64| horner(&d, s) > 0.0;
+        let mut roots = [f64::INFINITY; POLY_LEN];
+        let mut found = roots.iter_mut();
+        let mut a = 0.0;
+        for &b in breaks
+            .iter()
+            .take_while(|b| b.is_finite())
+            .chain([bound].iter())
+        {
+            let pa = positive(a);
+            if b > a && pa != positive(b) {
+                if let Some(r) = found.next() {
                     // The first s on the other side of the sign change.
-                    *r = hi;
-                    n_roots += 1;
+                    *r = bisect(a, b, pa, &positive).1;
                 }
             }
             a = b;
         }
         breaks = roots;
-        n_breaks = n_roots;
     }
-    breaks
-        .first()
-        .copied()
-        .filter(|_| n_breaks > 0)
-        .unwrap_or(f64::INFINITY)
+    breaks.first().copied().unwrap_or(f64::INFINITY)
 }
 
 /// OpenCV's distortion coefficients in OpenCV's order:
@@ -204,17 +205,18 @@ impl Distortion {
 
     /// The branch the lens is inverted on (module docs, "The branch a lens
     /// is inverted on"): r_f² the smallest positive root of
-    /// H(s) = N D + 2 s (N′ D − N D′) (dr_d/dr = H/D², s = r²) or of D,
-    /// found by exact root isolation; r_d(r_f)² = s N(s)²/D(s)² there
-    /// (unbounded when the pole comes first). Computed once per camera
-    /// ([`crate::Camera::new`]); a few thousand polynomial evaluations.
+    /// H(s) = N D + 2 s (N′ D − N D′) (dr_d/dr = H/D², s = r²) or of D —
+    /// the first positive root of H·D, found by exact root isolation — and
+    /// r_d(r_f)² there (unbounded when the pole comes first). Computed once
+    /// per camera ([`crate::Camera::new`]); a few thousand polynomial
+    /// evaluations.
     pub fn branch(&self) -> Branch {
         let [k1, k2, _, _, k3, k4, k5, k6] = self.0;
         let n = [1.0, k1, k2, k3];
         let d = [1.0, k4, k5, k6];
         // H's coefficient of s^(i+j) from n_i d_j: 1 from N D, 2i from
         // 2 s N′ D, −2j from −2 s N D′.
-        let mut h = [0.0; 7];
+        let mut h = [0.0; POLY_LEN];
         for (i, &ni) in n.iter().enumerate() {
             for (j, &dj) in d.iter().enumerate() {
                 if let Some(hm) = h.get_mut(i + j) {
@@ -222,23 +224,34 @@ impl Distortion {
                 }
             }
         }
-        let s_fold = first_positive_root(&h);
-        let s_pole = first_positive_root(&[1.0, k4, k5, k6, 0.0, 0.0, 0.0]);
-        if s_pole <= s_fold {
-            return Branch {
-                r2_max: s_pole,
-                rd2_max: f64::INFINITY,
-            };
+        let mut hd = [0.0; POLY_LEN];
+        for (i, &hi) in h.iter().enumerate() {
+            for (j, &dj) in d.iter().enumerate() {
+                if let Some(m) = hd.get_mut(i + j) {
+                    *m += hi * dj;
+                }
+            }
         }
-        if !s_fold.is_finite() {
+        let s = first_positive_root(&hd);
+        if !s.is_finite() {
             return Branch::WHOLE;
         }
-        let q = horner(&[1.0, k1, k2, k3, 0.0, 0.0, 0.0], s_fold)
-            / horner(&[1.0, k4, k5, k6, 0.0, 0.0, 0.0], s_fold);
-        Branch {
-            r2_max: s_fold,
-            rd2_max: s_fold * q * q,
-        }
+        // D reached 0 first (H still positive): r_d grows without bound.
+        let rd = self.radial(sqrt(s));
+        let rd2_max = if horner(&h, s) > 0.0 {
+            f64::INFINITY
+        } else {
+            rd * rd
+        };
+        Branch { r2_max: s, rd2_max }
+    }
+
+    /// The radial part r_d(r) = r N(r²)/D(r²) (see [`Distortion::branch`]).
+    #[inline(never)]
+    pub fn radial(&self, r: f64) -> f64 {
+        let [k1, k2, _, _, k3, k4, k5, k6] = self.0;
+        let s = r * r;
+        r * (1.0 + s * (k1 + s * (k2 + s * k3))) / (1.0 + s * (k4 + s * (k5 + s * k6)))
     }
 
     /// Forward distortion (OpenCV `projectPoints`):
@@ -466,14 +479,14 @@ impl Lens {
     /// Pixel → undistorted normalised coordinates on `branch` (the lens's
     /// own, [`Distortion::branch`]): Newton's method on the forward model
     /// until the reprojection error is below [`UNDISTORT_TOL_PX`] in both u
-    /// and v, every iterate kept on the branch (a step that
-    /// would leave it is halved until it does not).
+    /// and v, every iterate on the branch.
     ///
     /// Newton starts from one fixed-point step of the radial polynomial; when
-    /// that does not converge it starts again from the radial solve
-    /// ([`Lens::radial_start`]). `None` when neither converges in
-    /// [`UNDISTORT_MAX_ITER`] steps, when an iterate meets the rational
-    /// model's pole or a non-positive Jacobian determinant, and at once for a
+    /// that does not converge (or steps off the branch) it starts again from
+    /// the radial solve ([`Lens::radial_start`]). `None` when neither
+    /// converges in [`UNDISTORT_MAX_ITER`] steps on the branch, when an
+    /// iterate meets the rational model's pole or a non-positive Jacobian
+    /// determinant, and at once for a
     /// lens without tangential terms when x_d² + y_d² ≥ `branch.rd2_max`
     /// (the pixel has no point on the branch).
     pub fn undistort_within(&self, u: f64, v: f64, branch: &Branch) -> Option<Undistorted> {
@@ -528,75 +541,24 @@ impl Lens {
         })
     }
 
-    /// The start for pixel (u, v) from the radial part alone: r on the branch
-    /// with r N(r²)/D(r²) = r_d = |(x_d, y_d)|, by Newton's method kept inside
-    /// a bracket [lo, hi] and bisecting where a step leaves it (r_d rises on
-    /// the branch, so the bracket from [0, r_f] always holds the root), and
-    /// (x, y) = (x_d, y_d) r / r_d. Exact without tangential terms. `None`
-    /// when r_d is not reached on the branch.
+    /// The start for pixel (u, v) from the radial part alone, on a bounded
+    /// branch: r in [0, r_f] with r_d(r) = |(x_d, y_d)| by bisection (r_d
+    /// rises on the branch, so [0, r_f] brackets the root when r_d(r_f) is
+    /// beyond it), and (x, y) = (x_d, y_d) r / r_d. Exact without tangential
+    /// terms. `None` when r_d is not reached on the branch, or the branch is
+    /// the whole plane (Newton's usual start then serves).
     fn radial_start(&self, u: f64, v: f64, branch: &Branch) -> Option<(f64, f64)> {
+        if !branch.r2_max.is_finite() {
+            return None;
+        }
         let (xd, yd) = self.from_pixel(u, v);
         let rd = sqrt(xd * xd + yd * yd);
-        if !rd.is_finite() || self.distortion.is_none() {
+        let hi = sqrt(branch.r2_max);
+        if !(rd < self.distortion.radial(hi)) {
             return None;
         }
-        if rd == 0.0 {
-            return Some((0.0, 0.0));
-        }
-        let [k1, k2, _, _, k3, k4, k5, k6] = self.distortion.0;
-        // r_d(r) and dr_d/dr.
-        let radial = |r: f64| {
-            let s = r * r;
-            let num = 1.0 + s * (k1 + s * (k2 + s * k3));
-            let den = 1.0 + s * (k4 + s * (k5 + s * k6));
-            let dnum = k1 + s * (2.0 * k2 + 3.0 * s * k3);
-            let dden = k4 + s * (2.0 * k5 + 3.0 * s * k6);
-            let f = r * num / den;
-            let df = num / den + 2.0 * s * (dnum * den - num * dden) / (den * den);
-            (f, df)
-        };
-        let mut hi = if branch.r2_max.is_finite() {
-            sqrt(branch.r2_max)
-        } else {
-            // No fold and no pole: r_d rises without bound; double until past.
-            let mut h = if rd > 1.0 { rd } else { 1.0 };
-            while !(radial(h).0 > rd) {
-                h *= 2.0;
-                if !h.is_finite() {
-                    return None;
-                }
-            }
-            h
-        };
-        if !(radial(hi).0 > rd) {
-            return None;
-        }
-        let mut lo = 0.0;
-        // Below 1e-3 of the pixel tolerance in r_d (normalised).
-        let tol = 1e-3 * UNDISTORT_TOL_PX / if self.fx > self.fy { self.fx } else { self.fy };
-        let mut r = if rd < hi { rd } else { 0.5 * hi };
-        for _ in 0..RADIAL_MAX_ITER {
-            let (f, df) = radial(r);
-            let g = f - rd;
-            if abs(g) <= tol {
-                break;
-            }
-            if g < 0.0 {
-                lo = r;
-            } else {
-                hi = r;
-            }
-            let next = r - g / df;
-            r = if next > lo && next < hi {
-                next
-            } else {
-                0.5 * (lo + hi)
-            };
-            if !(hi > lo) {
-                break;
-            }
-        }
-        let scale = r / rd;
+        let (r, _) = bisect(0.0, hi, true, &|r| self.distortion.radial(r) < rd);
+        let scale = if rd > 0.0 { r / rd } else { 0.0 };
         Some((xd * scale, yd * scale))
     }
 
@@ -668,27 +630,15 @@ impl Lens {
                 });
             }
             let inv_det = 1.0 / det;
-            let sx = (j[1][1] * ex - j[0][1] * ey) * inv_det;
-            let sy = (-j[1][0] * ex + j[0][0] * ey) * inv_det;
-            if !(sx.is_finite() && sy.is_finite()) {
+            x -= (j[1][1] * ex - j[0][1] * ey) * inv_det;
+            y -= (-j[1][0] * ex + j[0][0] * ey) * inv_det;
+            // A step off the branch would land on another sheet of the lens
+            // (past the fold the Jacobian is positive again, and Newton
+            // converges there to a point the lens does not image): this run
+            // ends, and the radial start takes over. Also false for NaN.
+            if !branch.contains(x, y) {
                 return None;
             }
-            // A step that leaves the branch would land on another sheet of
-            // the lens (past the fold the Jacobian is positive again, and
-            // Newton converges there to a point the lens does not image):
-            // halve it until it stays on.
-            let (mut nx, mut ny) = (x - sx, y - sy);
-            let mut t = 1.0;
-            let mut halvings = 0;
-            while !branch.contains(nx, ny) {
-                if halvings == UNDISTORT_BACKTRACK_MAX {
-                    return None;
-                }
-                halvings += 1;
-                t *= 0.5;
-                (nx, ny) = (x - t * sx, y - t * sy);
-            }
-            (x, y) = (nx, ny);
         }
         None
     }
