@@ -258,3 +258,68 @@ fn the_bomb_in_memory_is_refused_before_any_allocation() {
     assert!(matches!(e, LutError::Size(_)), "{e:?}");
     assert!(e.to_string().contains("100000x100000"), "{e}");
 }
+
+/// A file of 65 parts (one more than a map may have) is refused on its
+/// part count, before any part is read; and the writer refuses 65 levels
+/// before writing anything.
+#[test]
+fn more_parts_than_a_map_may_have_are_refused() {
+    use exr::prelude::*;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let layers: Vec<_> = (0..65)
+        .map(|k| {
+            let channels: SmallVec<[AnyChannel<FlatSamples>; 4]> = seven()
+                .iter()
+                .map(|n| AnyChannel::new(n.as_str(), FlatSamples::F32(vec![0.0; 4])))
+                .collect();
+            let mut attributes = LayerAttributes::default();
+            attributes.layer_name = Some(Text::from(format!("level {k}").as_str()));
+            Layer::new(
+                (2, 2),
+                attributes,
+                Encoding::UNCOMPRESSED,
+                AnyChannels::sort(channels),
+            )
+        })
+        .collect();
+    let p = dir.path().join("parts.exr");
+    Image::from_layers(
+        ImageAttributes::new(IntegerBounds::from_dimensions((2, 2))),
+        layers,
+    )
+    .write()
+    .to_file(&p)
+    .expect("writes");
+    let e = Lut::open(&p).err().expect("refused");
+    assert!(matches!(e, LutError::Size(_)), "{e:?}");
+    assert!(
+        e.to_string().contains("65 parts, a map has at most 64"),
+        "{e}"
+    );
+
+    let text = sized(32, 18);
+    let cam = shorefix_config::load_str(&text).expect("camera");
+    let levels: Vec<MapLevel> = (0..65)
+        .map(|k| MapLevel {
+            level: f64::from(k) * 0.1,
+            level_h: f64::from(k) * 0.1,
+        })
+        .collect();
+    let out = dir.path().join("levels.exr");
+    let e = write_exr_levels(
+        &out,
+        &cam,
+        &text,
+        &levels,
+        MapCompression::Zip,
+        &mut |_, c, ch| generate_cpu(c, ch.as_mut_slices(), &mut |_| {}),
+        &mut |_| {},
+    )
+    .expect_err("refused");
+    assert!(
+        e.to_string()
+            .contains("65 levels, a layered map has at most 64"),
+        "{e}"
+    );
+    assert!(!out.exists());
+}
