@@ -272,8 +272,10 @@ fn more_parts_than_a_map_may_have_are_refused() {
                 .iter()
                 .map(|n| AnyChannel::new(n.as_str(), FlatSamples::F32(vec![0.0; 4])))
                 .collect();
-            let mut attributes = LayerAttributes::default();
-            attributes.layer_name = Some(Text::from(format!("level {k}").as_str()));
+            let attributes = LayerAttributes {
+                layer_name: Some(Text::from(format!("level {k}").as_str())),
+                ..Default::default()
+            };
             Layer::new(
                 (2, 2),
                 attributes,
@@ -290,7 +292,9 @@ fn more_parts_than_a_map_may_have_are_refused() {
     .write()
     .to_file(&p)
     .expect("writes");
-    let e = Lut::open(&p).err().expect("refused");
+    let Err(e) = Lut::open(&p) else {
+        panic!("a 65-part file opened")
+    };
     assert!(matches!(e, LutError::Size(_)), "{e:?}");
     assert!(
         e.to_string().contains("65 parts, a map has at most 64"),
