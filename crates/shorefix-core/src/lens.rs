@@ -116,25 +116,13 @@ fn bisect(mut lo: f64, mut hi: f64, above: bool, f: &dyn Fn(f64) -> bool) -> (f6
 /// between consecutive roots of its derivative a polynomial is monotone, so
 /// it has at most one root there, found by bisection; the derivative's roots
 /// come the same way from the next derivative's, down from the linear one.
-/// All roots lie within Cauchy's bound 1 + max |c_i/c_n| of 0.
 fn first_positive_root(c: &[f64; POLY_LEN]) -> f64 {
     let Some(n) = c.iter().rposition(|&a| a != 0.0) else {
         return f64::INFINITY;
     };
-    let lead = c.get(n).copied().unwrap_or(1.0);
-    let cauchy = c.iter().fold(1.0, |m, &a| {
-        let r = abs(a / lead) + 1.0;
-        if r > m {
-            r
-        } else {
-            m
-        }
-    });
-    let bound = if cauchy < ROOT_SEARCH_MAX {
-        cauchy
-    } else {
-        ROOT_SEARCH_MAX
-    };
+    // Every root the search looks for lies below it (bisection from it to
+    // a root near 1 takes about 160 steps).
+    let bound = ROOT_SEARCH_MAX;
     // The sorted roots in (0, bound] of the derivative one order up.
     let mut breaks = [f64::INFINITY; POLY_LEN];
     for m in (0..n).rev() {
@@ -666,4 +654,52 @@ pub(crate) fn mul2<T: Real>(a: [[T; 2]; 2], b: Jacobian2) -> [[T; 2]; 2] {
             a[1][0] * b[0][1] + a[1][1] * b[1][1],
         ],
     ]
+}
+
+#[cfg(test)]
+#[allow(clippy::indexing_slicing)]
+mod tests {
+    use super::*;
+
+    /// Coefficients of Π (1 − s/r_k).
+    fn from_roots(roots: &[f64]) -> [f64; POLY_LEN] {
+        let mut c = [0.0; POLY_LEN];
+        c[0] = 1.0;
+        for &r in roots {
+            let prev = c;
+            for i in 1..POLY_LEN {
+                c[i] = prev[i] - prev[i - 1] / r;
+            }
+        }
+        c
+    }
+
+    /// The root search finds the first sign change however close the next
+    /// root is (the pair 1e-9 apart is not stepped over), a root of even
+    /// multiplicity (where the polynomial touches 0), and no root where there
+    /// is none on s > 0.
+    #[test]
+    fn first_positive_root_is_exact() {
+        for (roots, first) in [
+            (&[0.5, 1.0][..], 0.5),
+            (&[0.31, 0.62, 1.07], 0.31),
+            (&[0.7, 0.7 * (1.0 + 1e-9), 3.0], 0.7),
+            (&[2.0, 2.0], 2.0),
+            (&[-1.0, 4.0e-3, 9.0, 11.0, 13.0, 17.0], 4.0e-3),
+            (&[-1.0, -2.0, -3.0], f64::INFINITY),
+        ] {
+            let got = first_positive_root(&from_roots(roots));
+            // Next to a double (or nearly double) root the polynomial is
+            // flat, and its f64 rounding moves the sign change by up to
+            // √ε relative.
+            assert!(
+                got == first || (got - first).abs() <= 1e-7 * first,
+                "{roots:?}: {got}"
+            );
+        }
+        // 1 + s², no real root.
+        let mut c = [0.0; POLY_LEN];
+        (c[0], c[2]) = (1.0, 1.0);
+        assert_eq!(first_positive_root(&c), f64::INFINITY);
+    }
 }
