@@ -3,14 +3,18 @@
 //!
 //! - the `locate` and `project` lines of the scenario of
 //!   `examples/c/example.c`, every f64 as `0x` + its 16 hex digits of IEEE 754
-//!   bits (exact, and no float formatting code in flash), which
-//!   `scripts/test-ffi.sh` compares with the host's answers;
+//!   bits (exact), which `scripts/test-ffi.sh` compares with the host's
+//!   answers;
 //! - the `uncertainty` lines (`sf_locate_with_uncertainty`, issue 5) of the
 //!   same pixels;
 //! - `# stack sf_locate <bytes>` and `# stack sf_locate_with_uncertainty
 //!   <bytes>`: the peak stack of one call of each, by stack painting;
 //! - `# heap none`: nothing here or in the library allocates (there is no
 //!   allocator to call).
+//!
+//! The lines are put together byte by byte ([`Out`]) and written with the
+//! semihosting `SYS_WRITE` call: no `core::fmt` (its formatting machinery
+//! costs about 2 KiB of flash) is linked.
 //!
 //! Runs in `qemu-system-arm -machine mps2-an386` (`cargo run --release`).
 #![no_std]
@@ -20,7 +24,7 @@ use core::ffi::c_char;
 use core::mem::MaybeUninit;
 
 use cortex_m_rt::entry;
-use cortex_m_semihosting::{debug, hprint, hprintln};
+use cortex_m_semihosting::{debug, hio};
 
 // ---- The C ABI, declared as in include/shorefix.h (layouts mirrored) ----
 
@@ -190,19 +194,89 @@ fn gdynia(c: &mut SfCameraConfig) {
 
 // ---- Output ----
 
-fn hex(x: f64) {
-    hprint!(" 0x{:016x}", x.to_bits());
+/// Room of a line buffer: the longest line (`locate`, two pixel coordinates,
+/// a status word, ten numbers) is about 240 bytes; a longer one is written
+/// in pieces.
+const LINE_BYTES: usize = 256;
+
+/// Semihosting output, one line buffered at a time.
+struct Out {
+    stream: Option<hio::HostStream>,
+    buf: [u8; LINE_BYTES],
+    len: usize,
 }
 
-/// Prints a NUL-terminated static string from the library.
-fn c_str(p: *const c_char) {
-    // SAFETY: sf_status_str returns a static NUL-terminated string.
-    let s = unsafe { core::ffi::CStr::from_ptr(p) };
-    hprint!(" {}", s.to_str().unwrap_or("?"));
+impl Out {
+    fn new() -> Self {
+        Out {
+            stream: hio::hstdout().ok(),
+            buf: [0; LINE_BYTES],
+            len: 0,
+        }
+    }
+
+    /// Writes out what is buffered (nothing happens without a host stream).
+    fn flush(&mut self) {
+        if let Some(s) = self.stream.as_mut() {
+            // A failed write has nowhere to be reported; the host then sees
+            // the output short and its comparison fails.
+            let _ = s.write_all(&self.buf[..self.len]);
+        }
+        self.len = 0;
+    }
+
+    fn bytes(&mut self, b: &[u8]) -> &mut Self {
+        for &c in b {
+            if self.len == LINE_BYTES {
+                self.flush();
+            }
+            self.buf[self.len] = c;
+            self.len += 1;
+        }
+        self
+    }
+
+    /// ` 0x` and the 16 lower-case hex digits of `x`'s IEEE 754 bits.
+    fn hex(&mut self, x: f64) -> &mut Self {
+        let bits = x.to_bits();
+        let mut d = *b" 0x0000000000000000";
+        for (i, c) in d[3..].iter_mut().enumerate() {
+            *c = b"0123456789abcdef"[((bits >> (60 - 4 * i)) & 0xf) as usize];
+        }
+        self.bytes(&d)
+    }
+
+    /// `n` in decimal.
+    fn dec(&mut self, mut n: usize) -> &mut Self {
+        let mut d = [0u8; 20];
+        let mut i = d.len();
+        loop {
+            i -= 1;
+            d[i] = b'0' + (n % 10) as u8;
+            n /= 10;
+            if n == 0 {
+                break;
+            }
+        }
+        self.bytes(&d[i..])
+    }
+
+    /// A space and a NUL-terminated static string from the library.
+    fn c_str(&mut self, p: *const c_char) -> &mut Self {
+        // SAFETY: sf_status_str returns a static NUL-terminated string.
+        let s = unsafe { core::ffi::CStr::from_ptr(p) };
+        self.bytes(b" ").bytes(s.to_bytes())
+    }
+
+    /// Ends the line and writes it.
+    fn end(&mut self) {
+        self.bytes(b"\n");
+        self.flush();
+    }
 }
 
-fn fail(what: &str) -> ! {
-    hprintln!("# FAIL {}", what);
+fn fail(out: &mut Out, what: &str) -> ! {
+    out.bytes(b"# FAIL ").bytes(what.as_bytes()).end();
     debug::exit(debug::EXIT_FAILURE);
     loop {
         cortex_m::asm::wfi();
@@ -235,7 +309,7 @@ fn one_uncertainty(camera: &SfCamera, fix: *mut SfFix, unc: *mut SfUncertainty) 
 /// frames — a trampoline of a few bytes, then the library's — and what they
 /// call: libm, compiler-builtins' soft f64).
 #[inline(never)]
-fn stack_bytes(camera: &SfCamera, call: Measured) -> usize {
+fn stack_bytes(out: &mut Out, camera: &SfCamera, call: Measured) -> usize {
     let mut fix = MaybeUninit::<SfFix>::uninit();
     let mut unc = MaybeUninit::<SfUncertainty>::uninit();
     let sp: usize;
@@ -251,7 +325,7 @@ fn stack_bytes(camera: &SfCamera, call: Measured) -> usize {
         p += 4;
     }
     if call(camera, fix.as_mut_ptr(), unc.as_mut_ptr()) != SF_STATUS_OK {
-        fail("the call of the stack measurement");
+        fail(out, "the call of the stack measurement");
     }
     let mut q = bottom;
     // SAFETY: as above; reading back the painted words.
@@ -259,39 +333,37 @@ fn stack_bytes(camera: &SfCamera, call: Measured) -> usize {
         q += 4;
     }
     if q == bottom {
-        fail("stack paint overrun: raise PAINT_BYTES");
+        fail(out, "stack paint overrun: raise PAINT_BYTES");
     }
     sp - q
 }
 
 #[entry]
 fn main() -> ! {
+    let out = &mut Out::new();
     // SAFETY: plain calls with valid pointers; outputs read only after OK.
     unsafe {
         if sf_camera_size() != core::mem::size_of::<SfCamera>() {
-            fail("sizeof(SfCamera) differs from the library's");
+            fail(out, "sizeof(SfCamera) differs from the library's");
         }
         let mut config = MaybeUninit::<SfCameraConfig>::uninit();
         if sf_camera_config_default(config.as_mut_ptr()) != SF_STATUS_OK {
-            fail("sf_camera_config_default");
+            fail(out, "sf_camera_config_default");
         }
         let mut config = config.assume_init();
         gdynia(&mut config);
         let mut camera = MaybeUninit::<SfCamera>::uninit();
         let s = sf_camera_init(camera.as_mut_ptr(), &config);
         if s != SF_STATUS_OK {
-            c_str(sf_status_str(s));
-            fail("sf_camera_init");
+            out.c_str(sf_status_str(s));
+            fail(out, "sf_camera_init");
         }
         let camera = camera.assume_init_ref();
 
         for (u, v) in PIXELS {
             let mut f = MaybeUninit::<SfFix>::uninit();
             let s = sf_locate(camera, u, v, f.as_mut_ptr());
-            hprint!("locate");
-            hex(u);
-            hex(v);
-            c_str(sf_status_str(s));
+            out.bytes(b"locate").hex(u).hex(v).c_str(sf_status_str(s));
             if s == SF_STATUS_OK {
                 let f = f.assume_init_ref();
                 for x in [
@@ -306,50 +378,50 @@ fn main() -> ! {
                     f.d_east_d_level,
                     f.d_north_d_level,
                 ] {
-                    hex(x);
+                    out.hex(x);
                 }
             }
-            hprintln!();
+            out.end();
         }
         for (u, v) in PIXELS {
             let mut f = MaybeUninit::<SfFix>::uninit();
             let mut e = MaybeUninit::<SfUncertainty>::uninit();
             let s =
                 sf_locate_with_uncertainty(camera, u, v, &SIGMAS, f.as_mut_ptr(), e.as_mut_ptr());
-            hprint!("uncertainty");
-            hex(u);
-            hex(v);
-            c_str(sf_status_str(s));
+            out.bytes(b"uncertainty")
+                .hex(u)
+                .hex(v)
+                .c_str(sf_status_str(s));
             if s == SF_STATUS_OK {
                 let e = e.assume_init_ref();
                 let [[ee, en], [ne, nn]] = e.covariance_en;
                 for x in [e.sigma_along_m, e.sigma_cross_m, ee, en, ne, nn] {
-                    hex(x);
+                    out.hex(x);
                 }
             }
-            hprintln!();
+            out.end();
         }
         for (lat, lon, h) in POINTS {
             let mut p = MaybeUninit::<SfPixel>::uninit();
             let s = sf_project(camera, lat, lon, h, p.as_mut_ptr());
-            hprint!("project");
-            hex(lat);
-            hex(lon);
-            hex(h);
-            c_str(sf_status_str(s));
+            out.bytes(b"project")
+                .hex(lat)
+                .hex(lon)
+                .hex(h)
+                .c_str(sf_status_str(s));
             if s == SF_STATUS_OK || s == SF_STATUS_OUTSIDE_IMAGE {
                 let p = p.assume_init_ref();
-                hex(p.u);
-                hex(p.v);
+                out.hex(p.u).hex(p.v);
             }
-            hprintln!();
+            out.end();
         }
-        hprintln!("# stack sf_locate {}", stack_bytes(camera, one_locate));
-        hprintln!(
-            "# stack sf_locate_with_uncertainty {}",
-            stack_bytes(camera, one_uncertainty)
-        );
-        hprintln!("# heap none");
+        let n = stack_bytes(out, camera, one_locate);
+        out.bytes(b"# stack sf_locate ").dec(n).end();
+        let n = stack_bytes(out, camera, one_uncertainty);
+        out.bytes(b"# stack sf_locate_with_uncertainty ")
+            .dec(n)
+            .end();
+        out.bytes(b"# heap none").end();
     }
     debug::exit(debug::EXIT_SUCCESS);
     loop {
@@ -359,7 +431,9 @@ fn main() -> ! {
 
 #[panic_handler]
 fn panic(_info: &core::panic::PanicInfo) -> ! {
-    hprintln!("# FAIL panic");
+    if let Ok(mut s) = hio::hstdout() {
+        let _ = s.write_all(b"# FAIL panic\n");
+    }
     debug::exit(debug::EXIT_FAILURE);
     loop {
         cortex_m::asm::wfi();
