@@ -515,8 +515,9 @@ fn check_header(
     ))
 }
 
-/// Exactly SPEC §4's seven channels, or those seven and both uncertainty
-/// channels (`sigma_along`, `sigma_cross`), each FLOAT and not subsampled.
+/// Exactly the map's seven channels (`docs/map.md`), or those seven and both
+/// uncertainty channels (`sigma_along`, `sigma_cross`), each FLOAT and not
+/// subsampled.
 fn check_channel_list(list: &[ChannelDescription]) -> Result<(), String> {
     let mut seen = [false; 7];
     let mut seen_sigma = [false; 2];
