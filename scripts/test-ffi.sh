@@ -184,7 +184,10 @@ check cmake cmake_build
 # ---- Cortex-M4F -----------------------------------------------------------
 THUMB_LIB="$CARGO_TARGET_DIR/$THUMB/release"
 thumb_lib() {
-    CARGO_PROFILE_RELEASE_OPT_LEVEL=s CARGO_PROFILE_RELEASE_LTO=fat \
+    # opt-level "z": the firmware's flash 50 596 bytes instead of 63 300 with
+    # "s", 4.8 % more instructions run in QEMU, 240 bytes less stack, the
+    # same bits out.
+    CARGO_PROFILE_RELEASE_OPT_LEVEL=z CARGO_PROFILE_RELEASE_LTO=fat \
         CARGO_PROFILE_RELEASE_CODEGEN_UNITS=1 CARGO_PROFILE_RELEASE_DEBUG=0 \
         cargo rustc -p shorefix-ffi --release --target "$THUMB" --lib \
         --crate-type staticlib --features panic-handler
@@ -198,7 +201,11 @@ check thumb-no-lut thumb_no_lut
 FW_ELF="$PWD/examples/firmware/target/$THUMB/release/shorefix-firmware-example"
 firmware_build() {
     # The firmware has its own workspace, target folder and .cargo/config.toml
-    # (read from the current directory, hence the cd).
+    # (read from the current directory, hence the cd). build.rs relinks when
+    # the library is newer than the last link; cargo may put back an older
+    # artifact (built before with other settings) as the library, so the
+    # touch makes the firmware link against the library just built.
+    touch "$THUMB_LIB/libshorefix_ffi.a"
     (cd examples/firmware && CARGO_TARGET_DIR="$PWD/target" SHOREFIX_FFI_LIB_DIR="$THUMB_LIB" \
         cargo build --release)
 }
