@@ -185,8 +185,8 @@ check cmake cmake_build
 THUMB_LIB="$CARGO_TARGET_DIR/$THUMB/release"
 thumb_lib() {
     # opt-level "z": the firmware's flash 50 596 bytes instead of 63 300 with
-    # "s", 4.8 % more instructions run in QEMU, 240 bytes less stack, the
-    # same bits out.
+    # "s", 4.8 % more instructions run in QEMU, stack 2 412 / 3 412 bytes
+    # instead of 2 652 / 3 452, the same bits out (2026-12-17).
     CARGO_PROFILE_RELEASE_OPT_LEVEL=z CARGO_PROFILE_RELEASE_LTO=fat \
         CARGO_PROFILE_RELEASE_CODEGEN_UNITS=1 CARGO_PROFILE_RELEASE_DEBUG=0 \
         cargo rustc -p shorefix-ffi --release --target "$THUMB" --lib \
