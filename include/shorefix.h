@@ -235,6 +235,14 @@ enum SfStatus
    */
   SF_STATUS_CAMERA_DISTORTION_NOT_FINITE = 4219,
   /**
+   * `camera.width`: more than 65 536 pixels.
+   */
+  SF_STATUS_CAMERA_WIDTH_OUT_OF_RANGE = 4220,
+  /**
+   * `camera.height`: more than 65 536 pixels.
+   */
+  SF_STATUS_CAMERA_HEIGHT_OUT_OF_RANGE = 4221,
+  /**
    * `pose.kind`: not one of `SF_POSE_KIND_*`.
    */
   SF_STATUS_POSE_KIND_INVALID = 4230,

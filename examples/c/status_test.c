@@ -141,6 +141,8 @@ static void apply(int i, SfCameraConfig *c)
     case 43: c->pose.target.h_m = -1e20; break;
     case 44: c->surface.height_given = 1; c->surface.height_m = -1e6; break;
     case 45: c->ellipsoid.inv_f = 10.0; c->surface.refraction = 0.9; break;
+    case 46: c->lens.width = 65537; break;
+    case 47: c->lens.height = 1000000000; break;
     default: break;
     }
 }
@@ -192,6 +194,8 @@ static const struct fault FAULTS[] = {
     {"target h -1e20", SF_STATUS_POSE_TARGET_H_OUT_OF_RANGE, "pose.target.h"},
     {"height -1e6", SF_STATUS_SURFACE_HEIGHT_OUT_OF_RANGE, "surface.height"},
     {"refraction 0.9 on f = 0.1", SF_STATUS_SURFACE_REFRACTION_ABOVE_FLATTENING_BOUND, "surface.refraction"},
+    {"width 65537", SF_STATUS_CAMERA_WIDTH_OUT_OF_RANGE, "camera.width"},
+    {"height 1e9", SF_STATUS_CAMERA_HEIGHT_OUT_OF_RANGE, "camera.height"},
 };
 
 /* Every status of the header. */
@@ -223,6 +227,7 @@ static const SfStatus ALL[] = {
     SF_STATUS_POSE_YAW_OUT_OF_RANGE, SF_STATUS_POSE_ROLL_OUT_OF_RANGE,
     SF_STATUS_POSE_TARGET_LON_OUT_OF_RANGE, SF_STATUS_POSE_TARGET_H_OUT_OF_RANGE,
     SF_STATUS_SURFACE_HEIGHT_OUT_OF_RANGE, SF_STATUS_SURFACE_REFRACTION_ABOVE_FLATTENING_BOUND,
+    SF_STATUS_CAMERA_WIDTH_OUT_OF_RANGE, SF_STATUS_CAMERA_HEIGHT_OUT_OF_RANGE,
     SF_STATUS_UNCERTAINTY_SIGMA_PX_NOT_FINITE, SF_STATUS_UNCERTAINTY_SIGMA_PX_NEGATIVE,
     SF_STATUS_UNCERTAINTY_SIGMA_YAW_NOT_FINITE, SF_STATUS_UNCERTAINTY_SIGMA_YAW_NEGATIVE,
     SF_STATUS_UNCERTAINTY_SIGMA_PITCH_NOT_FINITE, SF_STATUS_UNCERTAINTY_SIGMA_PITCH_NEGATIVE,

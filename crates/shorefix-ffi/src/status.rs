@@ -84,6 +84,10 @@ pub enum SfStatus {
     CameraSkewNotFinite = 4218,
     /// `camera.distortion`: a coefficient is not a finite number.
     CameraDistortionNotFinite = 4219,
+    /// `camera.width`: more than 65 536 pixels.
+    CameraWidthOutOfRange = 4220,
+    /// `camera.height`: more than 65 536 pixels.
+    CameraHeightOutOfRange = 4221,
     /// `pose.kind`: not one of `SF_POSE_KIND_*`.
     PoseKindInvalid = 4230,
     /// `pose.camera.lat`: not a finite number (the default is NaN: it must be set).
@@ -205,7 +209,7 @@ pub enum SfStatus {
 }
 
 /// Every status, in code order.
-static ALL_STATUSES: [SfStatus; 79] = [
+static ALL_STATUSES: [SfStatus; 81] = [
     SfStatus::Ok,
     SfStatus::AboveHorizon,
     SfStatus::BehindCamera,
@@ -255,6 +259,8 @@ static ALL_STATUSES: [SfStatus; 79] = [
     SfStatus::PoseRollOutOfRange,
     SfStatus::PoseTargetLonOutOfRange,
     SfStatus::PoseTargetHOutOfRange,
+    SfStatus::CameraWidthOutOfRange,
+    SfStatus::CameraHeightOutOfRange,
     SfStatus::SurfaceModelInvalid,
     SfStatus::SurfaceNormalInvalid,
     SfStatus::SurfaceHeightGivenInvalid,
@@ -356,6 +362,8 @@ impl SfStatus {
             S::PoseRollOutOfRange => c"pose.roll: must be in [-360, 360]",
             S::PoseTargetLonOutOfRange => c"pose.target.lon: must be in [-360, 360]",
             S::PoseTargetHOutOfRange => c"pose.target.h: must be in [-10000, 100000] metres",
+            S::CameraWidthOutOfRange => c"camera.width: must be at most 65536 pixels",
+            S::CameraHeightOutOfRange => c"camera.height: must be at most 65536 pixels",
             S::SurfaceModelInvalid => c"surface.model: must be SF_SURFACE_MODEL_ELLIPSOID or SF_SURFACE_MODEL_PLANE",
             S::SurfaceNormalInvalid => c"surface.normal: must be SF_NORMAL_GEODETIC or SF_NORMAL_GEOCENTRIC",
             S::SurfaceHeightGivenInvalid => c"surface.height_given: must be 0 or 1",
@@ -396,8 +404,8 @@ impl SfStatus {
         Some(match self {
             S::EllipsoidANotFinite | S::EllipsoidANotPositive => c"ellipsoid.a",
             S::EllipsoidInvFNotFinite | S::EllipsoidInvFOutOfRange => c"ellipsoid.inv_f",
-            S::CameraWidthNotPositive => c"camera.width",
-            S::CameraHeightNotPositive => c"camera.height",
+            S::CameraWidthNotPositive | S::CameraWidthOutOfRange => c"camera.width",
+            S::CameraHeightNotPositive | S::CameraHeightOutOfRange => c"camera.height",
             S::CameraFxNotFinite | S::CameraFxNotPositive => c"camera.fx",
             S::CameraFyNotFinite | S::CameraFyNotPositive => c"camera.fy",
             S::CameraCxNotFinite => c"camera.cx",
@@ -481,6 +489,8 @@ pub fn config_status(e: &ConfigError) -> SfStatus {
         ("ellipsoid.inv_f", K::OutOfRange(_)) => S::EllipsoidInvFOutOfRange,
         ("camera.width", K::NotPositive) => S::CameraWidthNotPositive,
         ("camera.height", K::NotPositive) => S::CameraHeightNotPositive,
+        ("camera.width", K::OutOfRange(_)) => S::CameraWidthOutOfRange,
+        ("camera.height", K::OutOfRange(_)) => S::CameraHeightOutOfRange,
         ("camera.fx", K::NotFinite) => S::CameraFxNotFinite,
         ("camera.fx", K::NotPositive) => S::CameraFxNotPositive,
         ("camera.fy", K::NotFinite) => S::CameraFyNotFinite,

@@ -80,6 +80,16 @@ fn mutations() -> Vec<Mutation> {
         ),
         ("width 0", |c| c.lens.width = 0, S::CameraWidthNotPositive),
         (
+            "width 65537",
+            |c| c.lens.width = 65_537,
+            S::CameraWidthOutOfRange,
+        ),
+        (
+            "height 1e9",
+            |c| c.lens.height = 1_000_000_000,
+            S::CameraHeightOutOfRange,
+        ),
+        (
             "height 0",
             |c| c.lens.height = 0,
             S::CameraHeightNotPositive,
@@ -291,7 +301,7 @@ fn mutations() -> Vec<Mutation> {
 #[test]
 fn status_codes_are_distinct_and_far_from_zero_and_errno() {
     let all = SfStatus::all();
-    assert_eq!(all.len(), 79);
+    assert_eq!(all.len(), 81);
     for (i, a) in all.iter().enumerate() {
         assert!(*a as u32 >= 4000 && (*a as u32) < 4400, "{a:?}");
         assert_eq!(SfStatus::from_code(*a as u32), Some(*a));
