@@ -195,6 +195,10 @@ enum SfStatus
    */
   SF_STATUS_ELLIPSOID_INV_F_OUT_OF_RANGE = 4203,
   /**
+   * `ellipsoid.a`: outside [1e5, 1e8] metres.
+   */
+  SF_STATUS_ELLIPSOID_A_OUT_OF_RANGE = 4204,
+  /**
    * `camera.width`: 0.
    */
   SF_STATUS_CAMERA_WIDTH_NOT_POSITIVE = 4210,

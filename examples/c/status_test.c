@@ -143,6 +143,7 @@ static void apply(int i, SfCameraConfig *c)
     case 45: c->ellipsoid.inv_f = 10.0; c->surface.refraction = 0.9; break;
     case 46: c->lens.width = 65537; break;
     case 47: c->lens.height = 1000000000; break;
+    case 48: c->ellipsoid.a_m = 2.468e-265; break;
     default: break;
     }
 }
@@ -196,6 +197,7 @@ static const struct fault FAULTS[] = {
     {"refraction 0.9 on f = 0.1", SF_STATUS_SURFACE_REFRACTION_ABOVE_FLATTENING_BOUND, "surface.refraction"},
     {"width 65537", SF_STATUS_CAMERA_WIDTH_OUT_OF_RANGE, "camera.width"},
     {"height 1e9", SF_STATUS_CAMERA_HEIGHT_OUT_OF_RANGE, "camera.height"},
+    {"a 1e-265", SF_STATUS_ELLIPSOID_A_OUT_OF_RANGE, "ellipsoid.a"},
 };
 
 /* Every status of the header. */
@@ -228,6 +230,7 @@ static const SfStatus ALL[] = {
     SF_STATUS_POSE_TARGET_LON_OUT_OF_RANGE, SF_STATUS_POSE_TARGET_H_OUT_OF_RANGE,
     SF_STATUS_SURFACE_HEIGHT_OUT_OF_RANGE, SF_STATUS_SURFACE_REFRACTION_ABOVE_FLATTENING_BOUND,
     SF_STATUS_CAMERA_WIDTH_OUT_OF_RANGE, SF_STATUS_CAMERA_HEIGHT_OUT_OF_RANGE,
+    SF_STATUS_ELLIPSOID_A_OUT_OF_RANGE,
     SF_STATUS_UNCERTAINTY_SIGMA_PX_NOT_FINITE, SF_STATUS_UNCERTAINTY_SIGMA_PX_NEGATIVE,
     SF_STATUS_UNCERTAINTY_SIGMA_YAW_NOT_FINITE, SF_STATUS_UNCERTAINTY_SIGMA_YAW_NEGATIVE,
     SF_STATUS_UNCERTAINTY_SIGMA_PITCH_NOT_FINITE, SF_STATUS_UNCERTAINTY_SIGMA_PITCH_NEGATIVE,

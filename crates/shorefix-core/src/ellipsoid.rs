@@ -62,6 +62,15 @@ const TWO_STEP_MAX_H_M: f64 = 1.2e6;
 /// NaN; the bound keeps far from that, and the tests check the reverse
 /// against a bisection reference up to it.
 pub const ECEF_MAX_M: f64 = 1e12;
+
+/// The smallest semi-major axis of a custom ellipsoid, metres (100 km). The
+/// camera heights allowed (up to 100 km) and the one-step inverse (checked
+/// against GeographicLib on earth-sized bodies) assume a body at least this
+/// large; an axis of 1e-265 m once made a located latitude of −148°.
+pub const A_MIN_M: f64 = 1e5;
+/// The largest semi-major axis of a custom ellipsoid, metres (100 000 km,
+/// larger than Jupiter's 71 492 km).
+pub const A_MAX_M: f64 = 1e8;
 /// max(|x|, |y|, |z|) below which [`Ellipsoid::to_geodetic`] answers as at the
 /// centre (the north pole at h = −b, which is the centre itself): 1e-100 m.
 /// Below about 1e-154 m the squares of the reduced-latitude start underflow
@@ -88,8 +97,9 @@ impl Ellipsoid {
         }
     }
 
-    /// A custom ellipsoid. `a_m` must be finite and > 0; `inv_f` finite and > 1
-    /// (a sphere is not an ellipsoid here: use a tiny flattening instead).
+    /// A custom ellipsoid. `a_m` must be finite, > 0 and within
+    /// [[`A_MIN_M`], [`A_MAX_M`]]; `inv_f` finite and > 1 (a sphere is not an
+    /// ellipsoid here: use a tiny flattening instead).
     pub fn new(a_m: f64, inv_f: f64) -> Result<Self, ConfigError> {
         if !a_m.is_finite() {
             return Err(ConfigError::new("ellipsoid.a", ConfigErrorKind::NotFinite));
@@ -98,6 +108,12 @@ impl Ellipsoid {
             return Err(ConfigError::new(
                 "ellipsoid.a",
                 ConfigErrorKind::NotPositive,
+            ));
+        }
+        if !(A_MIN_M..=A_MAX_M).contains(&a_m) {
+            return Err(ConfigError::new(
+                "ellipsoid.a",
+                ConfigErrorKind::OutOfRange("in [100000, 100000000] metres"),
             ));
         }
         if !inv_f.is_finite() {

@@ -211,6 +211,18 @@ fn ellipsoid_parameters() {
     );
     assert!(Ellipsoid::new(6e6, 1.0).is_err());
     assert!(Ellipsoid::new(6e6, 0.5).is_err());
+    // A body smaller than 100 km or larger than 100 000 km is refused (an
+    // axis of 2.5e-265 m once located a latitude of -148 degrees).
+    for a in [2.468e-265, 1.0, 99_999.0, 1.000_001e8, 1e300] {
+        assert_eq!(
+            Ellipsoid::new(a, 298.0).map_err(|e| e.field),
+            Err("ellipsoid.a"),
+            "a = {a}"
+        );
+    }
+    for a in [1e5, 6_378_137.0, 1e8] {
+        assert!(Ellipsoid::new(a, 298.0).is_ok(), "a = {a}");
+    }
 }
 
 #[test]

@@ -64,6 +64,8 @@ pub enum SfStatus {
     EllipsoidInvFNotFinite = 4202,
     /// `ellipsoid.inv_f`: not greater than 1.
     EllipsoidInvFOutOfRange = 4203,
+    /// `ellipsoid.a`: outside [1e5, 1e8] metres.
+    EllipsoidAOutOfRange = 4204,
     /// `camera.width`: 0.
     CameraWidthNotPositive = 4210,
     /// `camera.height`: 0.
@@ -209,7 +211,7 @@ pub enum SfStatus {
 }
 
 /// Every status, in code order.
-static ALL_STATUSES: [SfStatus; 81] = [
+static ALL_STATUSES: [SfStatus; 82] = [
     SfStatus::Ok,
     SfStatus::AboveHorizon,
     SfStatus::BehindCamera,
@@ -261,6 +263,7 @@ static ALL_STATUSES: [SfStatus; 81] = [
     SfStatus::PoseTargetHOutOfRange,
     SfStatus::CameraWidthOutOfRange,
     SfStatus::CameraHeightOutOfRange,
+    SfStatus::EllipsoidAOutOfRange,
     SfStatus::SurfaceModelInvalid,
     SfStatus::SurfaceNormalInvalid,
     SfStatus::SurfaceHeightGivenInvalid,
@@ -364,6 +367,7 @@ impl SfStatus {
             S::PoseTargetHOutOfRange => c"pose.target.h: must be in [-10000, 100000] metres",
             S::CameraWidthOutOfRange => c"camera.width: must be at most 65536 pixels",
             S::CameraHeightOutOfRange => c"camera.height: must be at most 65536 pixels",
+            S::EllipsoidAOutOfRange => c"ellipsoid.a: must be in [100000, 100000000] metres",
             S::SurfaceModelInvalid => c"surface.model: must be SF_SURFACE_MODEL_ELLIPSOID or SF_SURFACE_MODEL_PLANE",
             S::SurfaceNormalInvalid => c"surface.normal: must be SF_NORMAL_GEODETIC or SF_NORMAL_GEOCENTRIC",
             S::SurfaceHeightGivenInvalid => c"surface.height_given: must be 0 or 1",
@@ -402,7 +406,9 @@ impl SfStatus {
     pub const fn field(self) -> Option<&'static CStr> {
         use SfStatus as S;
         Some(match self {
-            S::EllipsoidANotFinite | S::EllipsoidANotPositive => c"ellipsoid.a",
+            S::EllipsoidANotFinite | S::EllipsoidANotPositive | S::EllipsoidAOutOfRange => {
+                c"ellipsoid.a"
+            }
             S::EllipsoidInvFNotFinite | S::EllipsoidInvFOutOfRange => c"ellipsoid.inv_f",
             S::CameraWidthNotPositive | S::CameraWidthOutOfRange => c"camera.width",
             S::CameraHeightNotPositive | S::CameraHeightOutOfRange => c"camera.height",
@@ -485,6 +491,7 @@ pub fn config_status(e: &ConfigError) -> SfStatus {
     match (e.field, e.kind) {
         ("ellipsoid.a", K::NotFinite) => S::EllipsoidANotFinite,
         ("ellipsoid.a", K::NotPositive) => S::EllipsoidANotPositive,
+        ("ellipsoid.a", K::OutOfRange(_)) => S::EllipsoidAOutOfRange,
         ("ellipsoid.inv_f", K::NotFinite) => S::EllipsoidInvFNotFinite,
         ("ellipsoid.inv_f", K::OutOfRange(_)) => S::EllipsoidInvFOutOfRange,
         ("camera.width", K::NotPositive) => S::CameraWidthNotPositive,

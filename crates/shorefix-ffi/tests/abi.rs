@@ -78,6 +78,11 @@ fn mutations() -> Vec<Mutation> {
             |c| c.ellipsoid.inv_f = 0.5,
             S::EllipsoidInvFOutOfRange,
         ),
+        (
+            "a 1e-265",
+            |c| c.ellipsoid.a_m = 2.468e-265,
+            S::EllipsoidAOutOfRange,
+        ),
         ("width 0", |c| c.lens.width = 0, S::CameraWidthNotPositive),
         (
             "width 65537",
@@ -301,7 +306,7 @@ fn mutations() -> Vec<Mutation> {
 #[test]
 fn status_codes_are_distinct_and_far_from_zero_and_errno() {
     let all = SfStatus::all();
-    assert_eq!(all.len(), 81);
+    assert_eq!(all.len(), 82);
     for (i, a) in all.iter().enumerate() {
         assert!(*a as u32 >= 4000 && (*a as u32) < 4400, "{a:?}");
         assert_eq!(SfStatus::from_code(*a as u32), Some(*a));
