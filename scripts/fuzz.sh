@@ -29,6 +29,10 @@ TARGETS=("$@")
 [ ${#TARGETS[@]} -gt 0 ] || TARGETS=(camera points lut_open abi)
 CARGO_FUZZ_VERSION=0.13.1
 LIMITS=(-rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=10)
+# FUZZ_SEED fixes libFuzzer's random seed: a run from the committed seeds
+# then walks the same inputs every time (the test command's short run is
+# reproducible; a longer local run with the same seed covers its prefix).
+if [ -n "${FUZZ_SEED:-}" ]; then LIMITS+=("-seed=$FUZZ_SEED"); fi
 
 if ! rustup toolchain list | grep -q '^nightly'; then
   rustup toolchain install nightly --profile minimal
@@ -38,7 +42,9 @@ if ! cargo fuzz --version 2>/dev/null | grep -q "$CARGO_FUZZ_VERSION"; then
 fi
 
 # Seed corpora (copies; the corpus folders are the fuzzer's to grow).
-mkdir -p fuzz/corpus/camera fuzz/corpus/points fuzz/corpus/lut_open
+mkdir -p fuzz/corpus/camera fuzz/corpus/points fuzz/corpus/lut_open \
+  crates/shorefix-ffi/fuzz/corpus/abi
+cp tests/data/fuzz/abi/* crates/shorefix-ffi/fuzz/corpus/abi/
 cp examples/cameras/*.toml fuzz/seeds/camera/* fuzz/corpus/camera/
 cp examples/points/*.csv fuzz/seeds/points/* fuzz/corpus/points/
 for t in camera points lut_open; do
