@@ -109,6 +109,7 @@ fn a_map_past_16384_squared_is_refused_before_it_is_made() {
             "--water-levels",
             "31.0,31.4",
         ],
+        &["preview", "CAMERA", "-o", "OUT"],
     ] {
         let line = refused(&huge, args);
         assert!(

@@ -173,7 +173,7 @@ mod read;
 mod sampler;
 mod surface_fit;
 
-pub use channels::{Channel, Channels, MapStats, SigmaChannel};
+pub use channels::{Channel, Channels, MapStats, SigmaChannel, MAX_MAP_PIXELS};
 pub use compression::MapCompression;
 pub use error::LutError;
 pub use exr_io::{

@@ -327,6 +327,16 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .map(super::calibrate::read_points)
         .transpose()?;
     let (w, h) = (cam.lens().width, cam.lens().height);
+    // The preview is drawn at the camera's size, 3 bytes a pixel: bounded
+    // like a lookup map (at most 16384 x 16384, 805 MB), before anything is
+    // drawn.
+    let pixels = u64::from(w) * u64::from(h);
+    if pixels > shorefix_lut::MAX_MAP_PIXELS {
+        return Err(CliError(format!(
+            "camera.width: a {w} x {h} preview has {pixels} pixels, more than a preview may have ({}, 16384 x 16384)",
+            shorefix_lut::MAX_MAP_PIXELS
+        )));
+    }
     let font = FontRef::try_from_slice(FONT).map_err(|e| CliError(format!("font: {e}")))?;
 
     // Horizon samples.
