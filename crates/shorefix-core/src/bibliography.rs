@@ -3,7 +3,7 @@
 //! - **[Naus & Szulc 2014]** K. Naus, D. Szulc, *Optical fixing the positions of
 //!   the off-shore objects applying the method of two reference points*,
 //!   Reports on Geodesy and Geoinformatics (2014). "Paper eq. N" in the docs.
-//!   Errata used here (SPEC §1): its text calls e1 "up" and e2 "left", which
+//!   Errata used here: its text calls e1 "up" and e2 "left", which
 //!   eqs. 15–17 contradict (the equations win: e1 = −x, e2 = −y); eq. 18
 //!   subtracts P_C from a direction (directions are only rotated); eq. 12's
 //!   atan(y/x) is taken as atan2.

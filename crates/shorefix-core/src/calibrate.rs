@@ -42,7 +42,7 @@
 //! | · | fx (fy scaled with it, fy/fx kept) | pixels | [`Free::focal`] |
 //! | · | k1 | — | [`Free::k1`] |
 //!
-//! The explicit attitude is SPEC §1's (yaw clockwise from north, pitch up,
+//! The explicit attitude is the camera file's (yaw clockwise from north, pitch up,
 //! roll turning x down, in the camera's own geodetic ENU). The start is the
 //! configuration's pose: a two-point pose is converted to the equal explicit
 //! angles ([`explicit_angles`]).
@@ -68,7 +68,7 @@
 //! The result's camera has an explicit pose and an explicit surface height
 //! (the start camera's), so it locates exactly as the calibration saw it.
 //! With `model = "plane"` the plane then passes through the camera's nadir
-//! (SPEC §2 item 3: an explicit pose has no P_H).
+//! (an explicit pose has no P_H).
 
 use core::fmt;
 
@@ -405,7 +405,7 @@ pub struct ExplicitAngles {
     pub roll_deg: f64,
 }
 
-/// The camera's attitude as SPEC §1's explicit angles, whatever pose made it.
+/// The camera's attitude as explicit angles (yaw, pitch, roll), whatever pose made it.
 ///
 /// With R_enu = Eᵀ R (E: the geodetic ENU → ECEF rotation at the camera, R:
 /// camera → ECEF), f = R_enu z = (sin y cos p, cos y cos p, sin p) gives
@@ -449,8 +449,8 @@ fn radii(ell: &Ellipsoid, lat: f64) -> (f64, f64) {
 /// In the vertical plane of that azimuth the sea (ellipsoidal height H_s) is
 /// the osculating circle of the normal section at the camera's nadir, radius
 /// ρ = 1/(cos²α/(M + H_s) + sin²α/(N + H_s)) (Euler; the radii of a parallel
-/// surface grow by H_s), and the ray is the circle of curvature κ of SPEC §2
-/// item 3. The grazing ray is tangent to the sea; with H the camera's height
+/// surface grow by H_s), and the ray is the circle of curvature κ = k/R of
+/// refraction. The grazing ray is tangent to the sea; with H the camera's height
 /// above it, the triangle (earth's centre of curvature, camera, ray's centre)
 /// gives exactly 1 − cos dip = H (1 − κρ − κH/2)/(ρ + H) (κ = 0: the
 /// textbook cos dip = ρ/(ρ + H)). Computed as 2 asin √((1 − cos)/2) to keep

@@ -1,5 +1,5 @@
-//! The validated camera: `locate` (pixel → geodetic, SPEC §2) and `project`
-//! (geodetic → pixel, SPEC §2 "Inverse").
+//! The validated camera: `locate` (pixel → geodetic) and `project`
+//! (geodetic → pixel, its inverse).
 
 use glam::{DMat3, DVec3};
 
@@ -65,7 +65,7 @@ pub struct SurfaceConfig {
     pub refraction: f64,
 }
 
-/// Everything that describes a camera (SPEC §3), before validation.
+/// Everything that describes a camera (what a camera file holds), before validation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CameraConfig {
     /// The reference ellipsoid.
@@ -78,7 +78,7 @@ pub struct CameraConfig {
     pub surface: SurfaceConfig,
 }
 
-/// A located pixel (SPEC §2 item 5).
+/// A located pixel: position, range and footprint.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Fix {
     /// Geodetic latitude, degrees.
@@ -99,7 +99,7 @@ pub struct Fix {
     /// |J_u·c| + |J_v·c|: the pixel's extent across the line of sight, metres.
     pub footprint_cross_m: f64,
     /// ∂east/∂level: how far the fix moves east per metre the water rises, m/m
-    /// (issue 6 "sensitivity"; see [`Camera::locate`]).
+    /// (see [`Camera::locate`]).
     pub d_east_d_level: f64,
     /// ∂north/∂level, m/m.
     pub d_north_d_level: f64,
@@ -138,7 +138,8 @@ pub struct Camera {
 }
 
 impl Camera {
-    /// Validates `config` (SPEC §2, "Invalid configuration") and precomputes.
+    /// Validates `config` (every invalid value is an error naming its
+    /// camera-file key) and precomputes.
     pub fn new(config: &CameraConfig) -> Result<Self, ConfigError> {
         let ell = Ellipsoid::new(config.ellipsoid.a(), config.ellipsoid.inv_f())?;
         config.lens.validate()?;
@@ -193,7 +194,7 @@ impl Camera {
             SurfaceModel::Ellipsoid => Surface::Ellipsoid { height_m: height },
             SurfaceModel::Plane => {
                 // P_H: the target at the surface height; with an explicit pose,
-                // the camera's nadir at that height (SPEC §2 item 3).
+                // the camera's nadir at that height.
                 let ph = match config.pose.attitude {
                     Attitude::TwoPoint { target, .. } => {
                         Geodetic::new(target.lat_deg, target.lon_deg, height)
@@ -298,7 +299,7 @@ impl Camera {
 
     /// The surface point with the given east/north (metres) in [`Camera::frame`]:
     /// the inverse of a fix's (east, north), how a lookup-map reader rebuilds f64
-    /// lat/lon from the map's east/north channels (SPEC §4).
+    /// lat/lon from the map's east/north channels.
     ///
     /// Along the frame's up line through (east, north, 0): for `ellipsoid`, Newton
     /// on the up coordinate U for h(P(U)) = height (dh/dU = ∇h·up), started from
@@ -347,8 +348,8 @@ impl Camera {
         g.lat_deg.is_finite().then_some(g)
     }
 
-    /// The ray of pixel (u, v) (SPEC §2 items 1–2), and ∂d/∂u, ∂d/∂v of its unit
-    /// ECEF direction.
+    /// The ray of pixel (u, v) (distortion inverse, then camera → ECEF), and
+    /// ∂d/∂u, ∂d/∂v of its unit ECEF direction.
     pub fn ray(&self, u: f64, v: f64) -> Result<(Path, DVec3, DVec3), LocateError> {
         self.ray_near(u, v, &mut ScanHint::default())
     }
@@ -381,9 +382,10 @@ impl Camera {
         Ok((Path::refracted(self.centre, d, self.up, self.kappa), du, dv))
     }
 
-    /// Pixel (u, v) → position on the water (SPEC §2).
+    /// Pixel (u, v) → position on the water.
     ///
-    /// Footprint (SPEC §2 item 5) and water-level sensitivity are analytic:
+    /// Footprint (the ground size of the pixel along and across the line of
+    /// sight) and water-level sensitivity are analytic:
     /// the implicit derivative of the crossing h(P(s, d)) = H.
     pub fn locate(&self, u: f64, v: f64) -> Result<Fix, LocateError> {
         self.locate_near(u, v, &mut ScanHint::default())
@@ -450,7 +452,7 @@ impl Camera {
     }
 
     /// Geodetic point (degrees, metres) → pixel, distortion and refraction
-    /// included (SPEC §2 "Inverse").
+    /// included: the inverse of [`Camera::locate`].
     ///
     /// With refraction the ray to P is the arc of curvature κ through P_C and
     /// P in the vertical plane of the camera's up: its start direction is the

@@ -1,4 +1,4 @@
-//! Height datums (issue 6): ellipsoidal, orthometric and chart-datum heights.
+//! Height datums: ellipsoidal, orthometric and chart-datum heights.
 //!
 //! Every height the core computes with is **ellipsoidal** (h, metres above the
 //! reference ellipsoid along its normal). Surveyors give heights above the

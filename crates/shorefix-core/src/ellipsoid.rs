@@ -1,4 +1,4 @@
-//! Reference ellipsoids and the geodetic ⇄ ECEF conversions (SPEC §1, §2 item 4).
+//! Reference ellipsoids and the geodetic ⇄ ECEF conversions.
 //!
 //! ECEF is the paper's geocentric frame 𝔗^G: Z on the rotation axis, X in the
 //! 0° meridian, Y at 90° E; metres. Geodetic coordinates are degrees at the
@@ -183,7 +183,7 @@ impl Ellipsoid {
     ///
     /// Accuracy, measured against GeographicLib's `CartConvert -r`
     /// (`tests/data/ecef_geodetic*.csv`, `tests/geodesy.rs`): ≤ 1e-6 m
-    /// in position for h from −10 km to +1000 km (the SPEC §2 bound; the
+    /// in position for h from −10 km to +1000 km (the required bound; the
     /// measured worst case is a few nanometres, the rounding of f64 ECEF).
     /// At the earth's centre (every coordinate within 1e-100 m of it) it
     /// returns the north pole at h = −b. A coordinate beyond about 1e154 m or
@@ -323,8 +323,8 @@ impl Ellipsoid {
     }
 
     /// Gaussian mean radius of curvature R = √(M N) at latitude φ (radians),
-    /// metres: M = a(1 − e²)/W³, N = a/W, W = √(1 − e² sin² φ). SPEC §2 uses it
-    /// for the refraction curvature k/R.
+    /// metres: M = a(1 − e²)/W³, N = a/W, W = √(1 − e² sin² φ). The
+    /// refraction curvature is k/R with R taken at the camera.
     pub fn gaussian_radius(&self, lat: f64) -> f64 {
         let (sp, _) = sin_cos(lat);
         let w2 = 1.0 - self.e2 * sp * sp;

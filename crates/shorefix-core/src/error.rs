@@ -104,7 +104,7 @@ pub enum ProjectError {
 }
 
 impl LocateError {
-    /// The SPEC §5 status word.
+    /// The status word the command line and the C ABI report.
     pub const fn status(&self) -> &'static str {
         match self {
             LocateError::NotFinite => "invalid_input",
@@ -115,7 +115,7 @@ impl LocateError {
 }
 
 impl ProjectError {
-    /// The SPEC §5 status word.
+    /// The status word the command line and the C ABI report.
     pub const fn status(&self) -> &'static str {
         match self {
             ProjectError::NotFinite => "invalid_input",

@@ -1,4 +1,4 @@
-//! Topocentric east-north-up frames (SPEC §1 "ENU"; paper eqs. 3–5, 7).
+//! Topocentric east-north-up frames (paper eqs. 3–5, 7).
 
 use glam::{DMat3, DVec3};
 

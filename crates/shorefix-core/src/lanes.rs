@@ -1,5 +1,5 @@
 //! Several pixels at once: [`Camera::locate_lanes`] runs the per-pixel
-//! pipeline of [`Camera::locate_near`] (SPEC §2) over [`LANES`] pixels side
+//! pipeline of [`Camera::locate_near`] over [`LANES`] pixels side
 //! by side in [`Lanes`], so that the compiler puts them in the CPU's vector
 //! registers (two f64 in an SSE2 or NEON register, the baseline of x86-64
 //! and AArch64; a value of four lanes is two of them) for the chains of
@@ -48,7 +48,7 @@ const UNDISTORT_STEPS: usize = 3;
 pub const REFINE_STEPS: usize = 3;
 
 /// A pixel's fix in the camera's ENU frame alone ([`Camera::locate_lanes_local`]):
-/// everything a lookup map stores of it (SPEC §4) but its f32 latitude
+/// everything a lookup map stores of it but its f32 latitude
 /// and longitude, which a map gets from east/north and the frame origin.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LocalFix {

@@ -1,4 +1,4 @@
-//! Intrinsics and OpenCV's lens distortion (SPEC §1 "intrinsics", "distortion").
+//! Intrinsics and OpenCV's lens distortion.
 //!
 //! Coordinates: pixel (u, v), u right, v down, the centre of the top-left pixel
 //! at (0, 0). Normalised camera coordinates (x, y) = (X/Z, Y/Z) in the OpenCV
@@ -288,7 +288,7 @@ impl Distortion {
     }
 }
 
-/// Pixel-space tolerance of the distortion inverse (SPEC §2 item 1).
+/// Pixel-space tolerance of the distortion inverse.
 pub const UNDISTORT_TOL_PX: f64 = 1e-9;
 /// Newton iterations allowed for the distortion inverse. A mild lens needs
 /// 3–4, the strongest in `tests/data/undistortion.csv` about 8.
@@ -373,7 +373,7 @@ pub struct Undistorted {
 }
 
 impl Lens {
-    /// Checks SPEC §2's conditions on the lens: finite numbers, fx, fy > 0,
+    /// Checks the lens: finite numbers, fx, fy > 0,
     /// 0 < width, height ≤ [`MAX_IMAGE_SIDE_PX`].
     pub fn validate(&self) -> Result<(), ConfigError> {
         for (field, side) in [("camera.width", self.width), ("camera.height", self.height)] {
@@ -632,7 +632,7 @@ impl Lens {
     }
 
     /// True when pixel (u, v) is inside the image, [−0.5, width − 0.5] ×
-    /// [−0.5, height − 0.5] (SPEC §2 "outside_image").
+    /// [−0.5, height − 0.5]; outside it a pixel is `outside_image`.
     pub fn contains(&self, u: f64, v: f64) -> bool {
         u >= -0.5
             && u <= f64::from(self.width) - 0.5

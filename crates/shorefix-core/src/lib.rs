@@ -1,7 +1,7 @@
 //! # shorefix-core
 //!
 //! A fixed shore camera's pixel → latitude/longitude on the sea surface, and
-//! back. `no_std`, f64, no allocation. Implements `SPEC.md` §1–2: the method of
+//! back. `no_std`, f64, no allocation. Implements the method of
 //! two reference points of Naus & Szulc (2014, [`bibliography`]) with its
 //! errata, a real lens (OpenCV's distortion model), the curved sea surface and
 //! terrestrial refraction.

@@ -63,7 +63,7 @@ pub fn deg(rad: f64) -> f64 {
     rad * (180.0 / core::f64::consts::PI)
 }
 
-/// Longitude in degrees wrapped into (−180, 180] (SPEC §1).
+/// Longitude in degrees wrapped into (−180, 180].
 pub fn wrap_lon_deg(lon: f64) -> f64 {
     if lon > -180.0 && lon <= 180.0 {
         return lon;

@@ -1,5 +1,5 @@
 //! Camera attitude: explicit yaw/pitch/roll, or the paper's two reference
-//! points (SPEC §1 "attitude"; paper eqs. 15–17 with the SPEC's errata).
+//! points (paper eqs. 15–17, read with the errata listed in [`crate::bibliography`]).
 //!
 //! The result is the camera → ECEF rotation: its columns are the OpenCV camera
 //! axes x (right), y (down), z (forward) as ECEF unit vectors, so
@@ -12,7 +12,8 @@ use crate::error::{ConfigError, ConfigErrorKind};
 use crate::frame::{enu_rotation, Normal};
 use crate::math::{rad, sin_cos};
 
-/// |z × k| below which a two-point pose has no roll reference (SPEC §2).
+/// |z × k| below which a two-point pose has no roll reference (such a pose is an
+/// invalid configuration).
 pub const STRAIGHT_DOWN_TOL: f64 = 1e-8;
 
 /// Longitudes (`pose.camera.lon`, `pose.target.lon`), yaw and roll are
@@ -63,13 +64,14 @@ pub struct Pose {
 }
 
 /// Rotate the (x, y) pair about z by roll ρ: x′ = cos ρ x + sin ρ y,
-/// y′ = −sin ρ x + cos ρ y (SPEC §1; positive ρ turns x toward y, i.e. down).
+/// y′ = −sin ρ x + cos ρ y (positive ρ turns x toward y, i.e. down).
 fn roll(x: DVec3, y: DVec3, z: DVec3, roll_deg: f64) -> DMat3 {
     let (s, c) = sin_cos(rad(roll_deg));
     DMat3::from_cols(c * x + s * y, -s * x + c * y, z)
 }
 
-/// Explicit attitude in ENU components (SPEC §1): f = (sin y cos p, cos y cos p, sin p),
+/// Explicit attitude in ENU components (yaw clockwise from north, pitch up):
+/// f = (sin y cos p, cos y cos p, sin p),
 /// r₀ = (cos y, −sin y, 0), d₀ = f × r₀, then roll.
 pub fn explicit_enu(yaw_deg: f64, pitch_deg: f64, roll_deg: f64) -> DMat3 {
     let (sy, cy) = sin_cos(rad(yaw_deg));
@@ -137,7 +139,7 @@ impl Pose {
 
     /// The camera → ECEF rotation (columns x, y, z of the camera in ECEF).
     ///
-    /// Two-point (paper eqs. 15–17, SPEC §1): z = unit(P_H − P_C),
+    /// Two-point (paper eqs. 15–17): z = unit(P_H − P_C),
     /// x = unit(z × k), y = z × x with k the up normal at P_H (`normal`
     /// chooses geodetic or the paper's geocentric), then the optional roll.
     /// The paper's e1 = unit(k × n) = −x and e2 = e3 × e1 = −y. Its eq. 18 also

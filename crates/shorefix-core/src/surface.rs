@@ -1,5 +1,5 @@
 //! The water surface and the crossing of a (possibly refracted) ray with it
-//! (SPEC §2 item 3; paper eqs. 8–10).
+//! (paper eqs. 8–10; the refracted ray is a circular arc of curvature k/R).
 
 use glam::DVec3;
 
@@ -34,7 +34,7 @@ pub enum Surface {
     },
 }
 
-/// A ray from the camera: straight, or the circular arc of SPEC §2 item 3.
+/// A ray from the camera: straight, or a circular arc bent by refraction.
 ///
 /// P(s) = c + α(s) d + β(s) n with arc length s (metres), α = sin(κs)/κ,
 /// β = (1 − cos κs)/κ and n = unit((up·d) d − up), the direction the ray bends
@@ -204,7 +204,8 @@ pub struct Crossing {
 }
 
 /// |h − height| accepted as "on the surface": 0.1 µm, ten times inside
-/// SPEC §2's 1 µm, and above the ~3 nm rounding of h computed from f64 ECEF.
+/// the 1 µm the crossing must meet, and above the ~3 nm rounding of h
+/// computed from f64 ECEF.
 pub const HEIGHT_TOL_M: f64 = 1e-7;
 /// Newton/bisection steps allowed for the height refinement.
 const REFINE_MAX_ITER: usize = 100;

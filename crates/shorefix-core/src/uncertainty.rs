@@ -9,14 +9,14 @@
 //! | input | σ ([`Sigmas`]) | perturbation |
 //! |---|---|---|
 //! | u, v | `px` each, independent | the pixel |
-//! | yaw, pitch, roll | `yaw_deg`, `pitch_deg`, `roll_deg` | SPEC §1's explicit angles of the camera's attitude ([`explicit_angles`]), rebuilt with [`explicit_enu`] |
+//! | yaw, pitch, roll | `yaw_deg`, `pitch_deg`, `roll_deg` | the explicit angles of the camera's attitude (yaw clockwise from north, pitch up, roll turning x down) ([`explicit_angles`]), rebuilt with [`explicit_enu`] |
 //! | camera height | `camera_h_m` | P_C moved along its geodetic up, attitude held |
 //! | water level | `water_m` | `ellipsoid`: the surface height; `plane`: P_H moved along its geodetic up, normal held |
 //!
 //! taken as independent (Σ_q diagonal). With J = ∂x/∂q, the position's
 //! covariance is Σ_x = J Σ_q Jᵀ (2 × 2, east/north), and the 1σ along and
 //! across the line of sight are σ_along = √(aᵀ Σ_x a), σ_cross = √(cᵀ Σ_x c),
-//! with SPEC §2 item 5's axes: a the horizontal unit vector from the camera's
+//! with the footprint's axes: a the horizontal unit vector from the camera's
 //! nadir toward the point, c = (−a_n, a_e) perpendicular to it.
 //!
 //! Calibration gives correlated angle σ ([`crate::calibrate::Calibration::covariance`]);
@@ -96,7 +96,7 @@ impl Sigmas {
 /// A fix's 1σ error ellipse on the surface.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Uncertainty {
-    /// 1σ along the line of sight (SPEC §2 item 5's axis a), metres.
+    /// 1σ along the line of sight (the footprint's axis a), metres.
     pub sigma_along_m: f64,
     /// 1σ across the line of sight (axis c), metres.
     pub sigma_cross_m: f64,

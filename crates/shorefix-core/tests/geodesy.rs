@@ -5,7 +5,7 @@ mod support;
 use shorefix_core::{DVec3, Ellipsoid, Geodetic};
 use support::{assert_near, vectors};
 
-/// SPEC §2 item 4: ECEF → geodetic accurate to 1e-6 m in position.
+/// Required: ECEF → geodetic accurate to 1e-6 m in position.
 const REVERSE_POSITION_TOL_M: f64 = 1e-6;
 /// Eq. 6 forward: CartConvert prints 1e-10 m; f64 ECEF rounds at ~1e-9 m.
 const FORWARD_TOL_M: f64 = 1e-8;

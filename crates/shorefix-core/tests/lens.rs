@@ -6,7 +6,7 @@ mod support;
 use shorefix_core::{Distortion, Lens};
 use support::{assert_near, vectors, Row};
 
-/// SPEC §2 / issue 2: ≤ 1e-6 px against OpenCV.
+/// Required: ≤ 1e-6 px against OpenCV.
 const PX_TOL: f64 = 1e-6;
 
 fn lens(r: &Row) -> Lens {
@@ -62,7 +62,7 @@ fn inverse_matches_undistort_points() {
 
 #[test]
 fn skew_acts_on_distorted_coordinates() {
-    // SPEC §1: u = fx x_d + skew y_d + cx; undistort inverts it exactly.
+    // Intrinsics: u = fx x_d + skew y_d + cx; undistort inverts it exactly.
     let mut l = lens(&vectors("distortion.csv")[0]);
     l.skew = 3.25;
     l.distortion = Distortion([-0.2, 0.05, 0.001, -0.0005, 0.0, 0.0, 0.0, 0.0]);
@@ -87,7 +87,7 @@ fn folded_lens_reports_no_convergence() {
     assert!(l.undistort(u, l.cy).is_none());
 }
 
-/// `undistort_scan` (warm starts along a row) meets the same SPEC §2 rule as
+/// `undistort_scan` (warm starts along a row) meets the same 1e-6 px rule as
 /// `undistort`: on each of the OpenCV vector lenses, every pixel of rows
 /// across the frame (walked left to right, then with steps that are not one
 /// column, then after a pixel the lens cannot undistort) reprojects within

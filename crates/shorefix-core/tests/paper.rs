@@ -1,5 +1,5 @@
 //! The paper's method, equation by equation (Naus & Szulc 2014, eqs. 3–10,
-//! 11–12, 15–17, with SPEC §1's errata), written here from the paper with plain
+//! 11–12, 15–17, with the errata in the core's `bibliography`), written here from the paper with plain
 //! arrays, against the core's `plane` + `geocentric` + two-point path.
 
 mod support;
@@ -92,7 +92,7 @@ fn paper(cam: (f64, f64, f64), target: (f64, f64, f64)) -> Paper {
 
 impl Paper {
     /// Pixel → (φ, λ): r^C from the pixel (eq. 13), eq. 18 without its
-    /// erratum (−T), eqs. 8–10, 11–12. With SPEC's reading e1 = −x, e2 = −y,
+    /// erratum (−T), eqs. 8–10, 11–12. With the equations' reading e1 = −x, e2 = −y,
     /// the OpenCV ray (x′, y′, 1) has paper components (−x′, −y′, 1).
     fn locate(&self, lens: &Lens, u: f64, v: f64) -> Option<(f64, f64)> {
         let (x, y) = ((u - lens.cx) / lens.fx, (v - lens.cy) / lens.fy);
@@ -180,7 +180,7 @@ fn core_plane_geocentric_two_point_is_the_papers_method() {
 
 #[test]
 fn paper_text_axes_are_contradicted_by_its_equations() {
-    // SPEC §1: the text calls e1 "up" and e2 "left"; eqs. 15–17 give e1 = unit(k × n),
+    // Erratum: the text calls e1 "up" and e2 "left"; eqs. 15–17 give e1 = unit(k × n),
     // which for a camera looking down-range points to the camera's LEFT, horizontally.
     let p = paper((54.5330, 18.5630, 73.0), (54.5420, 18.5900, 31.4));
     assert!(dot(p.e1c, p.e3h).abs() < 1e-12, "e1 is horizontal, not up");

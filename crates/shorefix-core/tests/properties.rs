@@ -1,4 +1,4 @@
-//! Property tests (SPEC §2 "Inverse"): over random valid cameras and random
+//! Property tests of locate and its inverse, project: over random valid cameras and random
 //! pixels, project(locate(px)) = px within 1e-6 px and
 //! locate(project(P)) = P within 1 mm; the crossing is on the surface (1 µm).
 
@@ -6,7 +6,7 @@ use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use shorefix_core::*;
 
-/// SPEC §2.
+/// Required round-trip accuracy in pixels.
 const PX_TOL: f64 = 1e-6;
 /// The f64 floor of a round trip through degrees: lat/lon/h → ECEF carries a
 /// point to a few ulp of 6.4e6 m (ulp 0.93 nm), which a long lens a few metres
@@ -150,7 +150,7 @@ proptest! {
     }
 }
 
-/// Footprint against central finite differences of locate (SPEC §2 item 5).
+/// Footprint against central finite differences of locate.
 #[test]
 fn footprint_matches_finite_differences() {
     let mut runner = proptest::test_runner::TestRunner::deterministic();

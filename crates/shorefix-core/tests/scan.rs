@@ -1,5 +1,5 @@
 //! `Camera::locate_near` (a row walk with warm-started undistortion) is
-//! `Camera::locate` to within the SPEC §2 tolerances: the same pixels reach
+//! `Camera::locate` to within the required tolerances: the same pixels reach
 //! the water, positions agree to a micrometre and footprints to 1e-9 of
 //! their size, on the Gdynia camera and on a strongly distorted cliff camera
 //! with refraction.

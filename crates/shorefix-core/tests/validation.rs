@@ -1,4 +1,4 @@
-//! Every invalid configuration SPEC §2 names is rejected with an error naming
+//! Every invalid configuration is rejected with an error naming
 //! its field; random garbage in any field never panics.
 
 mod support;

@@ -1,4 +1,4 @@
-//! Water-level sensitivity (issue 6): ∂(east, north)/∂level from `locate`
+//! Water-level sensitivity: ∂(east, north)/∂level from `locate`
 //! against a central finite difference of locate with the surface raised and
 //! lowered, within 1 %.
 
