@@ -1,8 +1,7 @@
 //! Lookup maps: 4K (3840 × 2160) map of the bundled `cliff200` camera —
 //! CPU compute and EXR write timed separately — and sampling throughput.
-//! Results in BENCHMARKS.md ("Lookup maps (issue 4)", "Tide layers
-//! (issue 6)": the `lut_levels` group samples a two-layer map between its
-//! layers).
+//! Results in BENCHMARKS.md (the lookup-map and tide-layer sections: the
+//! `lut_levels` group samples a two-layer map between its layers).
 #![allow(missing_docs)]
 
 use std::hint::black_box;
@@ -91,7 +90,7 @@ fn bench(c: &mut Criterion) {
     }
     g.finish();
 
-    // Tide layers (issue 6): the same map and a second layer 0.5 m higher,
+    // Tide layers: the same map and a second layer 0.5 m higher,
     // sampled between them (two bilinear lookups and a blend per sample).
     let h0 = cam.surface_height();
     let cam2 = camera_at_height(&cam, h0 + 0.5).expect("camera at level");

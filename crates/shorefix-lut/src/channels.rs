@@ -1,11 +1,11 @@
-//! The seven f32 planes of a lookup map (SPEC §4).
+//! The seven f32 planes of a lookup map (`docs/map.md`).
 
 use rayon::prelude::*;
 use shorefix_core::Camera;
 
 use crate::LutError;
 
-/// One channel of a map, in SPEC §4 order (the index into [`Channels::data`]).
+/// One channel of a map, in file order (the index into [`Channels::data`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Channel {
     /// Geodetic latitude, degrees (f32 convenience).
@@ -25,7 +25,7 @@ pub enum Channel {
 }
 
 impl Channel {
-    /// All channels, in SPEC §4 order.
+    /// All channels, in file order.
     pub const ALL: [Channel; 7] = [
         Channel::Lat,
         Channel::Lon,
@@ -193,7 +193,7 @@ impl Channels {
         [a, b, c, d, e, f, g]
     }
 
-    /// The seven values at LUT pixel (i, j), SPEC order; `None` outside the map.
+    /// The seven values at LUT pixel (i, j), in [`Channel::ALL`] order; `None` outside the map.
     pub fn pixel(&self, i: u32, j: u32) -> Option<[f32; 7]> {
         if i >= self.width || j >= self.height {
             return None;

@@ -1,4 +1,4 @@
-//! Lossless compressions only (SPEC §4).
+//! Lossless compressions only (a map must read back bit for bit).
 
 use std::fmt;
 use std::str::FromStr;

@@ -11,7 +11,8 @@ pub enum LutError {
     Io(String),
     /// The file is not a readable OpenEXR map: not EXR, corrupt or truncated.
     Format(String),
-    /// The channel set or a channel's sample type is not SPEC §4's.
+    /// The channel set or a channel's sample type is not a lookup map's
+    /// (`docs/map.md`).
     Channels(String),
     /// The map's or a buffer's size does not match.
     Size(String),

@@ -1,4 +1,4 @@
-//! The map file (SPEC §4): writer and validating reader.
+//! The map file (`docs/map.md`): writer and validating reader.
 
 use std::fs::File;
 use std::io::{BufWriter, Seek, Write};
@@ -49,7 +49,7 @@ pub struct MapHeader {
     pub camera: Camera,
 }
 
-/// Writes `channels` as the map file of SPEC §4 at `path`, atomically: the
+/// Writes `channels` as a map file (`docs/map.md`) at `path`, atomically: the
 /// file is written to a temporary file in the same directory, flushed to
 /// disk, then renamed over `path`, so a failure at any point leaves whatever
 /// was at `path` before untouched (and no temporary file behind).

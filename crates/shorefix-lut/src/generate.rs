@@ -17,7 +17,7 @@ use crate::{Channel, Channels, LutError};
 /// (≈ 120 k pixels, ≈ 10 ms on two cores) keep that idle tail small.
 const BAND_ROWS: usize = 32;
 
-/// The seven SPEC §4 values of pixel centre (u, v) = (i, j), in
+/// The seven map values of pixel centre (u, v) = (i, j), in
 /// [`crate::Channel::ALL`] order; NaN in all seven when the ray reaches no
 /// water or the distortion inverse does not converge.
 pub fn locate_pixel(camera: &Camera, i: u32, j: u32) -> [f32; 7] {
@@ -31,7 +31,7 @@ fn locate_pixel_near(camera: &Camera, i: u32, j: u32, hint: &mut ScanHint) -> [f
     values(camera.locate_near(f64::from(i), f64::from(j), hint))
 }
 
-/// A fix's seven SPEC §4 values, rounded to f32; NaN in all seven for none.
+/// A fix's seven map values, rounded to f32; NaN in all seven for none.
 #[inline]
 fn values(fix: Result<Fix, LocateError>) -> [f32; 7] {
     match fix {

@@ -1,9 +1,9 @@
 //! # shorefix-lut
 //!
-//! Full-frame lookup maps (SPEC §4): every pixel centre of a camera located
+//! Full-frame lookup maps (`docs/map.md`): every pixel centre of a camera located
 //! once, written as OpenEXR, read back and sampled by trackers at frame rate.
 //!
-//! * [`Channels`] — the seven f32 planes of a map, in SPEC order
+//! * [`Channels`] — the seven f32 planes of a map, in file order
 //!   ([`Channel::ALL`]): `lat`, `lon`, `east`, `north`, `range`,
 //!   `footprint_along`, `footprint_cross`; row-major, LUT pixel (i, j) at index
 //!   `j · width + i` holds the value for pixel centre (u, v) = (i, j). A pixel
@@ -58,7 +58,7 @@
 //!   multiply–adds bit for bit, so last-bit differences only from a build
 //!   without them.
 //!
-//! ## Uncertainty channels (issue 5)
+//! ## Uncertainty channels
 //!
 //! A map may also carry `sigma_along` and `sigma_cross` ([`SigmaChannel`];
 //! FLOAT, metres, 1σ): [`generate_uncertainty_cpu`] fills
@@ -71,7 +71,7 @@
 //! planes in [`Channels::sigma`] ([`Lut::stored_sigma`] after
 //! [`Lut::open`]). Layered maps ([`write_exr_levels`]) have no σ channels.
 //!
-//! ## Layered maps: one layer per water level (issue 6)
+//! ## Layered maps: one layer per water level
 //!
 //! [`write_exr_levels`] writes one multi-part OpenEXR file, one part per
 //! water level ([`MapLevel`]), each part the seven channels of the camera

@@ -18,7 +18,7 @@ type Cell = [f32; 5];
 
 /// A map ready to sample: the precise channels of every pixel and the camera
 /// that made it — one layer for a map of one surface height, one layer per
-/// water level for a layered map (issue 6). Owns everything (no borrowed
+/// water level for a layered map. Owns everything (no borrowed
 /// lifetimes), is `Send + Sync`, and is cheap to share between tracker
 /// threads behind an `Arc`.
 ///
@@ -234,7 +234,7 @@ pub enum LevelSampleError {
 }
 
 impl LevelSampleError {
-    /// A short status word, in the style of SPEC §5's statuses:
+    /// A short status word, in the style of the command line's statuses:
     /// `not_finite` (the level), `level_out_of_range`, else the sample's
     /// status ([`SampleError::status`]).
     pub const fn status(self) -> &'static str {
@@ -274,8 +274,8 @@ impl From<SampleError> for LevelSampleError {
 }
 
 /// An interpolated sample at a sub-pixel (u, v) with the f64 position
-/// rebuilt on the surface (SPEC §4: "Readers get f64 lat/lon back from
-/// east/north + origin").
+/// rebuilt on the surface from the f32 east/north and the map's origin
+/// (readers get f64 latitude/longitude back, not the f32 `lat`/`lon`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
     /// Geodetic latitude, degrees (f64, from east/north).
@@ -346,7 +346,7 @@ pub enum SampleError {
 }
 
 impl SampleError {
-    /// A short status word, in the style of SPEC §5's statuses.
+    /// A short status word, in the style of the command line's statuses.
     pub const fn status(self) -> &'static str {
         match self {
             SampleError::NotFinite => "not_finite",
@@ -784,7 +784,7 @@ impl Lut {
     /// the distance along it). Where the fit is degenerate (equal ranges, no
     /// real root) it falls back to linear in the level. Measured against maps
     /// made directly at the level: see `tests/levels.rs` and BENCHMARKS.md
-    /// ("Tide layers (issue 6)").
+    /// (the tide-layer section).
     ///
     /// A level outside the layers is [`LevelSampleError::LevelOutOfRange`]
     /// (never clamped); a pixel that has no intersection in a layer carrying

@@ -39,7 +39,7 @@ pub(crate) const NODES: usize = 8;
 pub(crate) const CHECK: usize = 17;
 /// The largest disagreement with [`Camera::surface_point`] accepted: 0.1 mm
 /// horizontally (latitude and longitude as metres on the ellipsoid's
-/// radii) and in height; SPEC §4 asks the readers for the millimetre.
+/// radii) and in height; readers must rebuild positions to the millimetre.
 pub(crate) const FIT_TOL_M: f64 = 1e-4;
 /// The disagreement the tiling aims at: a tenth of a micrometre, small
 /// enough that the map walk's f32 rounding almost never needs

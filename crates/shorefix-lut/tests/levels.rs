@@ -1,4 +1,4 @@
-//! Layered maps (issue 6): one part per water level, written one level at a
+//! Layered maps: one part per water level, written one level at a
 //! time, read back, and sampled between layers — compared over every valid
 //! pixel with a map made directly at the intermediate level.
 
@@ -159,7 +159,7 @@ fn agreement(lut: &Lut, base: &Camera, level_h: f64, level: f64) -> Agreement {
     a
 }
 
-/// The interpolation bound of issue 6: layers 0.5 m apart, sampled at a
+/// The interpolation bound of layered maps: layers 0.5 m apart, sampled at a
 /// quarter, half and three quarters of the way, within 1 % of the pixel's
 /// footprint along the line of sight over every valid pixel.
 ///

@@ -1,4 +1,4 @@
-//! Maps with the uncertainty channels (`sigma_along`, `sigma_cross`; issue 5):
+//! Maps with the uncertainty channels (`sigma_along`, `sigma_cross`):
 //! round trip in every compression, σ equal to the core's at pixel centres,
 //! seven-channel maps unchanged, and a lone σ channel refused by name.
 
