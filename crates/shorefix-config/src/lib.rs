@@ -1,6 +1,6 @@
 //! # shorefix-config
 //!
-//! The camera file of SPEC §3 (TOML) → [`shorefix_core::CameraConfig`].
+//! The camera file (TOML; README.md, "The camera file") → [`shorefix_core::CameraConfig`].
 //! Unknown keys are errors, `width`/`height` are integers, `cx`/`cy` are
 //! required, ellipsoid names are case-insensitive and a name together with
 //! `a`/`inv_f` is an error. Every error is one line naming the key
@@ -460,7 +460,7 @@ pub fn load_str(text: &str) -> Result<Camera, FileError> {
 }
 
 /// A camera file read from disk: the validated camera and the file's text
-/// (which lookup maps embed, SPEC §4). Errors start with the path.
+/// (which lookup maps embed). Errors start with the path.
 pub fn load(path: &Path) -> Result<(Camera, String), FileError> {
     load_with_undulation(path).map(|(c, t, _)| (c, t))
 }

@@ -1,4 +1,4 @@
-//! Writing a camera file (SPEC §3) from a configuration: what `shorefix
+//! Writing a camera file from a configuration: what `shorefix
 //! calibrate` saves. Every height is written ellipsoidal (`h`), the surface
 //! height explicitly, numbers in Rust's shortest round-trip form, so
 //! [`crate::parse`] of the text gives the same configuration back bit for bit.

@@ -1,4 +1,4 @@
-//! Height datums in the camera file (issue 6): orthometric + N and levels above
+//! Height datums in the camera file: orthometric + N and levels above
 //! a named datum give exactly the ellipsoidal result of the same heights given
 //! directly; bad datums are named errors.
 
