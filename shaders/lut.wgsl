@@ -1,5 +1,5 @@
-// shorefix lookup-map kernel: the whole SPEC §2 pipeline for one pixel per
-// invocation, written as the seven SPEC §4 channels.
+// shorefix lookup-map kernel: the whole `locate` pipeline for one pixel per
+// invocation, written as the seven map channels (docs/map.md).
 //
 // Everything is f32, in a LOCAL frame: the camera's result frame (ENU at the
 // camera's nadir on the water, `Camera::frame`), metres. In it every quantity
@@ -11,7 +11,7 @@
 // frame).
 //
 // Pipeline per pixel (u, v) = (column, row):
-//  1. distortion inverse: Newton on OpenCV's forward model (SPEC §1), at most
+//  1. distortion inverse: Newton on OpenCV's forward model, at most
 //     `dims.w` steps, from the same starts as the core's `Lens::undistort`,
 //     every iterate on the lens's branch `cam.branch` as in the core;
 //  2. ray d = unit(R (x', y', 1)), R: camera → frame (columns x, y, z);
@@ -22,7 +22,7 @@
 //       so that along the ray every coefficient is a well-conditioned local
 //       number. Straight ray: f(c + s d) = γ + B s + A s², solved with the
 //       stable root. Refracted ray: the arc P(s) = c + α d + β n,
-//       α = sin(κs)/κ, β = (1 − cos κs)/κ (SPEC §2 item 3), started from the
+//       α = sin(κs)/κ, β = (1 − cos κs)/κ (refraction), started from the
 //       effective-radius quadratic γ + B s + (A + κ Bₙ/2) s² and finished by
 //       Newton on the exact f(P(s));
 //     - plane: s = −H / (d·n) (paper eqs. 8–10);
@@ -96,7 +96,7 @@ struct Tile {
 
 @group(0) @binding(0) var<uniform> cam: Camera;
 @group(0) @binding(1) var<uniform> tile: Tile;
-// Channel-planar: out[ch · cols · rows + r · cols + c], ch in SPEC §4 order
+// Channel-planar: out[ch · cols · rows + r · cols + c], ch in map order
 // lat, lon, east, north, range, footprint_along, footprint_cross. Written as
 // the f32 bit patterns, so a NaN is exactly the quiet NaN the host expects.
 @group(0) @binding(2) var<storage, read_write> out: array<u32>;
@@ -174,7 +174,7 @@ fn atan2_precise(y: f32, x: f32) -> f32 {
 }
 
 // ---------------------------------------------------------------------------
-// SPEC §1 distortion (OpenCV projectPoints) with its Jacobian, as the core's
+// The lens distortion (OpenCV projectPoints) with its Jacobian, as the core's
 // `Distortion::apply`: returns (x_d, y_d, den) and J = ∂(x_d, y_d)/∂(x, y)
 // (row-major in a vec4: ∂x_d/∂x, ∂x_d/∂y, ∂y_d/∂x, ∂y_d/∂y).
 struct Distorted {
@@ -417,7 +417,7 @@ fn geodetic(p: vec3<f32>) -> vec2<f32> {
     let lat = o.x + (o.y + delta * DEG);
     var lon_hi = o.z;
     let lon_lo = o.w + dlon * DEG;
-    // Longitudes in (−180, 180] (SPEC §1): wrap on the hi part first, which
+    // Longitudes in (−180, 180]: wrap on the hi part first, which
     // is exact, then add the small part.
     let lon0 = lon_hi + lon_lo;
     if (lon0 > 180.0) {
@@ -473,7 +473,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let c = cam.centre.xyz;
     var kappa = cam.centre.w;
     let up = cam.up.xyz;
-    // Bending direction n = unit((up·d) d − up) (SPEC §2 item 3).
+    // Bending direction n = unit((up·d) d − up), toward the earth.
     let qv = dot(up, d) * d - up;
     let qlen = length(qv);
     if (qlen < VERTICAL_TOL) {

@@ -1,9 +1,9 @@
 //! # shorefix-gpu
 //!
-//! Full-frame lookup maps (SPEC §4) on the GPU: a wgpu compute pipeline over
-//! `shaders/lut.wgsl` that evaluates the whole SPEC §2 pipeline for every
+//! Full-frame lookup maps (`docs/map.md`) on the GPU: a wgpu compute pipeline over
+//! `shaders/lut.wgsl` that evaluates the whole `locate` pipeline for every
 //! pixel — distortion inverse, rotation, surface crossing with curvature and
-//! refraction, geodetic result, range, footprint — and fills the seven SPEC §4
+//! refraction, geodetic result, range, footprint — and fills the seven map
 //! channels, f32, in this order: [`CHANNELS`] = lat, lon (degrees), east,
 //! north (metres in the ENU of [`Camera::frame`]), range, footprint_along,
 //! footprint_cross (metres). A pixel with no crossing (or no convergence) is
@@ -29,8 +29,8 @@
 //! lavapipe over every pixel of the test cameras, east/north and range are
 //! within max(1 cm, 1 % of the pixel's along-range footprint) of the f64 core
 //! ([`Camera::locate`]) with a wide margin (`tests/precision.rs` prints the
-//! worst case per camera; `BENCHMARKS.md` records it). lat/lon are f32 by
-//! SPEC §4; east/north are the precise channels.
+//! worst case per camera; `BENCHMARKS.md` records it). lat/lon are f32 in
+//! a map; east/north are the precise channels.
 //!
 //! ## Large frames and memory
 //!
@@ -56,7 +56,7 @@ use uniform::{CameraUniform, TileUniform};
 /// The kernel's WGSL source (`shaders/lut.wgsl`).
 pub const SHADER_SOURCE: &str = include_str!("../../../shaders/lut.wgsl");
 
-/// The output channels in order (SPEC §4).
+/// The output channels in the map file's order.
 pub const CHANNELS: [&str; 7] = [
     "lat",
     "lon",
@@ -91,7 +91,7 @@ pub enum GpuError {
     Plan(String),
     /// An output slice does not hold width × height values.
     OutputLength {
-        /// The channel (SPEC §4 name).
+        /// The channel (its name in the map file).
         channel: &'static str,
         /// width × height.
         expected: usize,

@@ -9,7 +9,7 @@
 //!
 //! Everything is expressed in the camera's result frame, [`Camera::frame`]:
 //! ENU at the frame origin O (camera latitude and longitude, surface height;
-//! SPEC §2 item 5), metres, with `rotation` Mᶠ mapping ENU → ECEF. A point is
+//! the frame of a fix's east/north), metres, with `rotation` Mᶠ mapping ENU → ECEF. A point is
 //! p = Mᶠᵀ (P − O). The quantities the core computed are passed, only turned
 //! into this frame:
 //!
@@ -23,8 +23,8 @@
 //!
 //! ## The ellipsoid model as a local quadric
 //!
-//! The surface of ellipsoidal height H is, to 0.04 mm at H = 31 m (SPEC §2
-//! item 3), the quadric Q(X) = (x² + y²)/A² + z²/B² − 1 = 0 with A = a + H,
+//! The surface of ellipsoidal height H is, to 0.04 mm at H = 31 m (the
+//! `ellipsoid` surface model), the quadric Q(X) = (x² + y²)/A² + z²/B² − 1 = 0 with A = a + H,
 //! B = b + H. With 𝐆 = diag(A⁻², A⁻², B⁻²), X = O + Mᶠ p and g₀ = Mᶠᵀ𝐆O,
 //! dividing by 2|g₀| gives a function in metres that is ≈ the height above
 //! the surface near O:
@@ -42,7 +42,7 @@
 //! The kernel takes the point to the origin's meridian frame (ECEF turned by
 //! −λ₀ about Z, origin at O) with `mer_*` = Rz(−λ₀)·Mᶠ, and solves for the
 //! latitude offset from φ₀ there (see `geodetic()` in the shader), with the
-//! origin's sin φ₀, cos φ₀, N₀ + h₀, M₀ + h₀ (radii of curvature, SPEC §1
+//! origin's sin φ₀, cos φ₀, N₀ + h₀, M₀ + h₀ (radii of curvature of the
 //! ellipsoid) and ρ₀ = |(O_x, O_y)|. Latitude and longitude of O go in as
 //! f32 hi + lo pairs so λ₀ + Δλ rounds once.
 
@@ -52,14 +52,14 @@ use shorefix_core::{Camera, DMat3, DVec3, Surface};
 /// Tolerance of the kernel's distortion inverse, pixels: the residual below
 /// which Newton is taken as converged (after which one more step is made).
 ///
-/// SPEC §2 item 1 asks 1e-9 px of the f64 core; f32 rounding of a normalised
+/// The f64 core inverts the distortion to 1e-9 px; f32 rounding of a normalised
 /// coordinate near 1 times fx ≈ 2000 px is already ≈ 2.5e-4 px, so the kernel
 /// tests 4e-3 px: well above that noise floor (no spurious failures), and a
 /// direction error of 0.4 % of a pixel at most — inside the 1 % of the
 /// footprint that the lookup map promises.
 pub const UNDISTORT_TOL_PX: f32 = 4e-3;
 
-/// Surface-model code in `dims.z`: the ellipsoid (SPEC §2 item 3).
+/// Surface-model code in `dims.z`: the ellipsoid.
 pub const MODEL_ELLIPSOID: u32 = 0;
 /// Surface-model code in `dims.z`: the paper's plane.
 pub const MODEL_PLANE: u32 = 1;

@@ -1,5 +1,5 @@
-//! 4K and 8K frames through the tiled dispatch and chunked readback
-//! (issue 4), checked against the f64 core on a sparse grid of pixels with
+//! 4K and 8K frames through the tiled dispatch and chunked readback,
+//! checked against the f64 core on a sparse grid of pixels with
 //! the precision rule of `tests/precision.rs`. Slow on lavapipe (seconds to
 //! a minute) and 1 GiB of host memory at 8K, so `#[ignore]`d:
 //!

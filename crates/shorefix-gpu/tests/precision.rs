@@ -1,11 +1,11 @@
 //! GPU kernel against the f64 core (`Camera::locate`) over EVERY pixel.
 //!
-//! Requirement (issue 4): east/north and range within
+//! Requirement: east/north and range within
 //! max(1 cm, 1 % of that pixel's along-range footprint) of the core, and the
 //! same valid/NaN mask except within one pixel of the horizon (any pixel whose
 //! 3 × 3 neighbourhood in the core's mask is not uniform). Also checked:
 //! footprint_along/cross within 1 % (+ 1 mm), lat/lon within the same metric
-//! tolerance plus one f32 ULP of the channel (SPEC §4: lat/lon are f32).
+//! tolerance plus one f32 ULP of the channel (a map's lat/lon are f32).
 //!
 //! Frames are small (480 × 270), either the whole camera downscaled or a
 //! full-resolution crop around the horizon (which keeps the real per-pixel
