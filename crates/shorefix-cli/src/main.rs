@@ -1,4 +1,4 @@
-//! `shorefix`: the command line (SPEC §5).
+//! `shorefix`: the command line (README.md, "Command line").
 //!
 //! Every command that prints results takes `--json`: one JSON object per line,
 //! per point, in input order. Exit status 0 on success (a point with a non-ok

@@ -1,4 +1,5 @@
-//! Result lines: SPEC §5's JSON objects, or a human table.
+//! Result lines: one JSON object per point (README.md, "Command line"), or a
+//! human table.
 
 use std::io::Write;
 
@@ -7,7 +8,7 @@ use shorefix_core::{Fix, LocateError, Pixel, ProjectError, Uncertainty};
 
 use crate::CliError;
 
-/// One `locate` result (SPEC §5 field order).
+/// One `locate` result (fields in output order).
 #[derive(Serialize, Debug)]
 pub struct LocateLine {
     u: f64,
@@ -30,7 +31,7 @@ struct FixJson {
     d_east_d_level: f64,
     d_north_d_level: f64,
     /// 1σ along/across the line of sight (metres), when the camera file has an
-    /// `[uncertainty]` table: after the SPEC fields.
+    /// `[uncertainty]` table: after the fields every result has.
     #[serde(skip_serializing_if = "Option::is_none")]
     sigma_along: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -81,7 +82,7 @@ impl LocateLine {
     }
 }
 
-/// One `project` result (SPEC §5 field order).
+/// One `project` result (fields in output order).
 #[derive(Serialize, Debug)]
 pub struct ProjectLine {
     lat: f64,

@@ -247,7 +247,7 @@ fn calibration_recovers_the_true_camera_and_writes_a_loadable_file() {
         .collect();
     assert_eq!(names.len(), 1, "{names:?}");
 
-    // locate with the calibrated file adds sigma_along/sigma_cross after the SPEC fields.
+    // locate with the calibrated file adds sigma_along/sigma_cross after the fields every result has.
     let out = shorefix()
         .args(["locate"])
         .arg(&out_path)

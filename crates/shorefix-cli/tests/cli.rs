@@ -1,4 +1,4 @@
-//! The command line as a user runs it (SPEC §5).
+//! The command line as a user runs it.
 
 use assert_cmd::Command;
 use serde_json::Value;

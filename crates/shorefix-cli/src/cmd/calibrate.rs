@@ -43,7 +43,7 @@ pub enum FreeParam {
 /// Arguments of `calibrate`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Camera file (TOML, SPEC §3): the start pose and everything held fixed.
+    /// Camera file (TOML): the start pose and everything held fixed.
     pub camera: PathBuf,
     /// Points file (CSV): `u,v,lat,lon,h[,sigma_px]` control points and
     /// `u,v,horizon[,sigma_px]` horizon points.

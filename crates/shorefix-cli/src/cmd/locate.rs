@@ -9,7 +9,7 @@ use crate::CliError;
 #[derive(clap::Args, Debug)]
 #[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Camera file (TOML, SPEC §3).
+    /// Camera file (TOML).
     pub camera: PathBuf,
     /// Pixel coordinates: U V pairs (u right, v down, top-left pixel centre (0, 0)).
     #[arg(required = true, num_args = 2.., value_name = "U V")]

@@ -1,13 +1,13 @@
 //! `shorefix lut CAMERA.toml -o MAP.exr [--backend auto|gpu|cpu] [--compression …]
-//! [--water-levels L1,L2,…] [--uncertainty]`: the full-frame lookup map of
-//! SPEC §4.
+//! [--water-levels L1,L2,…] [--uncertainty]`: the full-frame lookup map
+//! (`docs/map.md`).
 //!
 //! stderr: which backend ran (and why, for `auto`), and a progress bar when
 //! stderr is a terminal. stdout: one summary line (pixels, valid fraction,
 //! range min/max, time); with `--water-levels`, one line per level and then
 //! the summary line.
 //!
-//! ## Maps that follow the tide (issue 6)
+//! ## Maps that follow the tide
 //!
 //! `--water-levels L1,L2,…` writes one multi-part EXR with one part per level
 //! (same seven channels each), each part made with the camera's surface at
@@ -27,7 +27,7 @@
 //! Each part carries `shorefix.level` (L as given) and `shorefix.level_h`
 //! (h). Levels must be finite, strictly increasing and below the camera.
 //!
-//! ## Uncertainty channels (issue 5)
+//! ## Uncertainty channels
 //!
 //! `--uncertainty` adds two FLOAT channels, `sigma_along` and `sigma_cross`
 //! (metres, 1σ), from [`shorefix_core::Camera::locate_with_uncertainty`] at
@@ -65,7 +65,7 @@ pub enum Backend {
 /// Arguments of `lut`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Camera file (TOML, SPEC §3).
+    /// Camera file (TOML).
     pub camera: PathBuf,
     /// The map to write (OpenEXR): a file is replaced atomically, a device
     /// or FIFO written into, an input never overwritten (docs/files.md).

@@ -9,7 +9,7 @@ use crate::CliError;
 #[derive(clap::Args, Debug)]
 #[command(allow_negative_numbers = true)]
 pub struct Args {
-    /// Camera file (TOML, SPEC §3).
+    /// Camera file (TOML).
     pub camera: PathBuf,
     /// Geodetic latitude, degrees (south negative).
     pub lat: f64,
