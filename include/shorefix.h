@@ -1,7 +1,7 @@
 /*
  * shorefix C ABI: a fixed shore camera's pixel -> latitude/longitude on the
  * sea surface, and back. Conventions, units and the naming rules are in the
- * crate documentation of crates/shorefix-ffi (src/lib.rs) and SPEC.md.
+ * crate documentation of crates/shorefix-ffi (src/lib.rs) and README.md.
  *
  * Every function returns an SfStatus (SF_STATUS_OK == 4000 on success) and
  * writes its out-pointers only on success (sf_project also on
@@ -103,8 +103,8 @@ typedef uint32_t SfPoseKind;
  * The result of every fallible call. In C it is a `uint32_t`; the constants
  * are `SF_STATUS_<NAME>`.
  *
- * Ranges: 4000 success; 4001–4099 the result of one pixel or point (SPEC §5
- * statuses); 4100–4199 a bad call (pointers, lengths, an uninitialized
+ * Ranges: 4000 success; 4001–4099 the result of one pixel or point (the
+ * command line's statuses); 4100–4199 a bad call (pointers, lengths, an uninitialized
  * camera); 4200–4299 an invalid camera description or uncertainty σ, one
  * code per field and fault, the field's dotted camera-file key from
  * `sf_status_field`; 4300–4399 a lookup map that cannot be opened
@@ -122,7 +122,7 @@ enum SfStatus
   SF_STATUS_OK = 4000,
   /**
    * `sf_locate`: the pixel's ray does not reach the water (at or above the
-   * horizon, SPEC §2). Text: `above_horizon`.
+   * horizon). Text: `above_horizon`.
    */
   SF_STATUS_ABOVE_HORIZON = 4001,
   /**
@@ -137,7 +137,7 @@ enum SfStatus
   SF_STATUS_OUTSIDE_IMAGE = 4003,
   /**
    * The distortion inverse, the surface crossing or the refracted ray did
-   * not converge (never a silent wrong answer, SPEC §2). Text: `no_convergence`.
+   * not converge (never a silent wrong answer). Text: `no_convergence`.
    */
   SF_STATUS_NO_CONVERGENCE = 4004,
   /**
@@ -443,7 +443,7 @@ enum SfStatus
    */
   SF_STATUS_LUT_FORMAT = 4301,
   /**
-   * `sf_lut_open`: the channel set is not SPEC §4's (a channel missing or
+   * `sf_lut_open`: the channel set is not a lookup map's (a channel missing or
    * unexpected, not FLOAT, or subsampled).
    */
   SF_STATUS_LUT_CHANNELS = 4302,
@@ -520,7 +520,7 @@ typedef struct SfCamera {
 } SfCamera;
 
 /**
- * A reference ellipsoid (SPEC §1): semi-major axis and inverse flattening.
+ * A reference ellipsoid: semi-major axis and inverse flattening.
  * WGS84 is `{SF_WGS84_A_M, SF_WGS84_INV_F}`, GRS80 `{SF_GRS80_A_M, SF_GRS80_INV_F}`.
  */
 typedef struct SfEllipsoid {
@@ -535,7 +535,7 @@ typedef struct SfEllipsoid {
 } SfEllipsoid;
 
 /**
- * The lens: pinhole intrinsics in pixels and OpenCV's distortion (SPEC §1):
+ * The lens: pinhole intrinsics in pixels and OpenCV's distortion:
  * u = fx·x_d + skew·y_d + cx, v = fy·y_d + cy.
  */
 typedef struct SfLens {
@@ -596,8 +596,8 @@ typedef struct SfGeodetic {
 } SfGeodetic;
 
 /**
- * Projection centre and attitude (SPEC §1 "attitude"), both forms in one
- * struct: `kind` says which fields are read.
+ * Projection centre and attitude (explicit angles or two reference
+ * points), both forms in one struct: `kind` says which fields are read.
  */
 typedef struct SfPose {
   /**
@@ -632,7 +632,7 @@ typedef struct SfPose {
 } SfPose;
 
 /**
- * The water surface (SPEC §2 item 3, the camera file's `[surface]`).
+ * The water surface (the camera file's `[surface]`).
  */
 typedef struct SfSurface {
   /**
@@ -661,7 +661,7 @@ typedef struct SfSurface {
 } SfSurface;
 
 /**
- * Everything that describes a camera: the camera file (SPEC §3) as a struct.
+ * Everything that describes a camera: the camera file as a struct.
  *
  * Fill it with `sf_camera_config_default`, then set at least `lens.width`,
  * `lens.height`, `lens.fx`, `lens.fy`, `lens.cx`, `lens.cy`,
@@ -689,7 +689,7 @@ typedef struct SfCameraConfig {
 } SfCameraConfig;
 
 /**
- * A located pixel (SPEC §2 item 5).
+ * A located pixel: position, range and footprint.
  */
 typedef struct SfFix {
   /**
@@ -729,7 +729,7 @@ typedef struct SfFix {
   double footprint_cross_m;
   /**
    * ∂east/∂level: how far the fix moves east per metre the water rises,
-   * m/m (issue 6's sensitivity: analytic, the ray's tangent at the
+   * m/m (the water-level sensitivity: analytic, the ray's tangent at the
    * crossing over its component along the surface normal; see
    * `shorefix_core::Camera::locate`).
    */
@@ -766,7 +766,8 @@ typedef struct SfSigmas {
    */
   double px;
   /**
-   * σ of the yaw (SPEC §1's explicit angles of the camera's attitude), degrees.
+   * σ of the yaw (the explicit angles of the camera's attitude: yaw
+   * clockwise from north, pitch up, roll turning x down), degrees.
    */
   double yaw_deg;
   /**
@@ -831,8 +832,8 @@ typedef struct SfEcef {
  * A map sampled at a sub-pixel (bilinear between the four pixel centres
  * around it; at a pixel centre, that pixel's stored values), with the f64
  * position rebuilt from the interpolated east/north on the map camera's
- * water surface (SPEC §4: "Readers get f64 lat/lon back from east/north +
- * origin").
+ * water surface (readers get f64 latitude/longitude back from east/north
+ * and the map's origin, not from the f32 `lat`/`lon` channels).
  */
 typedef struct SfLutSample {
   /**
@@ -899,7 +900,7 @@ const char *sf_version(void);
 SfStatus sf_camera_init(struct SfCamera *camera, const struct SfCameraConfig *config);
 
 /**
- * Pixel (u, v) → the point on the water it sees (SPEC §2).
+ * Pixel (u, v) → the point on the water it sees.
  *
  * `u`, `v` in pixels (u right, v down, top-left pixel centre (0, 0)); pixels
  * outside the image are allowed. Returns `SF_STATUS_OK`,
@@ -946,8 +947,8 @@ SfStatus sf_locate_batch(const struct SfCamera *camera,
                          size_t statuses_len);
 
 /**
- * `sf_locate` and the fix's 1σ error ellipse on the water for the input σ
- * (issue 5): first-order propagation of the pixel, attitude, camera-height
+ * `sf_locate` and the fix's 1σ error ellipse on the water for the input σ:
+ * first-order propagation of the pixel, attitude, camera-height
  * and water-level σ (`shorefix_core::uncertainty` documents the model; it
  * costs one `sf_locate` plus two surface crossings per non-zero σ).
  *
@@ -1009,7 +1010,7 @@ SfStatus sf_locate_with_uncertainty_batch(const struct SfCamera *camera,
 
 /**
  * Geodetic point (degrees, degrees, metres of ellipsoidal height) → pixel,
- * distortion and refraction included (SPEC §2 "Inverse"). The point need not
+ * distortion and refraction included: the inverse of `sf_locate`. The point need not
  * be on the water; no check is made that the earth hides it.
  *
  * Returns `SF_STATUS_OK`, `SF_STATUS_OUTSIDE_IMAGE` (outside
@@ -1018,7 +1019,7 @@ SfStatus sf_locate_with_uncertainty_batch(const struct SfCamera *camera,
  * `SF_STATUS_INVALID_INPUT` (a NaN/infinite number or |lat| > 90),
  * `SF_STATUS_NULL_POINTER`, `SF_STATUS_MISALIGNED` or
  * `SF_STATUS_CAMERA_NOT_INITIALIZED`. `*pixel` is written on `SF_STATUS_OK`
- * **and on `SF_STATUS_OUTSIDE_IMAGE`** (SPEC §2: u, v are still given), never
+ * **and on `SF_STATUS_OUTSIDE_IMAGE`** (u, v are still given), never
  * otherwise.
  *
  * # Safety
@@ -1077,7 +1078,7 @@ SfStatus sf_camera_frame_origin(const struct SfCamera *camera, struct SfGeodetic
 /**
  * The point on the water with the given east/north (metres) in the frame of
  * `sf_camera_frame_origin`: the inverse of a fix's (`east_m`, `north_m`),
- * how a lookup-map reader rebuilds full-precision latitude/longitude (SPEC §4).
+ * how a lookup-map reader rebuilds full-precision latitude/longitude.
  *
  * Returns `SF_STATUS_OK`, `SF_STATUS_INVALID_INPUT` (NaN/infinite input),
  * `SF_STATUS_NO_CONVERGENCE` (no crossing found, e.g. beyond a quarter of
@@ -1166,7 +1167,7 @@ SfStatus sf_ecef_to_geodetic_bowring_1976(const struct SfEllipsoid *ellipsoid,
                                           struct SfGeodetic *geodetic);
 
 /**
- * Opens and validates the lookup map at `path` (SPEC §4: one scanline
+ * Opens and validates the lookup map at `path` (`docs/map.md`: one scanline
  * OpenEXR file, the seven FLOAT channels, the `shorefix.*` attributes, a
  * lossless compression, the embedded camera's size) and loads it for
  * sampling. A layered map (one part per water level, `shorefix lut
@@ -1407,7 +1408,7 @@ SfStatus sf_lut_sample_at_level_batch(const struct SfLut *lut,
  * The text of a status: a static NUL-terminated string, never NULL, that the
  * caller must not free.
  *
- * For a pixel or point status it is SPEC §5's status word (`"ok"`,
+ * For a pixel or point status it is the command line's status word (`"ok"`,
  * `"above_horizon"`, `"behind_camera"`, `"outside_image"`,
  * `"no_convergence"`, `"invalid_input"`, and the lookup map's
  * `"no_intersection"` and `"level_out_of_range"`); for an invalid camera description or σ it is

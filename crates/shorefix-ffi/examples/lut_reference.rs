@@ -87,7 +87,7 @@ fn main() {
         .count();
     println!("batch sample 16 ok {ok}");
 
-    // Water levels (issue 6): each layer's own level, a quarter and half way
+    // Water levels: each layer's own level, a quarter and half way
     // between neighbours, and just outside the layers; on every third pixel
     // of the grid above (a map of one height has one level).
     let levels: Vec<f64> = lut.levels().iter().map(|l| l.level).collect();

@@ -120,7 +120,7 @@ pub(crate) unsafe fn store_camera(camera: *mut SfCamera, built: Camera) {
     };
 }
 
-/// Pixel (u, v) → the point on the water it sees (SPEC §2).
+/// Pixel (u, v) → the point on the water it sees.
 ///
 /// `u`, `v` in pixels (u right, v down, top-left pixel centre (0, 0)); pixels
 /// outside the image are allowed. Returns `SF_STATUS_OK`,
@@ -229,8 +229,8 @@ unsafe fn read_sigmas(sigmas: *const SfSigmas) -> Result<Sigmas, SfStatus> {
     Ok(s)
 }
 
-/// `sf_locate` and the fix's 1σ error ellipse on the water for the input σ
-/// (issue 5): first-order propagation of the pixel, attitude, camera-height
+/// `sf_locate` and the fix's 1σ error ellipse on the water for the input σ:
+/// first-order propagation of the pixel, attitude, camera-height
 /// and water-level σ (`shorefix_core::uncertainty` documents the model; it
 /// costs one `sf_locate` plus two surface crossings per non-zero σ).
 ///
@@ -363,7 +363,7 @@ fn project_one(cam: &Camera, g: SfGeodetic) -> (SfStatus, Option<SfPixel>) {
 }
 
 /// Geodetic point (degrees, degrees, metres of ellipsoidal height) → pixel,
-/// distortion and refraction included (SPEC §2 "Inverse"). The point need not
+/// distortion and refraction included: the inverse of `sf_locate`. The point need not
 /// be on the water; no check is made that the earth hides it.
 ///
 /// Returns `SF_STATUS_OK`, `SF_STATUS_OUTSIDE_IMAGE` (outside
@@ -372,7 +372,7 @@ fn project_one(cam: &Camera, g: SfGeodetic) -> (SfStatus, Option<SfPixel>) {
 /// `SF_STATUS_INVALID_INPUT` (a NaN/infinite number or |lat| > 90),
 /// `SF_STATUS_NULL_POINTER`, `SF_STATUS_MISALIGNED` or
 /// `SF_STATUS_CAMERA_NOT_INITIALIZED`. `*pixel` is written on `SF_STATUS_OK`
-/// **and on `SF_STATUS_OUTSIDE_IMAGE`** (SPEC §2: u, v are still given), never
+/// **and on `SF_STATUS_OUTSIDE_IMAGE`** (u, v are still given), never
 /// otherwise.
 ///
 /// # Safety
@@ -489,7 +489,7 @@ pub unsafe extern "C" fn sf_camera_frame_origin(
 
 /// The point on the water with the given east/north (metres) in the frame of
 /// `sf_camera_frame_origin`: the inverse of a fix's (`east_m`, `north_m`),
-/// how a lookup-map reader rebuilds full-precision latitude/longitude (SPEC §4).
+/// how a lookup-map reader rebuilds full-precision latitude/longitude.
 ///
 /// Returns `SF_STATUS_OK`, `SF_STATUS_INVALID_INPUT` (NaN/infinite input),
 /// `SF_STATUS_NO_CONVERGENCE` (no crossing found, e.g. beyond a quarter of

@@ -1,4 +1,4 @@
-//! Geodetic ⇄ ECEF on any ellipsoid (SPEC §1, §2 item 4).
+//! Geodetic ⇄ ECEF on any ellipsoid.
 
 use shorefix_core::DVec3;
 

@@ -1,14 +1,14 @@
-//! # shorefix-ffi: the C ABI of shorefix (issue 3)
+//! # shorefix-ffi: the C ABI of shorefix
 //!
 //! Every capability of [`shorefix_core`] through a stable C ABI: build a
 //! camera from plain `#[repr(C)]` structs into memory the caller owns, then
 //! locate pixels (pixel → latitude/longitude on the water), project points
 //! (latitude/longitude/height → pixel) one at a time or in batches, and convert
 //! between geodetic and ECEF coordinates; with the 1σ error ellipse of a fix
-//! (`sf_locate_with_uncertainty`, issue 5) and its sensitivity to the water
-//! level (`SfFix.d_east_d_level`, issue 6). On hosts, the `lut` feature (on
+//! (`sf_locate_with_uncertainty`) and its sensitivity to the water
+//! level (`SfFix.d_east_d_level`). On hosts, the `lut` feature (on
 //! by default) adds the lookup-map sampler (`sf_lut_open`, `sf_lut_sample`,
-//! `sf_lut_close`, issue 4). The header is `include/shorefix.h`, generated
+//! `sf_lut_close`). The header is `include/shorefix.h`, generated
 //! from this crate by cbindgen (`cbindgen.toml`). `no_std` and
 //! allocation-free on bare-metal targets (`target_os = "none"`), where the
 //! `lut` part does not exist.
@@ -23,7 +23,7 @@
 //!   an `SfStatus` (a `uint32_t` in C). Results come back through out-pointers
 //!   named after what they receive (`fix`, `pixel`, `ecef`), always the last
 //!   parameters. An out-pointer is written **only on success** — and for
-//!   `SF_STATUS_OUTSIDE_IMAGE`, where SPEC §2 still gives the pixel; the function
+//!   `SF_STATUS_OUTSIDE_IMAGE`, where the pixel is still given; the function
 //!   docs say so per function. On any other status the caller's memory is
 //!   untouched.
 //! - Status codes start at 4000 ([`SfStatus::Ok`] = 4000), so a status can be
@@ -39,8 +39,8 @@
 //!   of the stated size, and that inputs and outputs do not overlap — is each
 //!   function's `# Safety` contract.
 //! - **Units** are in the names: `_deg` degrees, `_m` metres, pixels for
-//!   `u`, `v`, `fx`, `cx`. The conventions are SPEC §1 and
-//!   `shorefix_core`'s crate docs: WGS84 by default, ECEF with Z on the
+//!   `u`, `v`, `fx`, `cx`. The conventions are README.md's
+//!   ("Conventions in brief") and `shorefix_core`'s crate docs: WGS84 by default, ECEF with Z on the
 //!   rotation axis and X in the 0° meridian, ENU east-north-up, pixel (u right,
 //!   v down, centre of the top-left pixel at (0, 0)), OpenCV camera frame and
 //!   distortion order `k1 k2 p1 p2 k3 k4 k5 k6`.

@@ -1,6 +1,6 @@
-//! Lookup maps (SPEC §4, issue 4): open a map made by `shorefix lut`, sample
+//! Lookup maps (`docs/map.md`): open a map made by `shorefix lut`, sample
 //! it at any sub-pixel, close it. A layered map (`shorefix lut
-//! --water-levels`, issue 6: one layer per water level) is sampled at the
+//! --water-levels`: one layer per water level) is sampled at the
 //! current water level with `sf_lut_sample_at_level`. The std-enabled part of the ABI: built with
 //! the `lut` feature (on by default) on hosts, never on bare metal
 //! (`target_os = "none"`), where these functions do not exist.
@@ -29,8 +29,8 @@ pub struct SfLut {
 /// A map sampled at a sub-pixel (bilinear between the four pixel centres
 /// around it; at a pixel centre, that pixel's stored values), with the f64
 /// position rebuilt from the interpolated east/north on the map camera's
-/// water surface (SPEC §4: "Readers get f64 lat/lon back from east/north +
-/// origin").
+/// water surface (readers get f64 latitude/longitude back from east/north
+/// and the map's origin, not from the f32 `lat`/`lon` channels).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SfLutSample {
@@ -124,7 +124,7 @@ unsafe fn write_message(message: *mut c_char, message_len: usize, text: &str) {
     }
 }
 
-/// Opens and validates the lookup map at `path` (SPEC §4: one scanline
+/// Opens and validates the lookup map at `path` (`docs/map.md`: one scanline
 /// OpenEXR file, the seven FLOAT channels, the `shorefix.*` attributes, a
 /// lossless compression, the embedded camera's size) and loads it for
 /// sampling. A layered map (one part per water level, `shorefix lut

@@ -8,8 +8,8 @@ use shorefix_core::{ConfigError, ConfigErrorKind, LocateError, ProjectError};
 /// The result of every fallible call. In C it is a `uint32_t`; the constants
 /// are `SF_STATUS_<NAME>`.
 ///
-/// Ranges: 4000 success; 4001–4099 the result of one pixel or point (SPEC §5
-/// statuses); 4100–4199 a bad call (pointers, lengths, an uninitialized
+/// Ranges: 4000 success; 4001–4099 the result of one pixel or point (the
+/// command line's statuses); 4100–4199 a bad call (pointers, lengths, an uninitialized
 /// camera); 4200–4299 an invalid camera description or uncertainty σ, one
 /// code per field and fault, the field's dotted camera-file key from
 /// `sf_status_field`; 4300–4399 a lookup map that cannot be opened
@@ -21,7 +21,7 @@ pub enum SfStatus {
     /// Success.
     Ok = 4000,
     /// `sf_locate`: the pixel's ray does not reach the water (at or above the
-    /// horizon, SPEC §2). Text: `above_horizon`.
+    /// horizon). Text: `above_horizon`.
     AboveHorizon = 4001,
     /// `sf_project`: the point is behind the camera (z_cam ≤ 0) or at its
     /// projection centre. Text: `behind_camera`.
@@ -30,7 +30,7 @@ pub enum SfStatus {
     /// [−0.5, height − 0.5]; the pixel **is** still written. Text: `outside_image`.
     OutsideImage = 4003,
     /// The distortion inverse, the surface crossing or the refracted ray did
-    /// not converge (never a silent wrong answer, SPEC §2). Text: `no_convergence`.
+    /// not converge (never a silent wrong answer). Text: `no_convergence`.
     NoConvergence = 4004,
     /// An input number is NaN or infinite, a latitude is outside
     /// [−90, 90], or an ECEF coordinate is beyond ±1e12 m
@@ -192,7 +192,7 @@ pub enum SfStatus {
     /// `sf_lut_open`: not a readable OpenEXR lookup map: not EXR, corrupt or
     /// truncated, deep or tiled.
     LutFormat = 4301,
-    /// `sf_lut_open`: the channel set is not SPEC §4's (a channel missing or
+    /// `sf_lut_open`: the channel set is not a lookup map's (a channel missing or
     /// unexpected, not FLOAT, or subsampled).
     LutChannels = 4302,
     /// `sf_lut_open`: the map's size is not its camera's image size, or its
@@ -309,7 +309,7 @@ impl SfStatus {
 
     /// The text of `sf_status_str`.
     ///
-    /// For a pixel or point status it is SPEC §5's status word (`ok`,
+    /// For a pixel or point status it is the command line's status word (`ok`,
     /// `above_horizon`, …, as `shorefix_core`'s `LocateError::status`); for a
     /// configuration error it is exactly the core's `ConfigError` message
     /// (`camera.fx: must be greater than 0`).
@@ -575,7 +575,7 @@ pub const fn project_status(e: ProjectError) -> SfStatus {
 /// The text of a status: a static NUL-terminated string, never NULL, that the
 /// caller must not free.
 ///
-/// For a pixel or point status it is SPEC §5's status word (`"ok"`,
+/// For a pixel or point status it is the command line's status word (`"ok"`,
 /// `"above_horizon"`, `"behind_camera"`, `"outside_image"`,
 /// `"no_convergence"`, `"invalid_input"`, and the lookup map's
 /// `"no_intersection"` and `"level_out_of_range"`); for an invalid camera description or σ it is

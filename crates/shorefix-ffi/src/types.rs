@@ -1,4 +1,4 @@
-//! The plain `#[repr(C)]` camera description (SPEC §3's camera file as
+//! The plain `#[repr(C)]` camera description (the camera file as
 //! structs), its defaults, and the result structs.
 //!
 //! Every field of an input struct is a `double` or a `uint32_t`, so any bit
@@ -58,7 +58,7 @@ pub enum SfNormal {
     Geocentric = 2,
 }
 
-/// A reference ellipsoid (SPEC §1): semi-major axis and inverse flattening.
+/// A reference ellipsoid: semi-major axis and inverse flattening.
 /// WGS84 is `{SF_WGS84_A_M, SF_WGS84_INV_F}`, GRS80 `{SF_GRS80_A_M, SF_GRS80_INV_F}`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -96,7 +96,7 @@ pub struct SfEcef {
     pub z_m: f64,
 }
 
-/// The lens: pinhole intrinsics in pixels and OpenCV's distortion (SPEC §1):
+/// The lens: pinhole intrinsics in pixels and OpenCV's distortion:
 /// u = fx·x_d + skew·y_d + cx, v = fy·y_d + cy.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -121,8 +121,8 @@ pub struct SfLens {
     pub distortion: [f64; 8],
 }
 
-/// Projection centre and attitude (SPEC §1 "attitude"), both forms in one
-/// struct: `kind` says which fields are read.
+/// Projection centre and attitude (explicit angles or two reference
+/// points), both forms in one struct: `kind` says which fields are read.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SfPose {
@@ -145,7 +145,7 @@ pub struct SfPose {
     pub roll_deg: f64,
 }
 
-/// The water surface (SPEC §2 item 3, the camera file's `[surface]`).
+/// The water surface (the camera file's `[surface]`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SfSurface {
@@ -164,7 +164,7 @@ pub struct SfSurface {
     pub refraction: f64,
 }
 
-/// Everything that describes a camera: the camera file (SPEC §3) as a struct.
+/// Everything that describes a camera: the camera file as a struct.
 ///
 /// Fill it with `sf_camera_config_default`, then set at least `lens.width`,
 /// `lens.height`, `lens.fx`, `lens.fy`, `lens.cx`, `lens.cy`,
@@ -184,7 +184,7 @@ pub struct SfCameraConfig {
     pub surface: SfSurface,
 }
 
-/// A located pixel (SPEC §2 item 5).
+/// A located pixel: position, range and footprint.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SfFix {
@@ -208,7 +208,7 @@ pub struct SfFix {
     /// The pixel's ground extent across the line of sight, metres.
     pub footprint_cross_m: f64,
     /// ∂east/∂level: how far the fix moves east per metre the water rises,
-    /// m/m (issue 6's sensitivity: analytic, the ray's tangent at the
+    /// m/m (the water-level sensitivity: analytic, the ray's tangent at the
     /// crossing over its component along the surface normal; see
     /// `shorefix_core::Camera::locate`).
     pub d_east_d_level: f64,
@@ -225,7 +225,8 @@ pub struct SfFix {
 pub struct SfSigmas {
     /// σ of the pixel, in u and in v independently, pixels.
     pub px: f64,
-    /// σ of the yaw (SPEC §1's explicit angles of the camera's attitude), degrees.
+    /// σ of the yaw (the explicit angles of the camera's attitude: yaw
+    /// clockwise from north, pitch up, roll turning x down), degrees.
     pub yaw_deg: f64,
     /// σ of the pitch, degrees.
     pub pitch_deg: f64,

@@ -35,7 +35,7 @@ roll = 0.7
 refraction = 0.13
 "#;
 
-/// The seven channels of SPEC §4.
+/// The seven channels of a lookup map.
 const SEVEN: [&str; 7] = [
     "lat",
     "lon",
