@@ -110,7 +110,7 @@ static int print_pixel(const SfGeodetic *g, SfStatus s, const SfPixel *px)
 {
     switch (s) {
     case SF_STATUS_OK:
-    case SF_STATUS_OUTSIDE_IMAGE: /* the pixel is still written (SPEC 2) */
+    case SF_STATUS_OUTSIDE_IMAGE: /* the pixel is still written */
         printf("project %.17g %.17g %.17g %s %.17g %.17g\n", g->lat_deg, g->lon_deg, g->h_m,
                sf_status_str(s), px->u, px->v);
         return 0;

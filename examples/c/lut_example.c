@@ -1,5 +1,5 @@
 /*
- * shorefix C example for lookup maps (SPEC 4): open a map made by
+ * shorefix C example for lookup maps (docs/map.md): open a map made by
  * `shorefix lut`, sample it at pixel centres and between them, close it.
  *
  *   lut_example MAP.exr
@@ -7,7 +7,7 @@
  * Output is one line per sample (numbers with 17 significant digits), the
  * format that scripts/test-ffi.sh compares with the Rust sampler's answers
  * (crates/shorefix-ffi/examples/lut_reference.rs, which picks the same
- * sub-pixels) to 1e-9. Then the same at water levels (issue 6): at each
+ * sub-pixels) to 1e-9. Then the same at water levels: at each
  * layer's level, between layers and outside them, with
  * sf_lut_sample_at_level (a map of one surface height has one level).
  */

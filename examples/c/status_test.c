@@ -384,7 +384,7 @@ static void uncertainty_tests(const SfCamera *cam, const SfCamera *zero)
           "uncertainty batch equals the single call");
 }
 
-/* Layered maps (issue 6): levels.exr holds levels -0.5, 0, 0.5 m (a datum
+/* Layered maps: levels.exr holds levels -0.5, 0, 0.5 m (a datum
  * 31.4 m below the ellipsoid: level_h 30.9, 31.4, 31.9). */
 static void level_tests(const char *dir)
 {
@@ -768,14 +768,14 @@ int main(int argc, char **argv)
                SF_STATUS_MISALIGNED, "misaligned pixels");
     }
 
-    /* ---- uncertainty (issue 5) and the water-level sensitivity (issue 6) ---- */
+    /* ---- uncertainty and the water-level sensitivity ---- */
     uncertainty_tests(&cam, &zero);
     expect(sf_locate(&cam, 960, 900, &fix), SF_STATUS_OK, "water pixel for the sensitivity");
     check(isfinite(fix.d_east_d_level) && isfinite(fix.d_north_d_level) &&
               fix.east_m * fix.d_east_d_level + fix.north_m * fix.d_north_d_level < 0,
           "a rising sea moves the fix toward the camera");
 
-    /* ---- lookup maps (issue 4) ---- */
+    /* ---- lookup maps ---- */
     int with_lut = argc > 1;
     if (with_lut)
         lut_tests(argv[1]);

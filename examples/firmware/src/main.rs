@@ -5,7 +5,7 @@
 //!   `examples/c/example.c`, every f64 as `0x` + its 16 hex digits of IEEE 754
 //!   bits (exact), which `scripts/test-ffi.sh` compares with the host's
 //!   answers;
-//! - the `uncertainty` lines (`sf_locate_with_uncertainty`, issue 5) of the
+//! - the `uncertainty` lines (`sf_locate_with_uncertainty`) of the
 //!   same pixels;
 //! - `# stack sf_locate <bytes>` and `# stack sf_locate_with_uncertainty
 //!   <bytes>`: the peak stack of one call of each, by stack painting;
