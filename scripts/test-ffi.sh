@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Tests of the C ABI (issue 3), run from the repository root after
+# Tests of the C ABI, run from the repository root after
 # `cargo test --workspace`:
 #
 #   scripts/test-ffi.sh            # every check below

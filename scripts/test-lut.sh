@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Lookup-map checks that need OpenEXR's own tools (issue 4): installs Debian's
+# Lookup-map checks that need OpenEXR's own tools: installs Debian's
 # openexr (exrheader) and the Python openexr + numpy packages when missing,
 # runs the exrheader test with exrheader required, then reads a map with the
 # Python OpenEXR package and compares 1000 pixels with `shorefix locate`, and
-# a layered map (`--water-levels`, issue 6): exrheader must list every part
+# a layered map (`--water-levels`): exrheader must list every part
 # and OpenEXR read each part's channels (tests/lut_openexr.py).
 # Idempotent; exits non-zero on any failure.
 set -euo pipefail

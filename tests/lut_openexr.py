@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Reads a shorefix lookup map with the Python OpenEXR package and compares
-1000 random pixels with `shorefix locate --json` (SPEC §4, §5); then a
-layered map (`shorefix lut --water-levels`, issue 6): `exrheader` must list
+1000 random pixels with `shorefix locate --json` (docs/map.md; README.md, "Command line"); then a
+layered map (`shorefix lut --water-levels`): `exrheader` must list
 every part with its `shorefix.level`/`shorefix.level_h`, and the Python
 OpenEXR package (which reads multi-part files: `File.parts`) must give each
 part's channels equal to `shorefix locate` of the camera with the surface at

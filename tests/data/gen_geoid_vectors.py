@@ -1,4 +1,4 @@
-"""Geoid undulation test vectors from PROJ itself (issue 6).
+"""Geoid undulation test vectors from PROJ itself.
 
 N (metres, geoid above the WGS84 ellipsoid) from EGM96 15' (`egm96_15.gtx`,
 Debian's `proj-data`) at sites worldwide, computed by PROJ's `vgridshift`
