@@ -73,7 +73,7 @@ const RING_SAMPLES: usize = 1440;
 /// Arguments of `preview`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Camera file (TOML, SPEC §3).
+    /// Camera file (TOML).
     pub camera: PathBuf,
     /// The camera's frame (PNG or JPEG, exactly the camera's width × height);
     /// default: a blank sea-and-sky canvas.
