@@ -50,23 +50,6 @@ impl Rng {
     }
 }
 
-/// The first row below the horizon at column u (locate's boundary), by bisection.
-fn horizon_row(cam: &Camera, u: f64) -> Option<f64> {
-    let (mut sky, mut sea) = (-0.5, f64::from(cam.lens().height) - 0.5);
-    if cam.locate(u, sea).is_err() || cam.locate(u, sky).is_ok() {
-        return None;
-    }
-    for _ in 0..60 {
-        let mid = 0.5 * (sky + sea);
-        if cam.locate(u, mid).is_ok() {
-            sea = mid;
-        } else {
-            sky = mid;
-        }
-    }
-    Some(sea)
-}
-
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let [_, camera, count, rest @ ..] = args.as_slice() else {
@@ -101,7 +84,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut horizon = Vec::new();
     let mut u = 4.0;
     while u < w - 4.0 {
-        if let Some(v) = horizon_row(&truth, u) {
+        if let Some(v) = truth.horizon_row(u, 60) {
             horizon.push((u, v));
         }
         u += 8.0;

@@ -382,6 +382,27 @@ impl Camera {
         Ok((Path::refracted(self.centre, d, self.up, self.kappa), du, dv))
     }
 
+    /// The sea horizon's row at column u, pixels: where [`Camera::locate`]
+    /// starts to find water, by `steps` bisections of the column from
+    /// v = −0.5 (the top edge) to v = height − 0.5 (the bottom edge), each
+    /// halving the bracket. `None` when the whole column is sea or the whole
+    /// column is sky.
+    pub fn horizon_row(&self, u: f64, steps: u32) -> Option<f64> {
+        let (mut sky, mut sea) = (-0.5, f64::from(self.lens.height) - 0.5);
+        if self.locate(u, sky).is_ok() || self.locate(u, sea).is_err() {
+            return None;
+        }
+        for _ in 0..steps {
+            let mid = 0.5 * (sky + sea);
+            if self.locate(u, mid).is_ok() {
+                sea = mid;
+            } else {
+                sky = mid;
+            }
+        }
+        Some(sea)
+    }
+
     /// Pixel (u, v) → position on the water.
     ///
     /// Footprint (the ground size of the pixel along and across the line of

@@ -62,7 +62,7 @@ const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSansMono.ttf");
 /// Columns between horizon samples, pixels.
 const HORIZON_STEP_PX: u32 = 4;
 /// Bisection steps for the horizon row (2⁻⁴⁰ of the image height).
-const HORIZON_BISECTIONS: usize = 40;
+const HORIZON_BISECTIONS: u32 = 40;
 /// Samples along each graticule line.
 const LINE_SAMPLES: usize = 400;
 /// Graticule lines closer than this (pixels) to their neighbours are not drawn.
@@ -238,25 +238,6 @@ fn visible_at(cam: &Camera, lat: f64, lon: f64) -> Option<(f64, f64, f64)> {
     (dlat.hypot(dlon) < 0.5 + 1e-3 * r).then_some((px.u, px.v, fix.east_m.hypot(fix.north_m)))
 }
 
-/// The predicted horizon row at column u: where `locate` starts to find water.
-/// `None` when the whole column is sea or the whole column is sky.
-pub fn horizon_row(cam: &Camera, u: f64) -> Option<f64> {
-    let bottom = f64::from(cam.lens().height) - 0.5;
-    let (mut sky, mut sea) = (-0.5, bottom);
-    if cam.locate(u, sky).is_ok() || cam.locate(u, sea).is_err() {
-        return None;
-    }
-    for _ in 0..HORIZON_BISECTIONS {
-        let mid = 0.5 * (sky + sea);
-        if cam.locate(u, mid).is_ok() {
-            sea = mid;
-        } else {
-            sky = mid;
-        }
-    }
-    Some(sea)
-}
-
 /// A "nice" step (1, 2 or 5 × 10ⁿ) near `x`.
 fn nice(x: f64) -> f64 {
     let e = x.log10().floor();
@@ -346,7 +327,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     let horizon: Vec<Option<(f64, f64)>> = columns
         .iter()
-        .map(|&u| horizon_row(&cam, f64::from(u)).map(|v| (f64::from(u), v)))
+        .map(|&u| {
+            cam.horizon_row(f64::from(u), HORIZON_BISECTIONS)
+                .map(|v| (f64::from(u), v))
+        })
         .collect();
 
     let mut img = match &args.frame {
@@ -670,6 +654,6 @@ fn horizon_at(
     match (left, right) {
         (Some(a), Some(b)) => Some(a.1 + (b.1 - a.1) * (f64::from(u) - a.0) / (b.0 - a.0)),
         (Some(a), None) if a.0 == f64::from(u) => Some(a.1),
-        _ => horizon_row(cam, f64::from(u)),
+        _ => cam.horizon_row(f64::from(u), HORIZON_BISECTIONS),
     }
 }
