@@ -7,10 +7,10 @@ usage: benches/peer/lut_peer.py CAMERA.toml OUT.exr   (explicit yaw/pitch/roll p
 
 What it does, per stage (timed separately):
 1. every pixel centre -> cv2.undistortPoints with criteria (COUNT+EPS, 100, 1e-12)
-2. ray in the camera frame -> ENU by the SPEC §1 yaw/pitch/roll convention
+2. ray in the camera frame -> ENU by the README's yaw/pitch/roll convention
    -> azimuth and tilt from nadir
 3. pymap3d.los.lookAtSpheroid on an ellipsoid inflated by the surface height
-   (a + h, b + h: the shortcut SPEC §2 warns about) -- no refraction: pymap3d
+   (a + h, b + h: a shortcut, not the surface h above the ellipsoid) -- no refraction: pymap3d
    has none, so the result is not the same map; it is the same work
 4. pymap3d.geodetic2enu -> east/north; range from lookAtSpheroid;
    footprints from np.gradient of east/north over u and v

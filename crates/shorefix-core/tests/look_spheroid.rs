@@ -6,7 +6,7 @@ mod support;
 use shorefix_core::*;
 use support::{assert_near, vectors};
 
-/// Issue 2: positions within 1 mm of the authority (pymap3d itself is
+/// Positions within 1 mm of the authority (pymap3d itself is
 /// within 0.6 µm of a 50-digit solution on these rows, tests/data/README.md).
 const POS_TOL_M: f64 = 1e-3;
 

@@ -89,7 +89,7 @@ fn sensitivity_matches_a_central_difference() {
 
 #[test]
 fn one_metre_of_tide_far_out_costs_hundreds_of_metres() {
-    // Issue 6: from 50 m up, a 1 m level error moves a fix 10 km out by ~230 m.
+    // README: from 50 m up, a 1 m level error moves a fix 10 km out by ~230 m.
     let cam = Camera::new(&CameraConfig {
         ellipsoid: Ellipsoid::WGS84,
         lens: Lens {

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use shorefix_geoid::Grid;
 
-/// Issue 6: ≤ 1 mm of N.
+/// N within 1 mm of PROJ's.
 const N_TOL_M: f64 = 1e-3;
 
 fn egm96() -> Grid {
