@@ -1,5 +1,5 @@
 //! Writes a synthetic points file for `shorefix calibrate` of any size, for
-//! benchmarks (BENCHMARKS.md, "Calibration at scale"):
+//! benchmarks (docs/performance-history.md, "Calibration at scale"):
 //!
 //!     cargo run --release -p shorefix-cli --example synth_points -- \
 //!         examples/cameras/gdynia.toml 1000000 > points.csv

@@ -1,5 +1,5 @@
 //! Times a full-frame GPU lookup map and reports its memory (results in
-//! `BENCHMARKS.md`, "GPU generator").
+//! `docs/performance-history.md`, "GPU generator").
 //!
 //! ```text
 //! cargo run --release -p shorefix-gpu --example gpu_bench -- [4k|8k] [CAMERA.toml] [REPEATS]
