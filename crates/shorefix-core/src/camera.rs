@@ -56,7 +56,8 @@ pub struct SurfaceConfig {
     /// `ellipsoid` (default) or the paper's `plane`.
     pub model: SurfaceModel,
     /// Ellipsoidal height of the water, metres; `None`: the target's height for a
-    /// two-point pose, else 0.
+    /// two-point pose, an error for an explicit pose
+    /// ([`ConfigErrorKind::ExplicitPoseNeedsSurfaceHeight`]).
     pub height_m: Option<f64>,
     /// Up normal of the plane, the two-point pose and the result's ENU frame.
     pub normal: Normal,
@@ -171,10 +172,18 @@ impl Camera {
             ));
         }
         let cam = config.pose.camera;
+        // No default for an explicit pose: 0 m ellipsoidal is the geoid's
+        // undulation away from the sea (30 m under it at Gdynia: a fix 435 m
+        // out moved to 764 m).
         let height = match (sc.height_m, config.pose.attitude) {
             (Some(h), _) => h,
             (None, Attitude::TwoPoint { target, .. }) => target.h_m,
-            (None, Attitude::Explicit { .. }) => 0.0,
+            (None, Attitude::Explicit { .. }) => {
+                return Err(ConfigError::new(
+                    "surface.height",
+                    ConfigErrorKind::ExplicitPoseNeedsSurfaceHeight,
+                ))
+            }
         };
         crate::pose::height("surface.height", height)?;
         if cam.h_m <= height {

@@ -26,6 +26,10 @@ pub enum ConfigErrorKind {
     /// flattening f (a custom ellipsoid flatter than 1/20): the ray would
     /// bend nearly as much as the sea ([`crate::camera::REFRACTION_MAX`]).
     RefractionAboveFlatteningBound,
+    /// An explicit pose (yaw/pitch) without the sea's height: no default is
+    /// taken, since 0 m ellipsoidal is the geoid's undulation (tens of metres)
+    /// away from the sea (`surface.height`).
+    ExplicitPoseNeedsSurfaceHeight,
 }
 
 /// An invalid camera configuration, naming the offending field with the
@@ -67,6 +71,9 @@ impl fmt::Display for ConfigError {
             ConfigErrorKind::RefractionAboveFlatteningBound => {
                 f.write_str("must be at most 0.95 - f for the ellipsoid's flattening f")
             }
+            ConfigErrorKind::ExplicitPoseNeedsSurfaceHeight => f.write_str(
+                "missing: an explicit pose (yaw/pitch) needs the sea's height: give surface.height (ellipsoidal) or surface.level (above a datum)",
+            ),
         }
     }
 }
