@@ -1,0 +1,428 @@
+//! The map writers: from channel buffers ([`write_exr`]), generated and
+//! written in one pass on the CPU ([`write_cpu_exr`]), layered
+//! ([`write_exr_levels`]); every one atomic ([`write_atomic`]).
+
+use std::fs::File;
+use std::io::{BufWriter, Seek, Write};
+use std::path::Path;
+
+use shorefix_core::{Camera, Geodetic};
+
+use super::blocks::{
+    block_encoder, encoded, exr_message, lines_per_block, write_block_stream, write_blocks,
+    BlockEncoder, EncodedBlock,
+};
+use super::schema::{
+    base_attributes, camera_at_height, level_headers, map_headers, MapLevel, ATTR_ORIGIN,
+};
+use crate::integrity::{patch_checksums, Marking};
+use crate::{Channel, Channels, LutError, MapCompression};
+
+/// Writes `channels` as a map file (`docs/map.md`) at `path`, atomically: the
+/// file is written to a temporary file in the same directory, flushed to
+/// disk, then renamed over `path`, so a failure at any point leaves whatever
+/// was at `path` before untouched (and no temporary file behind).
+///
+/// `camera_toml` is the camera file's text and `origin` its frame origin
+/// ([`Camera::frame_origin`]); they become `shorefix.camera` and
+/// `shorefix.origin`. Pixels stream from the buffers into exr's block
+/// encoder (compressing blocks on all cores): no second copy of the map.
+pub fn write_exr(
+    path: &Path,
+    channels: &Channels,
+    camera_toml: &str,
+    origin: Geodetic,
+    compression: MapCompression,
+) -> Result<(), LutError> {
+    write_exr_with_progress(
+        path,
+        channels,
+        camera_toml,
+        origin,
+        compression,
+        &mut |_| {},
+    )
+}
+
+/// [`write_exr`] with `progress` called with the fraction written, 0 … 1.
+pub fn write_exr_with_progress(
+    path: &Path,
+    channels: &Channels,
+    camera_toml: &str,
+    origin: Geodetic,
+    compression: MapCompression,
+    progress: &mut dyn FnMut(f64),
+) -> Result<(), LutError> {
+    channels.check_sizes()?;
+    if ![origin.lat_deg, origin.lon_deg, origin.h_m]
+        .iter()
+        .all(|x| x.is_finite())
+    {
+        return Err(LutError::Attribute(format!(
+            "{ATTR_ORIGIN}: ({}, {}, {}) is not finite",
+            origin.lat_deg, origin.lon_deg, origin.h_m
+        )));
+    }
+    write_atomic(path, |w| {
+        encode(w, channels, camera_toml, origin, compression, progress)
+            .map_err(|e| LutError::Io(format!("{}: {}", path.display(), exr_message(&e))))
+    })
+}
+
+/// Writes a layered map: one part per water level in `levels` (strictly
+/// increasing, finite), each part the seven channels of `camera` with its
+/// surface at the level's `level_h` ([`camera_at_height`]), atomically like
+/// [`write_exr`]. Every part carries the usual `shorefix.version`,
+/// `shorefix.camera` (`camera_toml`, the same text in every part) and
+/// `shorefix.origin` (that part's camera's frame origin), plus
+/// `shorefix.level` and `shorefix.level_h`; parts are named `level <level>`.
+///
+/// `fill(k, camera_k, channels)` generates part `k` into `channels` (NaN
+/// filled beforehand) with whatever backend the caller uses. Parts are
+/// generated and written one at a time into the same buffers, so the peak
+/// memory is one part's seven planes (28 bytes per pixel) plus a few
+/// compressed blocks per thread, whatever the number of levels.
+/// `progress(k)` is called after part `k` is written.
+pub fn write_exr_levels(
+    path: &Path,
+    camera: &Camera,
+    camera_toml: &str,
+    levels: &[MapLevel],
+    compression: MapCompression,
+    fill: &mut dyn FnMut(usize, &Camera, &mut Channels) -> Result<(), LutError>,
+    progress: &mut dyn FnMut(usize),
+) -> Result<(), LutError> {
+    if levels.is_empty() {
+        return Err(LutError::Attribute(
+            "a layered map needs at least one level".into(),
+        ));
+    }
+    if levels.len() > crate::MAX_MAP_LEVELS {
+        return Err(LutError::Size(format!(
+            "{} levels, a layered map has at most {} (each level takes 20 bytes a pixel to open)",
+            levels.len(),
+            crate::MAX_MAP_LEVELS
+        )));
+    }
+    for (k, l) in levels.iter().enumerate() {
+        if !(l.level.is_finite() && l.level_h.is_finite()) {
+            return Err(LutError::Attribute(format!(
+                "level {k}: ({}, {} m ellipsoidal) is not finite",
+                l.level, l.level_h
+            )));
+        }
+        if k > 0 && !(l.level > levels[k - 1].level && l.level_h > levels[k - 1].level_h) {
+            return Err(LutError::Attribute(format!(
+                "levels must increase strictly: {} follows {}",
+                l.level,
+                levels[k - 1].level
+            )));
+        }
+    }
+    let cameras = levels
+        .iter()
+        .map(|l| camera_at_height(camera, l.level_h))
+        .collect::<Result<Vec<_>, _>>()?;
+    let (width, height) = (camera.lens().width, camera.lens().height);
+    let mut channels = Channels::new(width, height)?;
+    let headers = level_headers(camera_toml, levels, &cameras, width, height, compression);
+    let encoders: Vec<Box<BlockEncoder>> = (0..levels.len())
+        .map(|k| block_encoder(compression, &headers, k))
+        .collect();
+    let lines = lines_per_block(compression);
+    let mut failed: Option<LutError> = None;
+    let mut crcs = Vec::with_capacity(levels.len());
+    let r = write_atomic(path, |w| {
+        let mut marking = Marking::new(&mut *w, levels.len());
+        exr::block::write(&mut marking, headers, true, |_meta, chunks| {
+            for (k, (cam, encoder)) in cameras.iter().zip(&encoders).enumerate() {
+                for plane in &mut channels.data {
+                    plane.fill(f32::NAN);
+                }
+                channels.sigma = None;
+                if let Err(e) = fill(k, cam, &mut channels) {
+                    failed = Some(e);
+                    return Err(exr::error::Error::Aborted);
+                }
+                if channels.sigma.is_some() {
+                    failed = Some(LutError::Channels(
+                        "a layered map has no uncertainty channels (sigma_along, sigma_cross)"
+                            .into(),
+                    ));
+                    return Err(exr::error::Error::Aborted);
+                }
+                if let Err(e) = channels.check_sizes() {
+                    failed = Some(e);
+                    return Err(exr::error::Error::Aborted);
+                }
+                crcs.push(write_blocks(
+                    chunks,
+                    &channels,
+                    k,
+                    lines,
+                    &**encoder,
+                    &mut |_| {},
+                )?);
+                progress(k);
+            }
+            Ok(())
+        })
+        .and_then(|()| marking.positions())
+        .and_then(|at| Ok(patch_checksums(w, &at, &crcs)?))
+        .map_err(|e| LutError::Io(format!("{}: {}", path.display(), exr_message(&e))))
+    });
+    match failed {
+        Some(e) => Err(e),
+        None => r,
+    }
+}
+
+/// Computes the map of `camera` on the CPU and writes it to `path` in one
+/// pass, atomically like [`write_exr`], and returns its [`crate::MapStats`].
+///
+/// In every compression each worker thread computes one block of scanlines
+/// (the row walk of [`crate::generate_cpu`], the same values) and compresses
+/// it while it is still in its cache, and the calling thread writes the
+/// blocks in order: no phase waits for another, and the map is never whole
+/// in memory (a few blocks per thread). The pixel checksum is combined from
+/// the blocks' and written into the header last. `progress` gets the number
+/// of rows written.
+pub fn write_cpu_exr(
+    path: &Path,
+    camera: &Camera,
+    camera_toml: &str,
+    compression: MapCompression,
+    progress: &mut dyn FnMut(u32),
+) -> Result<crate::MapStats, LutError> {
+    let (width, height) = (camera.lens().width, camera.lens().height);
+    let lines = lines_per_block(compression);
+    crate::channels::pixel_count(width, height)?;
+    let (w, h) = (width as usize, height as usize);
+    let headers = map_headers(
+        width,
+        height,
+        compression,
+        false,
+        vec![base_attributes(camera_toml, camera.frame_origin())],
+    );
+    let encoder = block_encoder(compression, &headers, 0);
+    // The planes in the file's channel order (OpenEXR sorts names bytewise).
+    let mut order: [usize; 7] = [0, 1, 2, 3, 4, 5, 6];
+    order.sort_by_key(|&k| Channel::ALL[k].name());
+    let range_plane = Channel::ALL
+        .iter()
+        .position(|c| *c == Channel::Range)
+        .unwrap_or(4);
+    // Valid pixels, smallest and largest range, over the blocks made.
+    let stats = std::sync::Mutex::new((0u64, f32::INFINITY, f32::NEG_INFINITY));
+    let walk = crate::generate::MapWalk::new(camera);
+    let make = |b: usize| -> Result<EncodedBlock, exr::error::Error> {
+        let rows = b * lines..((b + 1) * lines).min(h);
+        let n = rows.len();
+        let mut planes: [Vec<f32>; 7] = std::array::from_fn(|_| vec![f32::NAN; n * w]);
+        {
+            let mut slices = planes.each_mut().map(|p| p.chunks_exact_mut(w));
+            let mut block_rows = Vec::with_capacity(n);
+            for _ in rows.clone() {
+                let row = slices.each_mut().map(|it| it.next());
+                let Some(row) = crate::generate::all_some(row) else {
+                    return Err(exr::error::Error::Invalid("block rows".into()));
+                };
+                block_rows.push(row);
+            }
+            // rows.start < height ≤ u32::MAX.
+            crate::generate::fill_rows(&walk, rows.start as u32, &mut block_rows);
+        }
+        let (valid, lo, hi) = planes[range_plane].iter().filter(|r| !r.is_nan()).fold(
+            (0u64, f32::INFINITY, f32::NEG_INFINITY),
+            |(n, lo, hi), &r| (n + 1, lo.min(r), hi.max(r)),
+        );
+        {
+            let mut g = stats.lock().unwrap_or_else(|e| e.into_inner());
+            *g = (g.0 + valid, g.1.min(lo), g.2.max(hi));
+        }
+        let sorted: Vec<&[f32]> = order.iter().map(|&k| planes[k].as_slice()).collect();
+        encoded(&*encoder, &sorted, w, 0..n, rows.start)
+    };
+    write_atomic(path, |out| {
+        let mut crc = 0;
+        let mut marking = Marking::new(&mut *out, 1);
+        exr::block::write(&mut marking, headers, true, |_meta, chunks| {
+            crc = write_block_stream(chunks, 0, h.div_ceil(lines), lines, &make, &mut |done| {
+                progress((done * lines).min(h) as u32)
+            })?;
+            Ok(())
+        })
+        .and_then(|()| marking.positions())
+        .and_then(|at| Ok(patch_checksums(out, &at, &[crc])?))
+        .map_err(|e| LutError::Io(format!("{}: {}", path.display(), exr_message(&e))))
+    })?;
+    let (valid, lo, hi) = stats.into_inner().unwrap_or_else(|e| e.into_inner());
+    Ok(crate::MapStats {
+        pixels: (w * h) as u64,
+        valid,
+        range_min_m: if valid > 0 { lo } else { f32::NAN },
+        range_max_m: if valid > 0 { hi } else { f32::NAN },
+    })
+}
+
+/// How often a map being written is pushed to the disk ([`write_atomic`]).
+const WRITEBACK_EVERY: std::time::Duration = std::time::Duration::from_millis(100);
+
+/// Runs `body` on a buffered, seekable file and puts it in place at `path`
+/// ([`shorefix_io::Output`]: a random exclusive temporary beside the target
+/// — beside the file a symlink names — fsynced and renamed over it, the
+/// folder fsynced; a character device or FIFO written into from an unnamed
+/// spool). On any error the temporary is removed and `path` is not touched.
+pub(crate) fn write_atomic(
+    path: &Path,
+    body: impl FnOnce(&mut BufWriter<&mut File>) -> Result<(), LutError>,
+) -> Result<(), LutError> {
+    let io = |e: shorefix_io::Error| LutError::Io(e.0);
+    let mut out = shorefix_io::Output::create(path).map_err(io)?;
+    // While the body writes, a second handle pushes what is written so far
+    // to the disk every WRITEBACK_EVERY, so that the closing fsync finds
+    // little left to do (its errors are the closing fsync's to report).
+    let early = out.file().try_clone().ok();
+    let (stop, stopped) = std::sync::mpsc::channel::<()>();
+    let writeback = early.map(|f| {
+        std::thread::spawn(move || {
+            while let Err(std::sync::mpsc::RecvTimeoutError::Timeout) =
+                stopped.recv_timeout(WRITEBACK_EVERY)
+            {
+                let _ = f.sync_data();
+            }
+        })
+    });
+    let written = (|| {
+        let mut w = BufWriter::with_capacity(1 << 20, out.file_mut());
+        body(&mut w)?;
+        w.flush()
+            .map_err(|e| LutError::Io(format!("{}: writing: {e}", path.display())))
+    })();
+    drop(stop);
+    if let Some(t) = writeback {
+        let _ = t.join();
+    }
+    written?;
+    out.commit().map_err(io)
+}
+
+/// Encodes the map into `w` (any seekable writer): exr writes the header,
+/// the offset table and the chunks; the blocks are made here on all cores
+/// ([`write_blocks`], the same block pipeline for every compression), and
+/// the pixel checksum goes into the header last ([`patch_checksums`]).
+fn encode<W: Write + Seek>(
+    mut w: W,
+    channels: &Channels,
+    camera_toml: &str,
+    origin: Geodetic,
+    compression: MapCompression,
+    progress: &mut dyn FnMut(f64),
+) -> Result<(), exr::error::Error> {
+    let headers = map_headers(
+        channels.width,
+        channels.height,
+        compression,
+        channels.sigma.is_some(),
+        vec![base_attributes(camera_toml, origin)],
+    );
+    let encoder = block_encoder(compression, &headers, 0);
+    let lines = lines_per_block(compression);
+    let mut crc = 0;
+    let mut marking = Marking::new(&mut w, 1);
+    exr::block::write(&mut marking, headers, true, |_meta, chunks| {
+        crc = write_blocks(chunks, channels, 0, lines, &*encoder, progress)?;
+        Ok(())
+    })?;
+    let at = marking.positions()?;
+    patch_checksums(&mut w, &at, &[crc])?;
+    Ok(())
+}
+
+#[cfg(test)]
+#[allow(clippy::expect_used, clippy::unwrap_used, clippy::panic)]
+mod tests {
+    use super::*;
+    use std::io::SeekFrom;
+
+    /// A writer that fails once `left` bytes have gone through: a disk that
+    /// fills up in the middle of the pixel data.
+    struct FailAfter<W> {
+        inner: W,
+        left: usize,
+    }
+    impl<W: Write> Write for FailAfter<W> {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            if buf.len() > self.left {
+                return Err(std::io::Error::other("no space left (simulated)"));
+            }
+            self.left -= buf.len();
+            self.inner.write(buf)
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            self.inner.flush()
+        }
+    }
+    impl<W: Seek> Seek for FailAfter<W> {
+        fn seek(&mut self, pos: SeekFrom) -> std::io::Result<u64> {
+            self.inner.seek(pos)
+        }
+    }
+
+    const TOML: &str = "[camera]\nwidth = 40\nheight = 30\nfx = 50.0\nfy = 50.0\ncx = 19.5\ncy = 14.5\n\
+        [pose]\ncamera = { lat = 54.533, lon = 18.563, h = 73.0 }\ntarget = { lat = 54.542, lon = 18.590, h = 31.4 }\n";
+
+    #[test]
+    fn a_write_failing_mid_file_leaves_the_old_map_and_no_temporary() {
+        let camera = shorefix_config::load_str(TOML).expect("camera");
+        let mut ch = Channels::for_camera(&camera);
+        crate::generate_cpu(&camera, ch.as_mut_slices(), &mut |_| {}).expect("generates");
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("map.exr");
+        write_exr(
+            &path,
+            &ch,
+            TOML,
+            camera.frame_origin(),
+            MapCompression::None,
+        )
+        .expect("good map");
+        let good = std::fs::read(&path).expect("read");
+        for compression in [
+            MapCompression::None,
+            MapCompression::Zip,
+            MapCompression::Piz,
+        ] {
+            let mut wrote = 0;
+            let r = write_atomic(&path, |w| {
+                // A quarter of the uncompressed file: inside every
+                // compression's file (ZIP and PIZ take about half).
+                let fail = FailAfter {
+                    inner: w,
+                    left: good.len() / 4,
+                };
+                wrote = 1;
+                encode(
+                    fail,
+                    &ch,
+                    TOML,
+                    camera.frame_origin(),
+                    compression,
+                    &mut |_| {},
+                )
+                .map_err(|e| LutError::Io(exr_message(&e)))
+            });
+            assert_eq!(wrote, 1);
+            let e = r.expect_err("the write must fail");
+            assert!(e.to_string().contains("simulated"), "{compression}: {e}");
+            assert_eq!(
+                std::fs::read(&path).expect("read"),
+                good,
+                "{compression}: map changed"
+            );
+            let n = std::fs::read_dir(dir.path()).expect("dir").count();
+            assert_eq!(n, 1, "{compression}: temporary file left behind");
+        }
+    }
+}
