@@ -18,8 +18,9 @@ fn exrheader_reads_channels_types_compression_and_attributes() {
     let probe = Command::new("exrheader").arg("--help").output();
     if probe.is_err() {
         assert!(
-            std::env::var_os("SHOREFIX_REQUIRE_EXRHEADER").is_none(),
-            "exrheader not found (apt-get install openexr)"
+            std::env::var_os("SHOREFIX_REQUIRE_EXRHEADER").is_none()
+                && std::env::var("CI").as_deref() != Ok("true"),
+            "exrheader not found under CI=true (apt-get install openexr)"
         );
         eprintln!("exrheader not installed: skipped (scripts/test-lut.sh installs it)");
         return;
@@ -91,8 +92,9 @@ fn exrheader_reads_channels_types_compression_and_attributes() {
 fn exrheader_lists_nine_float_channels_with_uncertainty() {
     if Command::new("exrheader").arg("--help").output().is_err() {
         assert!(
-            std::env::var_os("SHOREFIX_REQUIRE_EXRHEADER").is_none(),
-            "exrheader not found (apt-get install openexr)"
+            std::env::var_os("SHOREFIX_REQUIRE_EXRHEADER").is_none()
+                && std::env::var("CI").as_deref() != Ok("true"),
+            "exrheader not found under CI=true (apt-get install openexr)"
         );
         eprintln!("exrheader not installed: skipped (scripts/test-lut.sh installs it)");
         return;
