@@ -1,4 +1,4 @@
-//! `shorefix`: the command line (README.md, "Command line").
+//! `shorefix`: the command line (`docs/cli.md`).
 //!
 //! Every command that prints results takes `--json`: one JSON object per line,
 //! per point, in input order. Exit status 0 on success (a point with a non-ok
@@ -13,9 +13,22 @@ use clap::{Parser, Subcommand};
 mod cmd;
 mod output;
 
+/// The end of `shorefix --help`: the conventions in one line, the exit
+/// statuses, and where everything is said in full.
+const AFTER_HELP: &str = "\
+Each command's options: shorefix COMMAND --help (or shorefix help COMMAND).
+Pixels: u right, v down, (0, 0) the centre of the top-left pixel. Degrees,
+metres, ellipsoidal heights. Negative numbers are values (south, west).
+Exit status 0 on success (a point with a status other than ok is a success),
+1 on a usage or input error, with one line on stderr naming what is wrong.
+
+Documentation: docs/cli.md (every command and option, the text and JSON
+output, statuses, exit statuses), docs/camera-file.md (every key of the
+camera file), docs/README.md (the index).";
+
 /// Pixel ⇄ latitude/longitude on the sea surface for a fixed shore camera.
 #[derive(Parser, Debug)]
-#[command(name = "shorefix", version, about, long_about = None)]
+#[command(name = "shorefix", version, long_about = None, after_help = AFTER_HELP)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

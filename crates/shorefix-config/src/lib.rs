@@ -1,6 +1,7 @@
 //! # shorefix-config
 //!
-//! The camera file (TOML; README.md, "The camera file") → [`shorefix_core::CameraConfig`].
+//! The camera file (TOML; every key, its range and its error: `docs/camera-file.md`)
+//! → [`shorefix_core::CameraConfig`].
 //! Unknown keys are errors, `width`/`height` are integers, `cx`/`cy` are
 //! required, ellipsoid names are case-insensitive and a name together with
 //! `a`/`inv_f` is an error. Every error is one line naming the key

@@ -1,5 +1,7 @@
 //! # shorefix-core
 //!
+//! Documentation: `docs/conventions.md` (frames, signs, units), `docs/accuracy.md`.
+//!
 //! A fixed shore camera's pixel → latitude/longitude on the sea surface, and
 //! back. `no_std`, f64, no allocation. Implements the method of
 //! two reference points of Naus & Szulc (2014, [`bibliography`]) with its

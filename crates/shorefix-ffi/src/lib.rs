@@ -1,5 +1,7 @@
 //! # shorefix-ffi: the C ABI of shorefix
 //!
+//! Documentation for C users: `docs/c-abi.md` (ownership, statuses, threads, linking).
+//!
 //! Every capability of [`shorefix_core`] through a stable C ABI: build a
 //! camera from plain `#[repr(C)]` structs into memory the caller owns, then
 //! locate pixels (pixel → latitude/longitude on the water), project points

@@ -1,5 +1,7 @@
 //! # shorefix-geoid
 //!
+//! Documentation: `docs/camera-file.md` (`[datum] geoid_grid`), `docs/accuracy.md`.
+//!
 //! The geoid undulation N at a site (metres, the geoid's height above the
 //! ellipsoid; `shorefix_core::datum`) from a PROJ vertical grid, interpolated
 //! the way PROJ's `vgridshift` does: bilinear between the four surrounding

@@ -1,5 +1,7 @@
 //! # shorefix-gpu
 //!
+//! Documentation: `docs/map.md` (the map), `docs/accuracy.md` (its bound against the core).
+//!
 //! Full-frame lookup maps (`docs/map.md`) on the GPU: a wgpu compute pipeline over
 //! `shaders/lut.wgsl` that evaluates the whole `locate` pipeline for every
 //! pixel — distortion inverse, rotation, surface crossing with curvature and

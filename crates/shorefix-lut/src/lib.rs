@@ -1,5 +1,7 @@
 //! # shorefix-lut
 //!
+//! Documentation: `docs/map.md` (the file), `docs/accuracy.md` (the sampler's bounds).
+//!
 //! Full-frame lookup maps (`docs/map.md`): every pixel centre of a camera located
 //! once, written as OpenEXR, read back and sampled by trackers at frame rate.
 //!
