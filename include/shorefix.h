@@ -1,7 +1,9 @@
 /*
  * shorefix C ABI: a fixed shore camera's pixel -> latitude/longitude on the
- * sea surface, and back. Conventions, units and the naming rules are in the
- * crate documentation of crates/shorefix-ffi (src/lib.rs) and README.md.
+ * sea surface, and back. The rules (names, ownership, every status, threads,
+ * linking) are in docs/c-abi.md; units, frames and signs in
+ * docs/conventions.md; the crate documentation of crates/shorefix-ffi
+ * (src/lib.rs) has them too.
  *
  * Every function returns an SfStatus (SF_STATUS_OK == 4000 on success) and
  * writes its out-pointers only on success (sf_project also on
