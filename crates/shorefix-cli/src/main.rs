@@ -61,6 +61,14 @@ impl<E: std::fmt::Display> From<E> for CliError {
 }
 
 fn main() -> ExitCode {
+    // Mesa's Vulkan device-selection layer looks for a Wayland or X display
+    // when the GPU backend starts and prints "XDG_RUNTIME_DIR is invalid" on
+    // a headless machine. The map generator picks its adapter itself, so the
+    // layer is switched off (its manifest's own switch) unless the user set
+    // the variable. Set here, before any thread exists.
+    if std::env::var_os("NODEVICE_SELECT").is_none() {
+        std::env::set_var("NODEVICE_SELECT", "1");
+    }
     // Temporaries are removed on SIGINT, SIGTERM and SIGHUP (docs/files.md).
     if let Err(e) = shorefix_io::install_signal_cleanup() {
         output::warn(&e.0);

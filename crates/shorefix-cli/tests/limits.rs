@@ -43,7 +43,7 @@ fn refused(toml: &str, args: &[&str]) -> String {
     // one other line.
     let lines: Vec<&str> = stderr
         .lines()
-        .filter(|l| !l.trim().is_empty() && !l.starts_with("shorefix: backend:"))
+        .filter(|l| !l.trim().is_empty() && !l.ends_with(" — using the CPU"))
         .collect();
     assert_eq!(lines.len(), 1, "{args:?}: one line: {stderr}");
     let names: Vec<_> = std::fs::read_dir(dir.path())

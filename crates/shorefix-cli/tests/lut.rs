@@ -67,7 +67,8 @@ fn lut_cpu_writes_the_map_and_one_summary_line() {
         "{l}"
     );
     assert_eq!(lut.width(), 64);
-    assert!(r.stderr.contains("shorefix: backend: cpu"), "{}", r.stderr);
+    // Quiet on success: the backend asked for runs without a word on stderr.
+    assert_eq!(r.stderr, "", "stderr of a successful --backend cpu run");
     assert!(
         !r.stderr.contains('\r'),
         "no progress bar off a terminal: {:?}",
@@ -80,21 +81,21 @@ fn lut_auto_says_which_backend_it_used() {
     let (_dir, cam, map) = setup();
     let r = run(&["lut", &cam, "-o", &map, "--compression", "piz"]);
     assert_eq!(r.code, Some(0), "{}", r.stderr);
-    let said: Vec<&str> = r
-        .stderr
-        .lines()
-        .filter(|l| l.contains("backend:"))
-        .collect();
-    assert_eq!(said.len(), 1, "{}", r.stderr);
-    assert!(
-        said[0].contains("backend: cpu") || said[0].contains("backend: gpu"),
-        "{}",
-        said[0]
-    );
-    let backend = if said[0].contains("backend: gpu") {
-        "gpu"
-    } else {
-        "cpu"
+    // On success stderr is empty (a hardware GPU ran) or one short line
+    // saying the CPU ran instead; no line from Vulkan's layers
+    // ("XDG_RUNTIME_DIR is invalid …" on a headless machine).
+    let said: Vec<&str> = r.stderr.lines().collect();
+    assert!(said.len() <= 1, "{}", r.stderr);
+    let backend = match said.first() {
+        None => "gpu",
+        Some(line) => {
+            assert!(
+                line.starts_with("shorefix: ") && line.ends_with(" — using the CPU"),
+                "{line}"
+            );
+            assert!(line.chars().count() <= 100, "one short line: {line}");
+            "cpu"
+        }
     };
     assert!(r.stdout.contains(&format!(" m, {backend}")), "{}", r.stdout);
     assert!(r.stdout.contains("(piz)"), "{}", r.stdout);
@@ -106,7 +107,7 @@ fn one_line_error(args: &[&str], needle: &str) {
     let lines: Vec<&str> = r
         .stderr
         .lines()
-        .filter(|l| !l.contains("backend:"))
+        .filter(|l| !l.ends_with(" — using the CPU"))
         .collect();
     assert_eq!(lines.len(), 1, "{args:?}: {}", r.stderr);
     assert!(lines[0].starts_with("shorefix: "), "{}", lines[0]);
@@ -157,20 +158,10 @@ fn lut_bad_arguments_exit_1_with_one_line() {
 fn lut_gpu_runs_on_an_adapter_or_fails_in_one_line_without_fallback() {
     let (_dir, cam, map) = setup();
     let r = run(&["lut", &cam, "-o", &map, "--backend", "gpu"]);
-    // Lines of ours (the Vulkan loader may print its own notices).
-    let ours: Vec<&str> = r
-        .stderr
-        .lines()
-        .filter(|l| l.starts_with("shorefix: "))
-        .collect();
+    let ours: Vec<&str> = r.stderr.lines().collect();
     match r.code {
         Some(0) => {
-            assert_eq!(ours.len(), 1, "{}", r.stderr);
-            assert!(
-                ours[0].starts_with("shorefix: backend: gpu ("),
-                "{}",
-                ours[0]
-            );
+            assert_eq!(r.stderr, "", "quiet on success");
             assert!(r.stdout.contains("gpu ("), "{}", r.stdout);
             assert!(shorefix_lut::Lut::open(&map).is_ok());
         }
@@ -179,7 +170,7 @@ fn lut_gpu_runs_on_an_adapter_or_fails_in_one_line_without_fallback() {
             assert_eq!(ours.len(), 1, "{}", r.stderr);
             assert!(ours[0].contains("--backend gpu: "), "{}", ours[0]);
             assert!(
-                !r.stderr.contains("backend: cpu"),
+                !r.stderr.contains("using the CPU"),
                 "no silent fallback: {}",
                 r.stderr
             );

@@ -75,7 +75,7 @@ fn names(dir: &Path) -> Vec<String> {
 fn errors(r: &Run) -> Vec<&str> {
     r.stderr
         .lines()
-        .filter(|l| !l.starts_with("shorefix: backend: "))
+        .filter(|l| !l.ends_with(" — using the CPU"))
         .collect()
 }
 

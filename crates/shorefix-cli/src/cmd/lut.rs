@@ -253,22 +253,13 @@ enum Generator {
 }
 
 impl Generator {
-    /// Picks the backend and says on stderr which one runs (and why, for
-    /// `auto`).
+    /// Picks the backend. Quiet when it runs what was asked for (the summary
+    /// on stdout names the backend); `auto` falling back to the CPU says so
+    /// in one short line on stderr.
     fn choose(backend: Backend) -> Result<Self, CliError> {
-        let cpu = |why: &str| {
-            crate::output::warn(&format!(
-                "backend: cpu ({} threads){why}",
-                rayon::current_num_threads()
-            ));
-            Generator::Cpu
-        };
-        let gpu = |g: shorefix_gpu::GpuGenerator| {
-            crate::output::warn(&format!("backend: gpu ({})", g.adapter_name()));
-            Generator::Gpu(Box::new(g))
-        };
+        let gpu = |g: shorefix_gpu::GpuGenerator| Generator::Gpu(Box::new(g));
         match backend {
-            Backend::Cpu => Ok(cpu("")),
+            Backend::Cpu => Ok(Generator::Cpu),
             Backend::Gpu => match shorefix_gpu::GpuGenerator::new() {
                 Ok(g) => Ok(gpu(g)),
                 Err(e) => Err(CliError(format!("--backend gpu: {e}"))),
@@ -276,19 +267,22 @@ impl Generator {
             Backend::Auto => {
                 // Only "there is no GPU" falls back; a GPU that exists but
                 // fails is an error, never a silent switch.
-                let no_adapter = |why: &str| Ok(cpu(&format!(", no GPU adapter: {why}")));
+                let fallback = |why: &str| {
+                    crate::output::warn(&format!("{why} — using the CPU"));
+                    Ok(Generator::Cpu)
+                };
+                let no_adapter = || fallback("no GPU adapter");
                 let failed = |e| Err(CliError(format!("--backend auto: {e} (use --backend cpu)")));
                 match shorefix_gpu::probe() {
-                    Ok(info) if shorefix_gpu::is_software(&info) => Ok(cpu(&format!(
-                        ", the GPU adapter is a software rasterizer ({}), slower than the CPU backend: --backend gpu uses it",
-                        info.name
-                    ))),
+                    Ok(info) if shorefix_gpu::is_software(&info) => {
+                        fallback(&format!("only a software GPU ({})", info.name))
+                    }
                     Ok(_) => match shorefix_gpu::GpuGenerator::new() {
                         Ok(g) => Ok(gpu(g)),
-                        Err(shorefix_gpu::GpuError::NoAdapter(why)) => no_adapter(&why),
+                        Err(shorefix_gpu::GpuError::NoAdapter(_)) => no_adapter(),
                         Err(e) => failed(e),
                     },
-                    Err(shorefix_gpu::GpuError::NoAdapter(why)) => no_adapter(&why),
+                    Err(shorefix_gpu::GpuError::NoAdapter(_)) => no_adapter(),
                     Err(e) => failed(e),
                 }
             }
@@ -320,8 +314,9 @@ impl Generator {
     }
 }
 
-/// Fills `channels` with the chosen backend; returns the backend's name
-/// for the summary. Says on stderr which backend runs.
+/// The `--water-levels` list as map levels: each level L in the camera
+/// file's surface reference, converted to an ellipsoidal height with the
+/// file's geoid undulation where the reference needs it.
 fn parse_levels(
     list: &str,
     reference: HeightRef,
