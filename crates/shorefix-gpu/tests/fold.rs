@@ -22,30 +22,11 @@
 //! Without a GPU adapter the test prints "skipped" and passes, except under
 //! `CI=true`, where it fails (Mesa's lavapipe is an adapter).
 
-use std::sync::OnceLock;
+mod support;
+use support::gpu;
 
 use shorefix_core::Camera;
-use shorefix_gpu::{GpuError, GpuGenerator};
-
-fn gpu() -> Option<&'static GpuGenerator> {
-    static GPU: OnceLock<Option<GpuGenerator>> = OnceLock::new();
-    GPU.get_or_init(|| match GpuGenerator::new() {
-        Ok(g) => {
-            eprintln!("GPU adapter: {}", g.describe());
-            Some(g)
-        }
-        Err(GpuError::NoAdapter(why)) => {
-            assert!(
-                std::env::var("CI").as_deref() != Ok("true"),
-                "no GPU adapter under CI=true ({why}): install Mesa's lavapipe"
-            );
-            eprintln!("no GPU adapter ({why}): GPU fold tests skipped");
-            None
-        }
-        Err(e) => panic!("GPU adapter present but unusable: {e}"),
-    })
-    .as_ref()
-}
+use shorefix_gpu::GpuGenerator;
 
 /// r_d(r_f) for OpenCV coefficients `k` (no tangential terms): the last
 /// value of r_d(r) = r N(r²)/D(r²) before it stops rising, r scanned in steps

@@ -8,16 +8,11 @@
 use std::path::Path;
 
 use shorefix_core::Camera;
-use shorefix_gpu::{GpuError, GpuGenerator};
+mod support;
 
 fn run(width: u32, height: u32) {
-    let gpu = match GpuGenerator::new() {
-        Ok(g) => g,
-        Err(GpuError::NoAdapter(why)) => {
-            eprintln!("no GPU adapter ({why}): skipped");
-            return;
-        }
-        Err(e) => panic!("{e}"),
+    let Some(gpu) = support::gpu() else {
+        return;
     };
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/cameras/cliff200.toml");
     let mut config = shorefix_config::parse(&std::fs::read_to_string(path).expect("camera"))

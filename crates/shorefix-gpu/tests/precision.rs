@@ -10,32 +10,19 @@
 //! Frames are small (480 × 270), either the whole camera downscaled or a
 //! full-resolution crop around the horizon (which keeps the real per-pixel
 //! footprint, hence the real tolerance). Without an adapter every test prints
-//! a line and passes; on lavapipe they all run.
+//! "skipped" and passes, except under `CI=true`, where a missing adapter
+//! fails (the test command installs lavapipe); on lavapipe they all run.
 //!
 //! `cargo test -p shorefix-gpu --test precision -- --nocapture` prints the
 //! worst case per camera.
 
+mod support;
+use support::gpu;
+
 use std::path::Path;
-use std::sync::OnceLock;
 
 use shorefix_core::{Camera, CameraConfig};
-use shorefix_gpu::{GpuError, GpuGenerator, TilePlan};
-
-fn gpu() -> Option<&'static GpuGenerator> {
-    static GPU: OnceLock<Option<GpuGenerator>> = OnceLock::new();
-    GPU.get_or_init(|| match GpuGenerator::new() {
-        Ok(g) => {
-            eprintln!("GPU adapter: {}", g.describe());
-            Some(g)
-        }
-        Err(GpuError::NoAdapter(why)) => None.or_else(|| {
-            eprintln!("no GPU adapter ({why}): GPU precision tests skipped");
-            None
-        }),
-        Err(e) => panic!("GPU adapter present but unusable: {e}"),
-    })
-    .as_ref()
-}
+use shorefix_gpu::{GpuError, TilePlan};
 
 fn example(name: &str) -> CameraConfig {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
