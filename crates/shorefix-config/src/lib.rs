@@ -21,8 +21,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 use shorefix_core::{
-    Attitude, Camera, CameraConfig, Distortion, Ellipsoid, Geodetic, HeightRef, Lens, Normal, Pose,
-    SurfaceConfig, SurfaceModel,
+    Attitude, Camera, CameraConfig, ConfigError, ConfigErrorKind, Distortion, Ellipsoid, Geodetic,
+    HeightRef, Lens, Normal, Pose, SurfaceConfig, SurfaceModel,
 };
 
 /// A camera file that could not be read, parsed or validated: one line.
@@ -184,6 +184,11 @@ pub struct Parsed {
     /// `[surface] level` (`datum`, default "geoid"), else ellipsoidal. Water
     /// levels on the command line (`lut --water-levels`) use the same.
     pub surface_reference: HeightRef,
+    /// A default the file relied on that the user should hear of once (one
+    /// line, no key prefix to strip): an explicit pose with neither
+    /// `surface.height` nor `surface.level` but a geoid in `[datum]` puts
+    /// the sea at level 0 above the geoid, and this says so with N.
+    pub surface_note: Option<String>,
 }
 
 /// The site's vertical references from `[datum]` (conversions:
@@ -430,6 +435,19 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
             Some(reference.to_ellipsoidal(level, n))
         }
     };
+    let (height_m, surface_note) = match (height_m, &attitude) {
+        (None, Attitude::Explicit { .. }) => {
+            let n_m = sea_at_the_geoid(&datums)?;
+            surface_reference = HeightRef::Orthometric;
+            let note =
+                format!("surface.level not given: the sea at 0 m above the geoid (N = {n_m:.4} m)");
+            (
+                Some(HeightRef::Orthometric.to_ellipsoidal(0.0, n_m)),
+                Some(note),
+            )
+        }
+        (h, _) => (h, None),
+    };
     let surface = SurfaceConfig {
         model: match s.model {
             Some(ModelT::Plane) => SurfaceModel::Plane,
@@ -451,6 +469,24 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
         },
         undulation: datums.n,
         surface_reference,
+        surface_note,
+    })
+}
+
+/// N (metres) for an explicit pose given no sea height: the sea is then the
+/// geoid's level 0, which needs `[datum]` to give the geoid
+/// (`geoid_undulation` or `geoid_grid`). Without it the sea's height is
+/// unknown, and the error is the core's (`surface.height: missing: …`):
+/// 0 m ellipsoidal would be N (30 m at Gdynia) off the sea.
+fn sea_at_the_geoid(datums: &Datums) -> Result<f64, FileError> {
+    datums.n.as_ref().map(|u| u.n_m).ok_or_else(|| {
+        FileError(
+            ConfigError {
+                field: "surface.height",
+                kind: ConfigErrorKind::ExplicitPoseNeedsSurfaceHeight,
+            }
+            .to_string(),
+        )
     })
 }
 
@@ -569,6 +605,11 @@ target = { lat = 54.5420, lon = 18.5900, h = 31.4 }
             "target = { lat = 54.5420, lon = 18.5900, h = 31.4 }",
             "yaw = 63.0\npitch = -1.2",
         );
+        assert!(
+            load_str(&explicit).is_err(),
+            "an explicit pose needs surface.height"
+        );
+        let explicit = format!("{explicit}\n[surface]\nheight = 0.0\n");
         assert!(load_str(&explicit).is_ok());
         let both = GDYNIA.replace("[pose]", "[pose]\nyaw = 3.0\npitch = -1.0");
         assert!(load_str(&both)

@@ -138,6 +138,7 @@ fn explicit_angles_rebuild_the_rotation() {
             pitch_deg: a.pitch_deg,
             roll_deg: a.roll_deg,
         };
+        e.surface.height_m = Some(0.0);
         let r = Camera::new(&e).expect("valid").rotation() - cam.rotation();
         let worst = r.to_cols_array().iter().fold(0.0f64, |m, x| m.max(x.abs()));
         assert!(worst < 1e-14, "{normal:?}: {worst:e}");
