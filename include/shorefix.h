@@ -429,6 +429,12 @@ enum SfStatus
    */
   SF_STATUS_UNCERTAINTY_SIGMA_WATER_NEGATIVE = 4281,
   /**
+   * `surface.height`: not given (`height_given` = 0) with an explicit pose:
+   * the sea's height has no default there (0 m ellipsoidal is the geoid's
+   * undulation, tens of metres, away from the sea).
+   */
+  SF_STATUS_SURFACE_HEIGHT_MISSING = 4282,
+  /**
    * A configuration error this version of the ABI has no code for (a newer
    * core). Not returned with the core this library is built from: every one
    * of its errors has its own code above (checked by the crate's tests).
@@ -647,7 +653,8 @@ typedef struct SfSurface {
   uint32_t normal;
   /**
    * 1: `height_m` is the water's height; 0 (default): the target's height
-   * for a two-point pose, else 0 m.
+   * for a two-point pose; an explicit pose needs 1 (else
+   * `SF_STATUS_SURFACE_HEIGHT_MISSING`).
    */
   uint32_t height_given;
   /**
@@ -1448,7 +1455,7 @@ const char *sf_status_field(uint32_t status);
  * | `pose.roll_deg` | 0 |
  * | `surface.model` | `SF_SURFACE_MODEL_ELLIPSOID` |
  * | `surface.normal` | `SF_NORMAL_GEODETIC` |
- * | `surface.height_given`, `surface.height_m` | 0, 0 (the target's height) |
+ * | `surface.height_given`, `surface.height_m` | 0, 0 (the target's height; must be set for an explicit pose) |
  * | `surface.refraction` | 0 |
  *
  * A field left at "must be set" makes `sf_camera_init` return the status that

@@ -144,6 +144,11 @@ static void apply(int i, SfCameraConfig *c)
     case 46: c->lens.width = 65537; break;
     case 47: c->lens.height = 1000000000; break;
     case 48: c->ellipsoid.a_m = 2.468e-265; break;
+    case 49:
+        c->pose.kind = SF_POSE_KIND_EXPLICIT;
+        c->pose.yaw_deg = 63.0;
+        c->pose.pitch_deg = -1.2;
+        break;
     default: break;
     }
 }
@@ -198,6 +203,7 @@ static const struct fault FAULTS[] = {
     {"width 65537", SF_STATUS_CAMERA_WIDTH_OUT_OF_RANGE, "camera.width"},
     {"height 1e9", SF_STATUS_CAMERA_HEIGHT_OUT_OF_RANGE, "camera.height"},
     {"a 1e-265", SF_STATUS_ELLIPSOID_A_OUT_OF_RANGE, "ellipsoid.a"},
+    {"explicit pose without height", SF_STATUS_SURFACE_HEIGHT_MISSING, "surface.height"},
 };
 
 /* Every status of the header. */
@@ -237,7 +243,7 @@ static const SfStatus ALL[] = {
     SF_STATUS_UNCERTAINTY_SIGMA_ROLL_NOT_FINITE, SF_STATUS_UNCERTAINTY_SIGMA_ROLL_NEGATIVE,
     SF_STATUS_UNCERTAINTY_SIGMA_CAMERA_H_NOT_FINITE, SF_STATUS_UNCERTAINTY_SIGMA_CAMERA_H_NEGATIVE,
     SF_STATUS_UNCERTAINTY_SIGMA_WATER_NOT_FINITE, SF_STATUS_UNCERTAINTY_SIGMA_WATER_NEGATIVE,
-    SF_STATUS_INVALID_CONFIG,
+    SF_STATUS_SURFACE_HEIGHT_MISSING, SF_STATUS_INVALID_CONFIG,
     SF_STATUS_LUT_IO, SF_STATUS_LUT_FORMAT, SF_STATUS_LUT_CHANNELS, SF_STATUS_LUT_SIZE,
     SF_STATUS_LUT_ATTRIBUTE, SF_STATUS_LUT_COMPRESSION, SF_STATUS_LUT_CAMERA,
     SF_STATUS_LUT_PATH_NOT_UTF8, SF_STATUS_LEVEL_OUT_OF_RANGE,

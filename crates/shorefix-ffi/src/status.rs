@@ -182,6 +182,10 @@ pub enum SfStatus {
     UncertaintySigmaWaterNotFinite = 4280,
     /// `uncertainty.sigma_water`: negative.
     UncertaintySigmaWaterNegative = 4281,
+    /// `surface.height`: not given (`height_given` = 0) with an explicit pose:
+    /// the sea's height has no default there (0 m ellipsoidal is the geoid's
+    /// undulation, tens of metres, away from the sea).
+    SurfaceHeightMissing = 4282,
     /// A configuration error this version of the ABI has no code for (a newer
     /// core). Not returned with the core this library is built from: every one
     /// of its errors has its own code above (checked by the crate's tests).
@@ -211,7 +215,7 @@ pub enum SfStatus {
 }
 
 /// Every status, in code order.
-static ALL_STATUSES: [SfStatus; 82] = [
+static ALL_STATUSES: [SfStatus; 83] = [
     SfStatus::Ok,
     SfStatus::AboveHorizon,
     SfStatus::BehindCamera,
@@ -285,6 +289,7 @@ static ALL_STATUSES: [SfStatus; 82] = [
     SfStatus::UncertaintySigmaCameraHNegative,
     SfStatus::UncertaintySigmaWaterNotFinite,
     SfStatus::UncertaintySigmaWaterNegative,
+    SfStatus::SurfaceHeightMissing,
     SfStatus::InvalidConfig,
     SfStatus::LutIo,
     SfStatus::LutFormat,
@@ -389,6 +394,7 @@ impl SfStatus {
             S::UncertaintySigmaCameraHNegative => c"uncertainty.sigma_camera_h: must be >= 0",
             S::UncertaintySigmaWaterNotFinite => c"uncertainty.sigma_water: must be a finite number",
             S::UncertaintySigmaWaterNegative => c"uncertainty.sigma_water: must be >= 0",
+            S::SurfaceHeightMissing => c"surface.height: missing: an explicit pose (yaw/pitch) needs the sea's height: give surface.height (ellipsoidal) or surface.level (above a datum)",
             S::InvalidConfig => c"invalid camera description",
             S::LutIo => c"lut_io: the lookup map file could not be read",
             S::LutFormat => c"lut_format: not a readable OpenEXR lookup map (not EXR, corrupt, truncated, deep or tiled)",
@@ -436,7 +442,9 @@ impl SfStatus {
             S::SurfaceModelInvalid => c"surface.model",
             S::SurfaceNormalInvalid => c"surface.normal",
             S::SurfaceHeightGivenInvalid => c"surface.height_given",
-            S::SurfaceHeightNotFinite | S::SurfaceHeightOutOfRange => c"surface.height",
+            S::SurfaceHeightNotFinite | S::SurfaceHeightOutOfRange | S::SurfaceHeightMissing => {
+                c"surface.height"
+            }
             S::SurfaceRefractionNotFinite
             | S::SurfaceRefractionOutOfRange
             | S::SurfaceRefractionNeedsEllipsoid
@@ -530,6 +538,7 @@ pub fn config_status(e: &ConfigError) -> SfStatus {
         ("pose.target", K::LooksStraightDown) => S::PoseTargetLooksStraightDown,
         ("surface.height", K::NotFinite) => S::SurfaceHeightNotFinite,
         ("surface.height", K::OutOfRange(_)) => S::SurfaceHeightOutOfRange,
+        ("surface.height", K::ExplicitPoseNeedsSurfaceHeight) => S::SurfaceHeightMissing,
         ("surface.refraction", K::NotFinite) => S::SurfaceRefractionNotFinite,
         ("surface.refraction", K::OutOfRange(_)) => S::SurfaceRefractionOutOfRange,
         ("surface.refraction", K::RefractionNeedsEllipsoid) => S::SurfaceRefractionNeedsEllipsoid,

@@ -154,7 +154,8 @@ pub struct SfSurface {
     /// One of `SfNormal` (default `SF_NORMAL_GEODETIC`).
     pub normal: u32,
     /// 1: `height_m` is the water's height; 0 (default): the target's height
-    /// for a two-point pose, else 0 m.
+    /// for a two-point pose; an explicit pose needs 1 (else
+    /// `SF_STATUS_SURFACE_HEIGHT_MISSING`).
     pub height_given: u32,
     /// Ellipsoidal height of the water, metres (read when `height_given` = 1).
     pub height_m: f64,
@@ -456,7 +457,7 @@ impl From<Pixel> for SfPixel {
 /// | `pose.roll_deg` | 0 |
 /// | `surface.model` | `SF_SURFACE_MODEL_ELLIPSOID` |
 /// | `surface.normal` | `SF_NORMAL_GEODETIC` |
-/// | `surface.height_given`, `surface.height_m` | 0, 0 (the target's height) |
+/// | `surface.height_given`, `surface.height_m` | 0, 0 (the target's height; must be set for an explicit pose) |
 /// | `surface.refraction` | 0 |
 ///
 /// A field left at "must be set" makes `sf_camera_init` return the status that

@@ -300,13 +300,22 @@ fn mutations() -> Vec<Mutation> {
             },
             S::SurfaceRefractionAboveFlatteningBound,
         ),
+        (
+            "explicit pose, no height",
+            |c| {
+                c.pose.kind = SfPoseKind::Explicit as u32;
+                c.pose.yaw_deg = 63.0;
+                c.pose.pitch_deg = -1.2;
+            },
+            S::SurfaceHeightMissing,
+        ),
     ]
 }
 
 #[test]
 fn status_codes_are_distinct_and_far_from_zero_and_errno() {
     let all = SfStatus::all();
-    assert_eq!(all.len(), 82);
+    assert_eq!(all.len(), 83);
     for (i, a) in all.iter().enumerate() {
         assert!(*a as u32 >= 4000 && (*a as u32) < 4400, "{a:?}");
         assert_eq!(SfStatus::from_code(*a as u32), Some(*a));
