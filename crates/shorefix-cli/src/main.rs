@@ -60,6 +60,14 @@ impl<E: std::fmt::Display> From<E> for CliError {
     }
 }
 
+/// Prints a note on a default the camera file relied on
+/// (`shorefix_config::Parsed::surface_note`) as one line on stderr, once per
+/// run however often the file is loaded.
+pub fn note_once(note: &str) {
+    static SAID: std::sync::Once = std::sync::Once::new();
+    SAID.call_once(|| output::warn(&format!("note: {note}")));
+}
+
 fn main() -> ExitCode {
     // Mesa's Vulkan device-selection layer looks for a Wayland or X display
     // when the GPU backend starts and prints "XDG_RUNTIME_DIR is invalid" on

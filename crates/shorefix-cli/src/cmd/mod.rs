@@ -33,6 +33,9 @@ pub fn load_camera_parsed(
             grid.display()
         ));
     }
+    if let Some(note) = &parsed.surface_note {
+        crate::note_once(note);
+    }
     Ok((camera, text, parsed))
 }
 
