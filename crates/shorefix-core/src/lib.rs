@@ -65,6 +65,7 @@ pub mod math;
 pub mod pose;
 pub mod surface;
 pub mod uncertainty;
+pub mod visibility;
 
 pub use camera::{Camera, CameraConfig, Fix, Pixel, ScanHint, SurfaceConfig};
 pub use datum::HeightRef;
