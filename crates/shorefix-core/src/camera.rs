@@ -8,7 +8,10 @@ use crate::error::{ConfigError, ConfigErrorKind, LocateError, ProjectError};
 use crate::frame::{Enu, Normal};
 pub use crate::lens::ScanHint;
 use crate::lens::{Branch, Lens, Undistorted};
-use crate::math::{abs, atan2, deg, hypot, rad, sqrt, wrap_lon_deg};
+use crate::math::{abs, rad, sqrt};
+use crate::pipeline::{
+    arc_point, fix_terms, footprint, lat_lon_deg, ray_derivatives, ray_direction, V3,
+};
 use crate::pose::{up_at, Attitude, Pose};
 use crate::surface::{Path, Surface, SurfaceModel};
 
@@ -379,16 +382,10 @@ impl Camera {
             .lens
             .undistort_scan_within(u, v, &self.branch, hint)
             .ok_or(LocateError::NoConvergence)?;
-        let w = self.rotation * DVec3::new(und.x, und.y, 1.0);
-        let inv_len = 1.0 / w.length();
-        let d = w * inv_len;
-        let j = und.jacobian;
-        // ∂w/∂u and ∂w/∂v; the derivative of unit(w) is (δw − d (d·δw)) / |w|.
-        let wu = self.rotation * DVec3::new(j[0][0], j[1][0], 0.0);
-        let wv = self.rotation * DVec3::new(j[0][1], j[1][1], 0.0);
-        let du = (wu - d * d.dot(wu)) * inv_len;
-        let dv = (wv - d * d.dot(wv)) * inv_len;
-        Ok((Path::refracted(self.centre, d, self.up, self.kappa), du, dv))
+        let (d, inv_len) = ray_direction(self.rotation, und.x, und.y);
+        let (du, dv) = ray_derivatives(self.rotation, d, inv_len, und.jacobian);
+        let path = Path::refracted(self.centre, d.into(), self.up, self.kappa);
+        Ok((path, du.into(), dv.into()))
     }
 
     /// The sea horizon's row at column u, pixels: where [`Camera::locate`]
@@ -431,46 +428,41 @@ impl Camera {
     pub fn locate_near(&self, u: f64, v: f64, hint: &mut ScanHint) -> Result<Fix, LocateError> {
         let (path, du, dv) = self.ray_near(u, v, hint)?;
         let hit = self.surface.cross(&self.ellipsoid, &path)?;
-        let p = hit.point;
-        let enu = self.frame.to_local(p);
-        // Footprint: implicit derivative of the crossing, dP = F_d δd − P′ (N·F_d δd)/(N·P′).
-        let tangent = path.tangent(hit.s);
-        let n_t = hit.normal.dot(tangent);
-        let dp = |dd: DVec3| {
-            let fd = path.d_at_d_dir(hit.s, dd);
-            fd - tangent * (hit.normal.dot(fd) / n_t)
-        };
-        let (pu, pv) = (dp(du), dp(dv));
-        // Water-level sensitivity: raising the surface by δH (along its normal N)
-        // moves the crossing along the ray by δs with N·P′ δs = δH, so
-        // ∂P/∂H = P′ / (N·P′). The frame origin rises along its own up, which
-        // leaves east/north unchanged.
-        let dp_dlevel = tangent / n_t;
-        let (east, north) = (self.frame.east(), self.frame.north());
-        let ju = (pu.dot(east), pu.dot(north));
-        let jv = (pv.dot(east), pv.dot(north));
-        let dist = hypot(enu.x, enu.y);
+        let c = path.coeffs(hit.s);
+        let ray = path.ray();
+        let (_, tangent) = arc_point(&ray, &c);
+        let (p, normal) = (V3::from(hit.point), V3::from(hit.normal));
+        let t = fix_terms(
+            &ray,
+            &self.frame,
+            &c,
+            p,
+            tangent,
+            normal,
+            du.into(),
+            dv.into(),
+        );
         // a: horizontal unit vector from the nadir toward the point; at the
         // nadir itself take north.
-        let (ae, an) = if dist > 0.0 {
-            (enu.x / dist, enu.y / dist)
+        let (ae, an) = if t.dist > 0.0 {
+            (t.enu.x / t.dist, t.enu.y / t.dist)
         } else {
             (0.0, 1.0)
         };
-        let along = abs(ju.0 * ae + ju.1 * an) + abs(jv.0 * ae + jv.1 * an);
-        let cross = abs(-ju.0 * an + ju.1 * ae) + abs(-jv.0 * an + jv.1 * ae);
+        let (along, cross) = footprint(t.ju, t.jv, ae, an);
         let r = hit.reverse;
+        let (lat_deg, lon_deg) = lat_lon_deg(r.sin_lat, r.cos_lat, p.x, p.y);
         let fix = Fix {
-            lat_deg: deg(atan2(r.sin_lat, r.cos_lat)),
-            lon_deg: wrap_lon_deg(deg(atan2(p.y, p.x))),
+            lat_deg,
+            lon_deg,
             h_m: r.h,
-            range_m: (p - self.centre).length(),
-            east_m: enu.x,
-            north_m: enu.y,
+            range_m: t.range,
+            east_m: t.enu.x,
+            north_m: t.enu.y,
             footprint_along_m: along,
             footprint_cross_m: cross,
-            d_east_d_level: dp_dlevel.dot(east),
-            d_north_d_level: dp_dlevel.dot(north),
+            d_east_d_level: t.d_level.0,
+            d_north_d_level: t.d_level.1,
         };
         if !(fix.footprint_along_m.is_finite()
             && fix.footprint_cross_m.is_finite()

@@ -60,7 +60,7 @@ impl Enu {
 
     /// ECEF point → (east, north, up) metres in this frame.
     pub fn to_local(&self, p: DVec3) -> DVec3 {
-        self.rotation.transpose() * (p - self.origin)
+        crate::pipeline::to_frame(self, p.into()).into()
     }
 
     /// (east, north, up) metres in this frame → ECEF point.

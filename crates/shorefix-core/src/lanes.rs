@@ -8,16 +8,14 @@
 //! compiles the same code once more for AVX2 (one register a value), picked
 //! at run time where the CPU has it; the speed-ups are in BENCHMARKS.md.
 //!
-//! The formulas are the core's own, written once over [`Real`]
-//! ([`Distortion::apply_t`](crate::lens::Distortion::apply_t), the Bowring
-//! step of [`Ellipsoid`](crate::Ellipsoid), the arc's series); the glue
-//! between them repeats `locate_near`'s operations in its order. Every
-//! pixel is either finished
-//! here on the common path — warm distortion inverse, a clear verdict from
-//! the effective-radius quadratic, a height refinement that converges
-//! within [`REFINE_STEPS`] Newton steps — or handed, whole, to
-//! `locate_near` itself. Either way the answer is `locate_near`'s, bit for
-//! bit (`tests/lanes.rs` checks every pixel of whole frames).
+//! The stages are the one-pixel path's own, written once over [`Real`] in
+//! [`crate::pipeline`] (`docs/pipeline.md`); this module only keeps track
+//! of which lanes are done. Every pixel is either finished here on the
+//! common path — warm distortion inverse, a clear verdict from the
+//! effective-radius quadratic, a height refinement that converges within
+//! [`REFINE_STEPS`] Newton steps — or handed, whole, to `locate_near`
+//! itself. Either way the answer is `locate_near`'s, bit for bit
+//! (`tests/lanes.rs` checks every pixel of whole frames).
 //!
 //! [`Camera::locate_lanes_local`] is the lookup map's variant: the same
 //! path, but a crossing is taken from the Newton step itself once the step's
@@ -31,10 +29,17 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 use glam::DVec3;
 
 use crate::camera::{Camera, Fix, ScanHint};
+use crate::ellipsoid::ONE_STEP_MAX_H_M;
 use crate::error::LocateError;
-use crate::lens::{Undistorted, UNDISTORT_TOL_PX};
-use crate::math::{abs, atan2, deg, wrap_lon_deg, Real};
-use crate::surface::{Surface, HEIGHT_TOL_M};
+use crate::lens::{Jacobian2, Undistorted, UNDISTORT_TOL_PX};
+use crate::math::{abs, Real};
+use crate::pipeline::{
+    arc_coeffs, arc_point, bend_direction, crossing_quadric, effective_crossing, fix_terms,
+    footprint, height_step, lat_lon_deg, normal_stepped, pixel_to_distorted, ray_derivatives,
+    ray_direction, straight_crossing, undistort_residual, undistort_step, undistorted_jacobian,
+    Ray, SERIES_MAX_ANGLE, V3,
+};
+use crate::surface::{Surface, HEIGHT_TOL_M, VERTICAL_TOL};
 
 /// Pixels per [`Camera::locate_lanes`] call.
 pub const LANES: usize = 4;
@@ -158,6 +163,10 @@ impl Real for Lanes {
         }
         Lanes(out)
     }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        map(self, libm::fabs)
+    }
 }
 
 /// √a, √b, correctly rounded (IEEE 754), as one packed instruction where
@@ -191,89 +200,63 @@ fn sqrt2(a: f64, b: f64) -> (f64, f64) {
     }
 }
 
-/// A 3-vector over [`Real`], with glam's order of operations (`dot` is
-/// (x x′ + y y′) + z z′, a matrix product sums the columns left to right),
-/// so that it gives [`DVec3`]'s bits lane by lane.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct V3<T> {
-    pub x: T,
-    pub y: T,
-    pub z: T,
-}
-
-impl<T: Real> V3<T> {
-    #[inline(always)]
-    pub fn splat(v: DVec3) -> Self {
-        Self {
-            x: T::splat(v.x),
-            y: T::splat(v.y),
-            z: T::splat(v.z),
-        }
-    }
-    #[inline(always)]
-    pub fn dot(self, o: Self) -> T {
-        self.x * o.x + self.y * o.y + self.z * o.z
-    }
-    /// `self · v` for a constant vector.
-    #[inline(always)]
-    pub fn dot_c(self, v: DVec3) -> T {
-        self.x * v.x + self.y * v.y + self.z * v.z
-    }
-    #[inline(always)]
-    pub fn add(self, o: Self) -> Self {
-        Self {
-            x: self.x + o.x,
-            y: self.y + o.y,
-            z: self.z + o.z,
-        }
-    }
-    #[inline(always)]
-    pub fn sub(self, o: Self) -> Self {
-        Self {
-            x: self.x - o.x,
-            y: self.y - o.y,
-            z: self.z - o.z,
-        }
-    }
-    /// Each component times `s`.
-    #[inline(always)]
-    pub fn scale(self, s: T) -> Self {
-        Self {
-            x: self.x * s,
-            y: self.y * s,
-            z: self.z * s,
-        }
-    }
-    /// Each component divided by `s`.
-    #[inline(always)]
-    pub fn div(self, s: T) -> Self {
-        Self {
-            x: self.x / s,
-            y: self.y / s,
-            z: self.z / s,
-        }
-    }
-    /// The constant vector `v` times `s` (glam's `f64 * DVec3`).
-    #[inline(always)]
-    pub fn of(v: DVec3, s: T) -> Self {
-        Self {
-            x: s * v.x,
-            y: s * v.y,
-            z: s * v.z,
-        }
-    }
-    #[inline(always)]
-    pub fn length(self) -> T {
-        self.dot(self).sqrt()
-    }
-}
-
-/// `m · (a, b, c)` for a constant matrix of columns `m`, glam's
-/// `mul_vec3`: x_axis a + y_axis b + z_axis c, summed left to right.
+/// [`Lanes::select`] of each component.
 #[inline(always)]
-pub(crate) fn mat_mul<T: Real>(m: [DVec3; 3], a: T, b: T, c: T) -> V3<T> {
-    let [x, y, z] = m;
-    V3::of(x, a).add(V3::of(y, b)).add(V3::of(z, c))
+fn select3(take: Mask, a: V3<Lanes>, b: V3<Lanes>) -> V3<Lanes> {
+    V3 {
+        x: Lanes::select(take, a.x, b.x),
+        y: Lanes::select(take, a.y, b.y),
+        z: Lanes::select(take, a.z, b.z),
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Masks: which lanes a condition holds in, and what became of each lane.
+
+/// One flag a lane.
+type Mask = [bool; LANES];
+
+/// The lanes where `f` of the lane's value holds.
+#[inline(always)]
+fn test(a: Lanes, f: impl Fn(f64) -> bool) -> Mask {
+    let mut out = [false; LANES];
+    for (o, x) in out.iter_mut().zip(a.0) {
+        *o = f(x);
+    }
+    out
+}
+
+/// The lanes where `f` of the two lanes' values holds.
+#[inline(always)]
+fn test2(a: Lanes, b: Lanes, f: impl Fn(f64, f64) -> bool) -> Mask {
+    let mut out = [false; LANES];
+    for (o, (x, y)) in out.iter_mut().zip(a.0.into_iter().zip(b.0)) {
+        *o = f(x, y);
+    }
+    out
+}
+
+#[inline(always)]
+fn and(a: Mask, b: Mask) -> Mask {
+    let mut out = a;
+    for (o, y) in out.iter_mut().zip(b) {
+        *o &= y;
+    }
+    out
+}
+
+#[inline(always)]
+fn or(a: Mask, b: Mask) -> Mask {
+    let mut out = a;
+    for (o, y) in out.iter_mut().zip(b) {
+        *o |= y;
+    }
+    out
+}
+
+#[inline(always)]
+fn not(a: Mask) -> Mask {
+    a.map(|x| !x)
 }
 
 /// What became of a lane.
@@ -287,10 +270,65 @@ enum Lane {
     Scalar,
 }
 
-/// One lane's value.
+/// The lanes still open.
 #[inline(always)]
-fn at(x: Lanes, k: usize) -> f64 {
-    x.0.get(k).copied().unwrap_or(f64::NAN)
+fn open(state: &[Lane; LANES]) -> Mask {
+    let mut out = [false; LANES];
+    for (o, st) in out.iter_mut().zip(state) {
+        *o = *st == Lane::Open;
+    }
+    out
+}
+
+/// The open lanes where `mask` holds become `to`.
+#[inline(always)]
+fn mark(state: &mut [Lane; LANES], mask: Mask, to: Lane) {
+    for (st, m) in state.iter_mut().zip(mask) {
+        if *st == Lane::Open && m {
+            *st = to;
+        }
+    }
+}
+
+/// The open lanes where `fail` holds are handed to `locate_near`.
+#[inline(always)]
+fn hand_on(state: &mut [Lane; LANES], fail: Mask) {
+    mark(state, fail, Lane::Scalar);
+}
+
+/// The distortion inverse solved side by side: (x, y) and ∂(x, y)/∂(u, v).
+struct Solved {
+    x: Lanes,
+    y: Lanes,
+    jac: [[Lanes; 2]; 2],
+}
+
+/// The crossing found side by side.
+struct Hit {
+    /// Arc length, metres.
+    s: Lanes,
+    /// The point, ECEF metres.
+    p: V3<Lanes>,
+    /// The unit tangent there.
+    tangent: V3<Lanes>,
+    /// The surface normal there.
+    normal: V3<Lanes>,
+    /// sin φ, cos φ and h of the point.
+    sin_lat: Lanes,
+    cos_lat: Lanes,
+    h: Lanes,
+}
+
+/// Per lane, the Jacobians of `j`.
+#[inline(always)]
+fn jacobians(j: [[Lanes; 2]; 2]) -> [Jacobian2; LANES] {
+    let [[a, b], [c, d]] = j;
+    let mut out = [[[0.0; 2]; 2]; LANES];
+    let lanes = a.0.into_iter().zip(b.0).zip(c.0.into_iter().zip(d.0));
+    for (o, ((a, b), (c, d))) in out.iter_mut().zip(lanes) {
+        *o = [[a, b], [c, d]];
+    }
+    out
 }
 
 impl Camera {
@@ -344,35 +382,37 @@ impl Camera {
     ) -> [Result<Fix, LocateError>; LANES] {
         let mut state = [Lane::Open; LANES];
         let mut und = [None; LANES];
-        let found = self.lanes_common::<LOCAL>(u, v, hints, &mut state, &mut und);
+        let found = self.side_by_side::<LOCAL>(u, v, hints, &mut state, &mut und);
         let mut out = [Err(LocateError::AboveHorizon); LANES];
-        let lanes = out.iter_mut().zip(state).zip(hints.iter_mut());
-        for (k, ((o, s), hint)) in lanes.enumerate() {
-            let (uk, vk) = (u.get(k).copied(), v.get(k).copied());
-            let solved = und.get(k).copied().flatten();
-            *o = match (s, found.get(k).copied().flatten(), solved, uk, vk) {
-                (Lane::Open, Some(fix), Some(n), Some(uk), Some(vk)) => {
+        let lanes = out
+            .iter_mut()
+            .zip(state)
+            .zip(hints.iter_mut())
+            .zip(found.into_iter().zip(und))
+            .zip(u.into_iter().zip(v));
+        for ((((o, s), hint), (fix, solved)), (uk, vk)) in lanes {
+            *o = match (s, fix, solved) {
+                (Lane::Open, Some(fix), Some(n)) => {
                     hint.push(uk, vk, Some(n));
                     Ok(fix)
                 }
-                (Lane::Sky, _, Some(n), Some(uk), Some(vk)) => {
+                (Lane::Sky, _, Some(n)) => {
                     hint.push(uk, vk, Some(n));
                     Err(LocateError::AboveHorizon)
                 }
-                (_, _, _, Some(uk), Some(vk)) => self.locate_near(uk, vk, hint),
-                _ => Err(LocateError::NotFinite),
+                _ => self.locate_near(uk, vk, hint),
             };
         }
         out
     }
 
-    /// The common path of [`Camera::locate_lanes`] (`LOCAL`: of
-    /// [`Camera::locate_lanes_local`]): the fixes of the lanes left
-    /// [`Lane::Open`]; `state` marks the others, and `und` gets the
+    /// The pipeline's stages side by side, for [`Camera::locate_lanes`]
+    /// (`LOCAL`: for [`Camera::locate_lanes_local`]): the fixes of the lanes
+    /// left [`Lane::Open`]; `state` marks the others, and `und` gets the
     /// distortion inverse of the lanes finished here (open and sky), with
     /// which the caller moves their hints on.
     #[inline(always)]
-    fn lanes_common<const LOCAL: bool>(
+    fn side_by_side<const LOCAL: bool>(
         &self,
         u: [f64; LANES],
         v: [f64; LANES],
@@ -381,7 +421,6 @@ impl Camera {
         und: &mut [Option<Undistorted>; LANES],
     ) -> [Option<Fix>; LANES] {
         let none = [None; LANES];
-        let lens = self.lens();
         let height = match *self.surface() {
             Surface::Ellipsoid { height_m } => height_m,
             Surface::Plane { .. } => {
@@ -389,7 +428,46 @@ impl Camera {
                 return none;
             }
         };
-        // 1. The distortion inverse from each hint's prediction (Lens::newton).
+        let Some(solved) = self.undistort_lanes(u, v, hints, state) else {
+            return none;
+        };
+        // The solutions, for the hints of the lanes finished here (the
+        // caller moves those on; a lane handed to locate_near is moved on
+        // there, from the hint as it was).
+        let lanes = und
+            .iter_mut()
+            .zip(state.iter())
+            .zip(solved.x.0.into_iter().zip(solved.y.0))
+            .zip(jacobians(solved.jac));
+        for (((n, st), (x, y)), jacobian) in lanes {
+            if *st == Lane::Open {
+                *n = Some(Undistorted { x, y, jacobian });
+            }
+        }
+        let Some((ray, inv_len, s, hi)) = self.crossing_start_lanes(&solved, height, state) else {
+            return none;
+        };
+        // ∂d/∂u, ∂d/∂v, only now that some lane reaches the water.
+        let (du, dv) = ray_derivatives(self.rotation(), ray.d, inv_len, solved.jac);
+        let Some(hit) = self.refine_lanes::<LOCAL>(&ray, height, s, hi, state) else {
+            return none;
+        };
+        self.fix_lanes::<LOCAL>(&ray, (du, dv), &hit, state)
+    }
+
+    /// The distortion inverse side by side ([`Lens::newton`](crate::Lens)'s
+    /// steps from each hint's prediction): lanes without a warm start, past
+    /// the fold, off the branch, at the model's pole or not converged within
+    /// [`UNDISTORT_STEPS`] are handed on. `None` when no lane is left.
+    #[inline(always)]
+    fn undistort_lanes(
+        &self,
+        u: [f64; LANES],
+        v: [f64; LANES],
+        hints: &[ScanHint; LANES],
+        state: &mut [Lane; LANES],
+    ) -> Option<Solved> {
+        let lens = self.lens();
         let mut start = [(0.0, 0.0); LANES];
         for ((s, st), ((hint, &uk), &vk)) in start
             .iter_mut()
@@ -405,423 +483,320 @@ impl Camera {
                 _ => *st = Lane::Scalar,
             }
         }
-        if lens.distortion.is_none() || state.iter().all(|s| *s == Lane::Scalar) {
+        if lens.distortion.is_none() || !open(state).contains(&true) {
             *state = [Lane::Scalar; LANES];
-            return none;
+            return None;
         }
-        let (uu, vv) = (Lanes(u), Lanes(v));
-        let (xd, yd) = lens.from_pixel_t(uu, vv);
+        let (xd, yd) = pixel_to_distorted(lens, Lanes(u), Lanes(v));
         let mut x = Lanes(start.map(|s| s.0));
         let mut y = Lanes(start.map(|s| s.1));
         // Lens::newton's branch checks: a radial lens's pixel past the
         // fold's image circle, or a start off the branch, is locate_near's
         // (which says no_convergence, or starts cold).
         let branch = *self.branch();
-        let radial = lens.distortion.is_radial();
-        for (k, st) in state.iter_mut().enumerate() {
-            let (xdk, ydk) = (at(xd, k), at(yd, k));
-            let past_fold = radial && !(xdk * xdk + ydk * ydk < branch.rd2_max);
-            if past_fold || !branch.contains(at(x, k), at(y, k)) {
-                *st = Lane::Scalar;
-            }
+        if lens.distortion.is_radial() {
+            hand_on(state, test(xd * xd + yd * yd, |r| !(r < branch.rd2_max)));
         }
+        hand_on(state, not(test2(x, y, |x, y| branch.contains(x, y))));
         let mut done = [false; LANES];
         let mut jac = [[Lanes::splat(0.0); 2]; 2];
         let affine = lens.affine_jacobian();
         for _ in 0..=UNDISTORT_STEPS {
-            let ((fx_, fy_), j, den) = lens.distortion.apply_t(x, y);
-            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-            let (ex, ey) = (fx_ - xd, fy_ - yd);
-            let eu = lens.fx * ex + lens.skew * ey;
-            let ev = lens.fy * ey;
-            let mut converged = [false; LANES];
-            for (k, (st, dn)) in state.iter_mut().zip(done.iter_mut()).enumerate() {
-                if *st != Lane::Open || *dn {
-                    continue;
-                }
-                if at(den, k) <= 0.0 || !(at(det, k) > 0.0) {
-                    *st = Lane::Scalar;
-                } else if abs(at(eu, k)) < UNDISTORT_TOL_PX && abs(at(ev, k)) < UNDISTORT_TOL_PX {
-                    *dn = true;
-                    if let Some(c) = converged.get_mut(k) {
-                        *c = true;
-                    }
-                }
-            }
-            // 1/det serves both the converged lanes' Jacobian and the others'
-            // Newton step (Lens::newton computes the same quotient for each).
-            let inv_det = 1.0 / det;
+            let r = undistort_residual(lens, x, y, xd, yd);
+            let pending = and(open(state), not(done));
+            let bad = test2(r.den, r.det, |den, det| den <= 0.0 || !(det > 0.0));
+            hand_on(state, and(pending, bad));
+            let within = test2(r.eu, r.ev, |eu, ev| {
+                abs(eu) < UNDISTORT_TOL_PX && abs(ev) < UNDISTORT_TOL_PX
+            });
+            let converged = and(and(pending, not(bad)), within);
+            done = or(done, converged);
             if converged.contains(&true) {
-                let inv = [
-                    [j[1][1] * inv_det, -j[0][1] * inv_det],
-                    [-j[1][0] * inv_det, j[0][0] * inv_det],
-                ];
-                let jnew = crate::lens::mul2(inv, affine);
-                for (r, rn) in jac.iter_mut().zip(jnew) {
-                    for (c, cn) in r.iter_mut().zip(rn) {
-                        *c = Lanes::select(converged, cn, *c);
+                let jnew = undistorted_jacobian(&r, affine);
+                for (row, row_new) in jac.iter_mut().zip(jnew) {
+                    for (c, c_new) in row.iter_mut().zip(row_new) {
+                        *c = Lanes::select(converged, c_new, *c);
                     }
                 }
             }
-            if state.iter().zip(&done).all(|(s, d)| *s != Lane::Open || *d) {
+            if !and(open(state), not(done)).contains(&true) {
                 break;
             }
-            let nx = x - (j[1][1] * ex - j[0][1] * ey) * inv_det;
-            let ny = y - (-j[1][0] * ex + j[0][0] * ey) * inv_det;
+            let (nx, ny) = undistort_step(&r, x, y);
             x = Lanes::select(done, x, nx);
             y = Lanes::select(done, y, ny);
             // A non-finite step, or one that leaves the branch (which ends
             // Lens::newton's run), is locate_near's.
-            for (k, (st, dn)) in state.iter_mut().zip(&done).enumerate() {
-                if *st == Lane::Open
-                    && !*dn
-                    && !(at(x, k).is_finite()
-                        && at(y, k).is_finite()
-                        && branch.contains(at(x, k), at(y, k)))
-                {
-                    *st = Lane::Scalar;
-                }
-            }
+            let on = test2(x, y, |x, y| {
+                x.is_finite() && y.is_finite() && branch.contains(x, y)
+            });
+            hand_on(state, and(not(done), not(on)));
         }
-        for (st, dn) in state.iter_mut().zip(&done) {
-            if *st == Lane::Open && !*dn {
-                *st = Lane::Scalar;
-            }
-        }
-        if state.iter().all(|s| *s == Lane::Scalar) {
-            return none;
-        }
-        // The solutions, for the hints of the lanes finished here (the
-        // caller moves those on; a lane handed to locate_near is moved on
-        // there, from the hint as it was).
-        for (k, (u_k, st)) in und.iter_mut().zip(state.iter()).enumerate() {
-            if *st == Lane::Open {
-                *u_k = Some(Undistorted {
-                    x: at(x, k),
-                    y: at(y, k),
-                    jacobian: jac.map(|r| r.map(|c| at(c, k))),
-                });
-            }
-        }
+        hand_on(state, not(done));
+        open(state).contains(&true).then_some(Solved { x, y, jac })
+    }
 
-        // 2. The ray (Camera::ray_near).
-        let rot = self.rotation();
-        let m = [rot.x_axis, rot.y_axis, rot.z_axis];
-        let w = mat_mul(m, x, y, Lanes::splat(1.0));
-        let inv_len = 1.0 / w.length();
-        let d = w.scale(inv_len);
-        // Path::refracted.
+    /// The ray ([`Camera::ray_near`]) and the start of the crossing
+    /// (the straight quadratic, or the effective-radius one for an arc):
+    /// the ray, 1/|w| of its direction ([`ray_direction`]), the
+    /// refinement's start and its upper end. Lanes that miss
+    /// the surface are sky; vertical rays of a refracting camera and
+    /// effective-radius verdicts too close to call are handed on. `None`
+    /// when no lane is left open.
+    #[inline(always)]
+    fn crossing_start_lanes(
+        &self,
+        solved: &Solved,
+        height: f64,
+        state: &mut [Lane; LANES],
+    ) -> Option<(Ray<Lanes>, Lanes, Lanes, Lanes)> {
+        let (d, inv_len) = ray_direction(self.rotation(), solved.x, solved.y);
         let (centre, up, kappa) = (self.centre(), self.up(), self.kappa());
-        let q = d.scale(d.dot_c(up)).sub(V3::splat(up));
-        let q_len = q.length();
+        let (q, q_len) = bend_direction(d, up);
         let straight = kappa == 0.0;
-        for (k, st) in state.iter_mut().enumerate() {
-            if *st == Lane::Open && !straight && !(at(q_len, k) >= crate::surface::VERTICAL_TOL) {
-                *st = Lane::Scalar;
-            }
+        if !straight {
+            hand_on(state, test(q_len, |l| !(l >= VERTICAL_TOL)));
         }
-        let inv_q = 1.0 / q_len;
-        let bend = if straight {
-            V3::splat(DVec3::ZERO)
+        let inv_q = Lanes::splat(1.0) / q_len;
+        let (bend, inv_q) = if straight {
+            (V3::splat(DVec3::ZERO), Lanes::splat(0.0))
         } else {
-            q.scale(inv_q)
+            (q.scale(inv_q), inv_q)
         };
-        let inv_q = if straight { Lanes::splat(0.0) } else { inv_q };
+        let ray = Ray {
+            origin: centre,
+            d,
+            bend,
+            inv_q,
+            up,
+            kappa,
+        };
+        let quad = crossing_quadric(self.ellipsoid(), height, centre, d);
+        mark(state, test(quad.qb, |b| b >= 0.0), Lane::Sky);
+        let (start, hi) = if straight {
+            let (root, closest, disc) = straight_crossing(&quad);
+            mark(state, test(disc, |d| d < 0.0), Lane::Sky);
+            (root, closest)
+        } else {
+            let eff = effective_crossing(&quad, kappa, centre, bend);
+            let convex = test(eff.qa, |a| a > 0.0);
+            let meets = and(convex, test2(eff.disc, eff.margin, |d, m| d > m));
+            let misses = and(convex, test2(eff.disc, eff.margin, |d, m| d < -m));
+            mark(state, misses, Lane::Sky);
+            hand_on(state, not(meets));
+            (eff.start, eff.far)
+        };
+        open(state)
+            .contains(&true)
+            .then_some((ray, inv_len, start, hi))
+    }
 
-        // 3. The crossing's start (surface::cross_height).
-        let ell = *self.ellipsoid();
-        let ia2 = 1.0 / ((ell.a() + height) * (ell.a() + height));
-        let ib2 = 1.0 / ((ell.b() + height) * (ell.b() + height));
-        let form_c = |y: V3<Lanes>| (y.x * centre.x + y.y * centre.y) * ia2 + y.z * centre.z * ib2;
-        let form = |x: V3<Lanes>, y: V3<Lanes>| (x.x * y.x + x.y * y.y) * ia2 + x.z * y.z * ib2;
-        let qa = form(d, d);
-        let qb = 2.0 * form_c(d);
-        let qc =
-            (centre.x * centre.x + centre.y * centre.y) * ia2 + centre.z * centre.z * ib2 - 1.0;
-        let s_min_straight = -qb / (2.0 * qa);
-        let disc = qb * qb - 4.0 * qa * qc;
-        let s_root_straight = 2.0 * qc / (-qb + disc.sqrt());
-        let qa_eff = qa + kappa * form_c(bend);
-        let disc_eff = qb * qb - 4.0 * qa_eff * qc;
-        let start_eff = 2.0 * qc / (-qb + disc_eff.sqrt());
-        let hi_eff = -qb / (2.0 * qa_eff);
-        let margin = crate::surface::EFFECTIVE_RADIUS_MARGIN * qb * qb;
-        let mut s0 = [0.0; LANES];
-        let mut hi = [0.0; LANES];
-        for (k, ((st, s0k), hik)) in state.iter_mut().zip(&mut s0).zip(&mut hi).enumerate() {
-            if *st != Lane::Open {
-                continue;
-            }
-            if at(qb, k) >= 0.0 {
-                *st = Lane::Sky;
-            } else if straight {
-                if at(disc, k) < 0.0 {
-                    *st = Lane::Sky;
-                } else {
-                    (*s0k, *hik) = (at(s_root_straight, k), at(s_min_straight, k));
-                }
-            } else if at(qa_eff, k) > 0.0 && at(disc_eff, k) > at(margin, k) {
-                (*s0k, *hik) = (at(start_eff, k), at(hi_eff, k));
-            } else if at(qa_eff, k) > 0.0 && at(disc_eff, k) < -at(margin, k) {
-                *st = Lane::Sky;
-            } else {
-                *st = Lane::Scalar;
-            }
-        }
-        if !state.contains(&Lane::Open) {
-            return none;
-        }
-
-        // ∂d/∂u, ∂d/∂v (Camera::ray_near), only now that some lane reaches
-        // the water.
-        let wu = mat_mul(m, jac[0][0], jac[1][0], Lanes::splat(0.0));
-        let wv = mat_mul(m, jac[0][1], jac[1][1], Lanes::splat(0.0));
-        let du = wu.sub(d.scale(d.dot(wu))).scale(inv_len);
-        let dv = wv.sub(d.scale(d.dot(wv))).scale(inv_len);
-
-        // 4. The height refinement (surface::refine_height), safeguarded
-        // Newton without its bisection: a lane that would bisect goes scalar.
-        let mut lo = [0.0f64; LANES];
-        let mut s = Lanes(s0);
-        for (sk, &hk) in s.0.iter_mut().zip(&hi) {
-            if !(*sk > 0.0 && *sk < hk) {
-                *sk = 0.5 * hk;
-            }
-        }
-        let mut hit = [false; LANES];
+    /// The height refinement (surface::refine_height) side by side:
+    /// safeguarded Newton without its bisection, at most [`REFINE_STEPS`]
+    /// height evaluations. A lane that would bisect, leaves the series' or
+    /// the one-step reverse's range, or does not land is handed on. `None`
+    /// when no lane is left open.
+    #[inline(always)]
+    fn refine_lanes<const LOCAL: bool>(
+        &self,
+        ray: &Ray<Lanes>,
+        height: f64,
+        start: Lanes,
+        hi: Lanes,
+        state: &mut [Lane; LANES],
+    ) -> Option<Hit> {
+        let ell = self.ellipsoid();
+        let kappa = ray.kappa;
+        let straight = kappa == 0.0;
+        let mut lo = Lanes::splat(0.0);
+        let mut hi = hi;
+        let inside = test2(start, hi, |s, h| s > 0.0 && s < h);
+        let mut s = Lanes::select(inside, start, hi * 0.5);
         let zero = Lanes::splat(0.0);
-        let (mut p_hit, mut t_hit) = (
-            V3 {
-                x: zero,
-                y: zero,
-                z: zero,
-            },
-            V3 {
-                x: zero,
-                y: zero,
-                z: zero,
-            },
-        );
-        let (mut sp_hit, mut cp_hit, mut h_hit, mut n_hit) = (
-            zero,
-            zero,
-            zero,
-            V3 {
-                x: zero,
-                y: zero,
-                z: zero,
-            },
-        );
-        let mut s_hit = zero;
+        let zero3 = V3::splat(DVec3::ZERO);
+        let mut hit = [false; LANES];
+        let mut at = Hit {
+            s: zero,
+            p: zero3,
+            tangent: zero3,
+            normal: zero3,
+            sin_lat: zero,
+            cos_lat: zero,
+            h: zero,
+        };
         // The bound of |g″| for a crossing taken from a Newton step (LOCAL).
         let g2_max = 1.0 / (ell.b() * ell.b() / ell.a() + height) + abs(kappa);
         for _ in 0..REFINE_STEPS {
             let c = arc_coeffs(kappa, s);
-            let [a, b, a1, b1, ..] = c;
-            let p = V3::splat(centre).add(d.scale(a)).add(bend.scale(b));
-            let tangent = d.scale(a1).add(bend.scale(b1));
+            let (p, tangent) = arc_point(ray, &c);
             if !straight {
-                for (k, st) in state.iter_mut().enumerate() {
-                    if *st == Lane::Open
-                        && !hit.get(k).copied().unwrap_or(true)
-                        && !(abs(kappa * at(s, k)) < crate::surface::SERIES_MAX_ANGLE)
-                    {
-                        *st = Lane::Scalar;
-                    }
-                }
+                let beyond = test(s, |s| !(abs(kappa * s) < SERIES_MAX_ANGLE));
+                hand_on(state, and(not(hit), beyond));
             }
-            // Ellipsoid::reverse, one Bowring step (|h| ≤ 300 m).
-            let rho2 = p.x * p.x + p.y * p.y;
-            let rho = rho2.sqrt();
-            let (sb, cb) = ell.bowring_start(rho2, rho, p.z);
-            let (sp, cp, h) = ell.bowring_step(rho, p.z, sb, cb);
-            let inv_rho = 1.0 / rho;
-            let (cl, sl) = (p.x * inv_rho, p.y * inv_rho);
-            let normal = V3 {
-                x: cp * cl,
-                y: cp * sl,
-                z: sp,
-            };
-            let g = h - height;
-            let gp = normal.dot(tangent);
-            let next = s - g / gp;
-            let mut landed = [false; LANES];
-            let mut stepped = [false; LANES];
-            for (k, ((st, stp), (hk, (lk, lnd)))) in state
-                .iter_mut()
-                .zip(stepped.iter_mut())
-                .zip(hi.iter_mut().zip(lo.iter_mut().zip(landed.iter_mut())))
-                .enumerate()
-            {
-                if *st != Lane::Open || hit.get(k).copied().unwrap_or(true) {
-                    continue;
-                }
-                if !(at(rho, k) > 0.0) || !(abs(at(h, k)) <= crate::ellipsoid::ONE_STEP_MAX_H_M) {
-                    *st = Lane::Scalar;
-                    continue;
-                }
-                let (gk, sk) = (at(g, k), at(s, k));
-                if abs(gk) <= HEIGHT_TOL_M {
-                    *lnd = true;
-                    continue;
-                }
-                if gk > 0.0 {
-                    *lk = sk;
+            let st = height_step(ell, height, p, tangent, s);
+            let pending = and(open(state), not(hit));
+            let far = test2(st.rho, st.h, |rho, h| {
+                !(rho > 0.0) || !(abs(h) <= ONE_STEP_MAX_H_M)
+            });
+            hand_on(state, and(pending, far));
+            let pending = and(pending, not(far));
+            let on = and(pending, test(st.g, |g| abs(g) <= HEIGHT_TOL_M));
+            let moving = and(pending, not(on));
+            let above = test(st.g, |g| g > 0.0);
+            lo = Lanes::select(and(moving, above), s, lo);
+            // g(hi) ≤ 0 is now known: refine_height's deepest-point check is
+            // not needed.
+            hi = Lanes::select(and(moving, not(above)), s, hi);
+            let bracketed = and(
+                and(test(st.gp, |g| g < 0.0), test2(st.next, lo, |n, l| n > l)),
+                and(
+                    test2(st.next, hi, |n, h| n < h),
+                    test2(hi - lo, hi * 1e-12, |w, m| w > m),
+                ),
+            );
+            hand_on(state, and(moving, not(bracketed)));
+            // A lane that steps onto the surface (LOCAL) ends at next, with
+            // the normal carried there from s (normal_stepped) and its point
+            // and tangent made at next below: |g(next)| ≤ ½ g2_max step²,
+            // taken twice over, and the series must hold at next as it did
+            // at s.
+            let stepped = if LOCAL {
+                let small = test(st.g / st.gp, |step| g2_max * step * step <= HEIGHT_TOL_M);
+                let series = if straight {
+                    [true; LANES]
                 } else {
-                    // g(hi) ≤ 0 is now known: refine_height's deepest-point
-                    // check is not needed.
-                    *hk = sk;
-                }
-                let nk = at(next, k);
-                let bracketed = at(gp, k) < 0.0 && nk > *lk && nk < *hk;
-                if !(bracketed && *hk - *lk > 1e-12 * *hk) {
-                    *st = Lane::Scalar;
-                } else if LOCAL {
-                    let step = gk / at(gp, k);
-                    // |g(next)| ≤ ½ g2_max step², taken twice over; the
-                    // series must hold at next as it did at s.
-                    *stp = g2_max * step * step <= HEIGHT_TOL_M
-                        && (straight || abs(kappa * nk) < crate::surface::SERIES_MAX_ANGLE);
-                }
-            }
-            // A lane that stepped onto the surface ends at next, with the
-            // normal carried there from s (normal_stepped) and its point and
-            // tangent made at next below.
-            s_hit = Lanes::select(stepped, next, Lanes::select(landed, s, s_hit));
-            let normal = if LOCAL {
-                let moved = normal_stepped(&ell, normal, (sp, cp, sl, cl), tangent, next - s);
-                V3 {
-                    x: Lanes::select(stepped, moved.x, normal.x),
-                    y: Lanes::select(stepped, moved.y, normal.y),
-                    z: Lanes::select(stepped, moved.z, normal.z),
-                }
+                    test(st.next, |n| abs(kappa * n) < SERIES_MAX_ANGLE)
+                };
+                and(and(moving, bracketed), and(small, series))
             } else {
-                normal
+                [false; LANES]
             };
-            for (l, st) in landed.iter_mut().zip(stepped) {
-                *l |= st;
-            }
-            p_hit = V3 {
-                x: Lanes::select(landed, p.x, p_hit.x),
-                y: Lanes::select(landed, p.y, p_hit.y),
-                z: Lanes::select(landed, p.z, p_hit.z),
+            at.s = Lanes::select(stepped, st.next, Lanes::select(on, s, at.s));
+            let normal = if LOCAL {
+                let trig = (st.sin_lat, st.cos_lat, st.sin_lon, st.cos_lon);
+                let moved = normal_stepped(ell, st.normal, trig, tangent, st.next - s);
+                select3(stepped, moved, st.normal)
+            } else {
+                st.normal
             };
-            t_hit = V3 {
-                x: Lanes::select(landed, tangent.x, t_hit.x),
-                y: Lanes::select(landed, tangent.y, t_hit.y),
-                z: Lanes::select(landed, tangent.z, t_hit.z),
-            };
-            n_hit = V3 {
-                x: Lanes::select(landed, normal.x, n_hit.x),
-                y: Lanes::select(landed, normal.y, n_hit.y),
-                z: Lanes::select(landed, normal.z, n_hit.z),
-            };
-            sp_hit = Lanes::select(landed, sp, sp_hit);
-            cp_hit = Lanes::select(landed, cp, cp_hit);
-            h_hit = Lanes::select(landed, h, h_hit);
-            for (hk, l) in hit.iter_mut().zip(landed) {
-                *hk |= l;
-            }
-            s = Lanes::select(hit, s, next);
-            if state
-                .iter()
-                .zip(&hit)
-                .all(|(st, h)| *st != Lane::Open || *h)
-            {
+            let landed = or(on, stepped);
+            at.p = select3(landed, p, at.p);
+            at.tangent = select3(landed, tangent, at.tangent);
+            at.normal = select3(landed, normal, at.normal);
+            at.sin_lat = Lanes::select(landed, st.sin_lat, at.sin_lat);
+            at.cos_lat = Lanes::select(landed, st.cos_lat, at.cos_lat);
+            at.h = Lanes::select(landed, st.h, at.h);
+            hit = or(hit, landed);
+            s = Lanes::select(hit, s, st.next);
+            if !and(open(state), not(hit)).contains(&true) {
                 break;
             }
         }
-        for (st, h) in state.iter_mut().zip(&hit) {
-            if *st == Lane::Open && !*h {
-                *st = Lane::Scalar;
-            }
+        hand_on(state, not(hit));
+        if !open(state).contains(&true) {
+            return None;
         }
-        if !state.contains(&Lane::Open) {
-            return none;
-        }
-
         if LOCAL {
-            let [a, b, a1, b1, ..] = arc_coeffs(kappa, s_hit);
-            p_hit = V3::splat(centre).add(d.scale(a)).add(bend.scale(b));
-            t_hit = d.scale(a1).add(bend.scale(b1));
+            (at.p, at.tangent) = arc_point(ray, &arc_coeffs(kappa, at.s));
         }
+        Some(at)
+    }
 
-        // 5. The fix (Camera::locate_near).
-        let frame = self.frame();
-        let fr = frame.rotation;
-        let rel = p_hit.sub(V3::splat(frame.origin));
-        let enu = V3 {
-            x: rel.dot_c(fr.x_axis),
-            y: rel.dot_c(fr.y_axis),
-            z: rel.dot_c(fr.z_axis),
-        };
-        let tangent = t_hit;
-        let n_t = n_hit.dot(tangent);
-        let [a, b, ..] = arc_coeffs(kappa, s_hit);
-        let dir_up = d.dot_c(up);
-        // dP = F_d δd − P′ (N·F_d δd)/(N·P′) for δd = ∂d/∂u and ∂d/∂v, side by
-        // side (written out: a closure called twice is not inlined into the
-        // AVX2 build).
-        let (fu, fv) = if straight {
-            (du.scale(a), dv.scale(a))
-        } else {
-            let dqu = d.scale(du.dot_c(up)).add(du.scale(dir_up));
-            let dqv = d.scale(dv.dot_c(up)).add(dv.scale(dir_up));
-            let dnu = dqu.sub(bend.scale(bend.dot(dqu))).scale(inv_q);
-            let dnv = dqv.sub(bend.scale(bend.dot(dqv))).scale(inv_q);
-            (du.scale(a).add(dnu.scale(b)), dv.scale(a).add(dnv.scale(b)))
-        };
-        let pu = fu.sub(tangent.scale(n_hit.dot(fu) / n_t));
-        let pv = fv.sub(tangent.scale(n_hit.dot(fv) / n_t));
-        let dp_dlevel = tangent.div(n_t);
-        let (east, north) = (fr.x_axis, fr.y_axis);
-        let ju = (pu.dot_c(east), pu.dot_c(north));
-        let jv = (pv.dot_c(east), pv.dot_c(north));
-        let dist = (enu.x * enu.x + enu.y * enu.y).sqrt();
-        let (ae, an) = (enu.x / dist, enu.y / dist);
-        let along = map(ju.0 * ae + ju.1 * an, abs) + map(jv.0 * ae + jv.1 * an, abs);
-        let cross = map(-ju.0 * an + ju.1 * ae, abs) + map(-jv.0 * an + jv.1 * ae, abs);
-        let range = p_hit.sub(V3::splat(centre)).length();
-        let (dl_e, dl_n) = (dp_dlevel.dot_c(east), dp_dlevel.dot_c(north));
+    /// The fixes of the open lanes ([`Camera::locate_near`]'s last part):
+    /// the frame, footprint and sensitivity stages; a lane at the nadir or
+    /// with a non-finite result is handed on.
+    #[inline(always)]
+    fn fix_lanes<const LOCAL: bool>(
+        &self,
+        ray: &Ray<Lanes>,
+        (du, dv): (V3<Lanes>, V3<Lanes>),
+        hit: &Hit,
+        state: &mut [Lane; LANES],
+    ) -> [Option<Fix>; LANES] {
+        let c = arc_coeffs(ray.kappa, hit.s);
+        let t = fix_terms(
+            ray,
+            self.frame(),
+            &c,
+            hit.p,
+            hit.tangent,
+            hit.normal,
+            du,
+            dv,
+        );
+        let (ae, an) = (t.enu.x / t.dist, t.enu.y / t.dist);
+        let (along, cross) = footprint(t.ju, t.jv, ae, an);
         // Made here, side by side: left to the compiler, the lane loop below
         // (no calls in it for LOCAL) would get them computed lane by lane.
-        let made = [enu.x, enu.y, range, along, cross, dist, dl_e, dl_n];
-        let [enu_x, enu_y, range, along, cross, dist, dl_e, dl_n] = if LOCAL {
+        let made = [
+            t.enu.x,
+            t.enu.y,
+            t.range,
+            along,
+            cross,
+            t.dist,
+            t.d_level.0,
+            t.d_level.1,
+        ];
+        let [east, north, range, along, cross, dist, dl_e, dl_n] = if LOCAL {
             core::hint::black_box(made)
         } else {
             made
         };
         // A plain loop (not `array::from_fn`, whose closure is not inlined
         // into the AVX2 build of the caller).
-        let mut out = none;
-        for (k, (o, st)) in out.iter_mut().zip(state.iter_mut()).enumerate() {
+        let mut out = [None; LANES];
+        let lanes = out
+            .iter_mut()
+            .zip(state.iter_mut())
+            .zip(
+                east.0
+                    .into_iter()
+                    .zip(north.0)
+                    .zip(range.0.into_iter().zip(along.0)),
+            )
+            .zip(
+                cross
+                    .0
+                    .into_iter()
+                    .zip(dist.0)
+                    .zip(dl_e.0.into_iter().zip(dl_n.0)),
+            )
+            .zip(
+                hit.sin_lat
+                    .0
+                    .into_iter()
+                    .zip(hit.cos_lat.0)
+                    .zip(hit.p.x.0.into_iter().zip(hit.p.y.0).zip(hit.h.0)),
+            );
+        for ((((o, st), ((e, n), (r, al))), ((cr, di), (de, dn))), ((sp, cp), ((px, py), h))) in
+            lanes
+        {
             if *st != Lane::Open {
                 continue;
             }
-            if !(at(dist, k) > 0.0) {
+            if !(di > 0.0) {
+                // At the nadir locate_near takes north for the direction.
                 *st = Lane::Scalar;
                 continue;
             }
             let (lat_deg, lon_deg, h_m) = if LOCAL {
                 (f64::NAN, f64::NAN, f64::NAN)
             } else {
-                (
-                    deg(atan2(at(sp_hit, k), at(cp_hit, k))),
-                    wrap_lon_deg(deg(atan2(at(p_hit.y, k), at(p_hit.x, k)))),
-                    at(h_hit, k),
-                )
+                let (lat, lon) = lat_lon_deg(sp, cp, px, py);
+                (lat, lon, h)
             };
             let fix = Fix {
                 lat_deg,
                 lon_deg,
                 h_m,
-                range_m: at(range, k),
-                east_m: at(enu_x, k),
-                north_m: at(enu_y, k),
-                footprint_along_m: at(along, k),
-                footprint_cross_m: at(cross, k),
-                d_east_d_level: at(dl_e, k),
-                d_north_d_level: at(dl_n, k),
+                range_m: r,
+                east_m: e,
+                north_m: n,
+                footprint_along_m: al,
+                footprint_cross_m: cr,
+                d_east_d_level: de,
+                d_north_d_level: dn,
             };
             if fix.footprint_along_m.is_finite()
                 && fix.footprint_cross_m.is_finite()
@@ -835,56 +810,6 @@ impl Camera {
         }
         out
     }
-}
-
-/// The surface normal at P + t Δs from the normal `n` at P, whose geodetic
-/// latitude and longitude have sines and cosines `(sp, cp, sl, cl)`, for a
-/// step `ds` (metres) along the unit tangent `t`, to first order:
-/// dN = n̂ (t·n̂) Δs / (M + h) + ê (t·ê) Δs / (N + h) with ê = (−sin λ, cos λ, 0)
-/// and n̂ = (−sin φ cos λ, −sin φ sin λ, cos φ) the east and north directions
-/// and M, N the meridian and prime-vertical radii of curvature, here from
-/// W = √(1 − e² sin² φ) by its series (the step is below a metre, so the
-/// neglected terms are below 1e-13 rad; the height of the surface is left
-/// out of the radii, a relative 1e-5 of a correction that is itself ~1e-7).
-#[inline(always)]
-fn normal_stepped(
-    ell: &crate::Ellipsoid,
-    n: V3<Lanes>,
-    (sp, cp, sl, cl): (Lanes, Lanes, Lanes, Lanes),
-    t: V3<Lanes>,
-    ds: Lanes,
-) -> V3<Lanes> {
-    let e2 = ell.e2();
-    let q = sp * sp * e2;
-    // W ≈ 1 − q/2 − q²/8 − q³/16 (q ≤ e² < 0.0067: the next term is < 1e-11).
-    let w = 1.0 - q * (0.5 + q * (0.125 + q * 0.0625));
-    let inv_n = w * (1.0 / ell.a());
-    let inv_m = w * w * w * (1.0 / (ell.a() * (1.0 - e2)));
-    let north = V3 {
-        x: -(sp * cl),
-        y: -(sp * sl),
-        z: cp,
-    };
-    let east = V3 {
-        x: -sl,
-        y: cl,
-        z: Lanes::splat(0.0),
-    };
-    let kn = north.dot(t) * inv_m * ds;
-    let ke = east.dot(t) * inv_n * ds;
-    n.add(north.scale(kn)).add(east.scale(ke))
-}
-
-/// [`crate::surface::Path`]'s (α, β, α′, β′, α″, β″) at arc lengths `s`:
-/// the straight ray for κ = 0, else the series (lanes with |κ s| beyond
-/// the series' range are sent to the scalar path by the caller).
-#[inline(always)]
-fn arc_coeffs(kappa: f64, s: Lanes) -> [Lanes; 6] {
-    if kappa == 0.0 {
-        let (zero, one) = (Lanes::splat(0.0), Lanes::splat(1.0));
-        return [s, zero, one, zero, zero, zero];
-    }
-    crate::surface::series_coeffs(kappa, s)
 }
 
 #[cfg(test)]
@@ -939,7 +864,7 @@ mod tests {
                 let u = [f64::from(i); LANES];
                 let mut state = [Lane::Open; LANES];
                 let mut und = [None; LANES];
-                let found = cam.lanes_common::<false>(u, v, &hints, &mut state, &mut und);
+                let found = cam.side_by_side::<false>(u, v, &hints, &mut state, &mut und);
                 for (s, f) in state.iter().zip(found) {
                     match (s, f) {
                         (Lane::Open, Some(_)) => sea += 1,

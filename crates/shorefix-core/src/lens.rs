@@ -33,7 +33,8 @@
 //! pixel; a pixel next to the fold's image may then find no answer).
 
 use crate::error::{ConfigError, ConfigErrorKind};
-use crate::math::{abs, sqrt, Real};
+use crate::math::{abs, sqrt};
+use crate::pipeline::{undistort_residual, undistort_step, undistorted_jacobian};
 
 /// Largest `camera.width` and `camera.height`, pixels: an image wider than
 /// any sensor made (and a lookup map of 65 536 × 65 536 pixels is already
@@ -249,42 +250,7 @@ impl Distortion {
     /// past the model's pole).
     #[inline(always)]
     pub fn apply(&self, x: f64, y: f64) -> ((f64, f64), Jacobian2, f64) {
-        self.apply_t(x, y)
-    }
-
-    /// [`Distortion::apply`] over any [`Real`] (several points side by side
-    /// in [`crate::lanes::Lanes`]): the same formula, the same bits per point.
-    #[inline(always)]
-    pub fn apply_t<T: Real>(&self, x: T, y: T) -> ((T, T), [[T; 2]; 2], T) {
-        // The order of every operation is `apply`'s historical scalar one
-        // (r2 * k3 + k2 is k2 + r2 k3; products associate left to right).
-        let [k1, k2, p1, p2, k3, k4, k5, k6] = self.0;
-        let r2 = x * x + y * y;
-        let num = r2 * ((r2 * (r2 * k3 + k2)) + k1) + 1.0;
-        let dnum = r2 * (r2 * 3.0 * k3 + 2.0 * k2) + k1;
-        // q and dq/d(r²); the rational denominator only when it is there (two
-        // divisions saved for the common five-coefficient lens).
-        let (q, dq, den) = if k4 == 0.0 && k5 == 0.0 && k6 == 0.0 {
-            (num, dnum, T::splat(1.0))
-        } else {
-            let den = r2 * ((r2 * (r2 * k6 + k5)) + k4) + 1.0;
-            let dden = r2 * (r2 * 3.0 * k6 + 2.0 * k5) + k4;
-            (num / den, (dnum * den - num * dden) / (den * den), den)
-        };
-        let (two_p1, two_p2, six_p1, six_p2) = (2.0 * p1, 2.0 * p2, 6.0 * p1, 6.0 * p2);
-        let xd = x * q + x * two_p1 * y + (r2 + x * 2.0 * x) * p2;
-        let yd = y * q + (r2 + y * 2.0 * y) * p1 + x * two_p2 * y;
-        let j = [
-            [
-                q + x * 2.0 * x * dq + y * two_p1 + x * six_p2,
-                x * 2.0 * y * dq + x * two_p1 + y * two_p2,
-            ],
-            [
-                x * 2.0 * y * dq + x * two_p1 + y * two_p2,
-                q + y * 2.0 * y * dq + y * six_p1 + x * two_p2,
-            ],
-        ];
-        ((xd, yd), j, den)
+        crate::pipeline::distort(self, x, y)
     }
 }
 
@@ -425,14 +391,7 @@ impl Lens {
     /// Pixel → distorted normalised (the inverse of [`Lens::to_pixel`]).
     #[inline]
     pub fn from_pixel(&self, u: f64, v: f64) -> (f64, f64) {
-        self.from_pixel_t(u, v)
-    }
-
-    /// [`Lens::from_pixel`] over any [`Real`].
-    #[inline(always)]
-    pub fn from_pixel_t<T: Real>(&self, u: T, v: T) -> (T, T) {
-        let yd = (v - self.cy) / self.fy;
-        ((u - self.cx - yd * self.skew) / self.fx, yd)
+        crate::pipeline::pixel_to_distorted(self, u, v)
     }
 
     /// ∂(x_d, y_d)/∂(u, v) of the affine part of K (the inverse of
@@ -598,28 +557,18 @@ impl Lens {
             return None;
         }
         for _ in 0..UNDISTORT_MAX_ITER {
-            let ((fx_, fy_), j, den) = self.distortion.apply(x, y);
-            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-            if den <= 0.0 || !(det > 0.0) {
+            let r = undistort_residual(self, x, y, xd, yd);
+            if r.den <= 0.0 || !(r.det > 0.0) {
                 return None;
             }
-            let (ex, ey) = (fx_ - xd, fy_ - yd);
-            // The residual in pixels (through the affine part of K).
-            let eu = self.fx * ex + self.skew * ey;
-            let ev = self.fy * ey;
-            if abs(eu) < UNDISTORT_TOL_PX && abs(ev) < UNDISTORT_TOL_PX {
-                // ∂(x, y)/∂(u, v) = J⁻¹ · ∂(x_d, y_d)/∂(u, v).
-                let id = 1.0 / det;
-                let inv = [[j[1][1] * id, -j[0][1] * id], [-j[1][0] * id, j[0][0] * id]];
+            if abs(r.eu) < UNDISTORT_TOL_PX && abs(r.ev) < UNDISTORT_TOL_PX {
                 return Some(Undistorted {
                     x,
                     y,
-                    jacobian: mul2(inv, a),
+                    jacobian: undistorted_jacobian(&r, a),
                 });
             }
-            let inv_det = 1.0 / det;
-            x -= (j[1][1] * ex - j[0][1] * ey) * inv_det;
-            y -= (-j[1][0] * ex + j[0][0] * ey) * inv_det;
+            (x, y) = undistort_step(&r, x, y);
             // A step off the branch would land on another sheet of the lens
             // (past the fold the Jacobian is positive again, and Newton
             // converges there to a point the lens does not image): this run
@@ -639,21 +588,6 @@ impl Lens {
             && v >= -0.5
             && v <= f64::from(self.height) - 0.5
     }
-}
-
-/// a · b for 2 × 2 matrices, b constant.
-#[inline(always)]
-pub(crate) fn mul2<T: Real>(a: [[T; 2]; 2], b: Jacobian2) -> [[T; 2]; 2] {
-    [
-        [
-            a[0][0] * b[0][0] + a[0][1] * b[1][0],
-            a[0][0] * b[0][1] + a[0][1] * b[1][1],
-        ],
-        [
-            a[1][0] * b[0][0] + a[1][1] * b[1][0],
-            a[1][0] * b[0][1] + a[1][1] * b[1][1],
-        ],
-    ]
 }
 
 #[cfg(test)]

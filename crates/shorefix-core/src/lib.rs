@@ -62,6 +62,7 @@ pub mod frame;
 pub mod lanes;
 pub mod lens;
 pub mod math;
+pub(crate) mod pipeline;
 pub mod pose;
 pub mod surface;
 pub mod uncertainty;

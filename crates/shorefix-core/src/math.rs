@@ -102,6 +102,8 @@ pub trait Real:
     fn splat(x: f64) -> Self;
     /// Square root, correctly rounded.
     fn sqrt(self) -> Self;
+    /// |x| (exact).
+    fn abs(self) -> Self;
 }
 
 impl Real for f64 {
@@ -112,5 +114,9 @@ impl Real for f64 {
     #[inline(always)]
     fn sqrt(self) -> Self {
         libm::sqrt(self)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        libm::fabs(self)
     }
 }

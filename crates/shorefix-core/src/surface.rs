@@ -3,9 +3,13 @@
 
 use glam::DVec3;
 
-use crate::ellipsoid::{Ellipsoid, Reverse};
+use crate::ellipsoid::{Ellipsoid, Reverse, ONE_STEP_MAX_H_M};
 use crate::error::LocateError;
-use crate::math::{abs, sin_cos, sqrt, Real};
+use crate::math::{abs, sin_cos};
+use crate::pipeline::{
+    arc_coeffs, arc_dir_derivative, arc_point, bend_direction, crossing_quadric,
+    effective_crossing, height_step, straight_crossing, Ray, SERIES_MAX_ANGLE, V3,
+};
 
 /// The surface model named in the camera file (`surface.model`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -56,21 +60,6 @@ pub struct Path {
     inv_q: f64,
 }
 
-/// |κs| below which the arc's sine and versine come from their series.
-pub(crate) const SERIES_MAX_ANGLE: f64 = 0.05;
-/// How far (relative to qb²) the effective-radius discriminant must be from
-/// zero for its verdict to stand; closer rays take the exact closest approach.
-/// The approximation's relative error is ~(κs)², below 1e-5 on earth.
-pub(crate) const EFFECTIVE_RADIUS_MARGIN: f64 = 1e-3;
-
-/// The series coefficients of [`Path`]'s sine and versine.
-const INV_6: f64 = 1.0 / 6.0;
-const INV_12: f64 = 1.0 / 12.0;
-const INV_20: f64 = 1.0 / 20.0;
-const INV_30: f64 = 1.0 / 30.0;
-const INV_42: f64 = 1.0 / 42.0;
-const INV_56: f64 = 1.0 / 56.0;
-
 /// |(up·d) d − up| below which a ray is vertical and does not bend.
 pub(crate) const VERTICAL_TOL: f64 = 1e-12;
 
@@ -91,8 +80,7 @@ impl Path {
     /// camera's geodetic `up`. A vertical ray (d ∥ up) has no bending plane and
     /// stays straight.
     pub fn refracted(origin: DVec3, dir: DVec3, up: DVec3, kappa: f64) -> Self {
-        let q = up.dot(dir) * dir - up;
-        let len = q.length();
+        let (q, len) = bend_direction(V3::from(dir), up);
         if kappa == 0.0 || len < VERTICAL_TOL {
             return Self::straight(origin, dir);
         }
@@ -100,23 +88,35 @@ impl Path {
         Self {
             origin,
             dir,
-            bend: q * inv_q,
+            bend: q.scale(inv_q).into(),
             kappa,
             up,
             inv_q,
         }
     }
 
-    /// (α, β, α′, β′, α″, β″) at arc length s.
-    #[inline]
-    fn coeffs(&self, s: f64) -> [f64; 6] {
-        if self.kappa == 0.0 {
-            return [s, 0.0, 1.0, 0.0, 0.0, 0.0];
+    /// The ray as the pipeline's stages take it.
+    #[inline(always)]
+    pub(crate) fn ray(&self) -> Ray<f64> {
+        Ray {
+            origin: self.origin,
+            d: self.dir.into(),
+            bend: self.bend.into(),
+            inv_q: self.inv_q,
+            up: self.up,
+            kappa: self.kappa,
         }
+    }
+
+    /// (α, β, α′, β′, α″, β″) at arc length s: [`arc_coeffs`] (the straight
+    /// ray, or the series for |κs| < [`SERIES_MAX_ANGLE`]), else from sin and
+    /// cos.
+    #[inline]
+    pub(crate) fn coeffs(&self, s: f64) -> [f64; 6] {
         let k = self.kappa;
         let t = k * s;
-        if abs(t) < SERIES_MAX_ANGLE {
-            return series_coeffs(k, s);
+        if k == 0.0 || abs(t) < SERIES_MAX_ANGLE {
+            return arc_coeffs(k, s);
         }
         let (sn, _) = sin_cos(t);
         let (sh, _) = sin_cos(0.5 * t);
@@ -130,25 +130,20 @@ impl Path {
     /// P(s) and P′(s) from one evaluation of the arc's coefficients.
     #[inline]
     pub fn at_and_tangent(&self, s: f64) -> (DVec3, DVec3) {
-        let [a, b, a1, b1, ..] = self.coeffs(s);
-        (
-            self.origin + a * self.dir + b * self.bend,
-            a1 * self.dir + b1 * self.bend,
-        )
+        let (p, t) = arc_point(&self.ray(), &self.coeffs(s));
+        (p.into(), t.into())
     }
 
     /// P(s), ECEF metres.
     #[inline]
     pub fn at(&self, s: f64) -> DVec3 {
-        let [a, b, ..] = self.coeffs(s);
-        self.origin + a * self.dir + b * self.bend
+        self.at_and_tangent(s).0
     }
 
     /// Unit tangent P′(s).
     #[inline]
     pub fn tangent(&self, s: f64) -> DVec3 {
-        let [_, _, a1, b1, ..] = self.coeffs(s);
-        a1 * self.dir + b1 * self.bend
+        self.at_and_tangent(s).1
     }
 
     /// P″(s).
@@ -162,32 +157,8 @@ impl Path {
     /// Straight: s δd. Arc: α δd + β δn with δn from n = q/|q|,
     /// q = (up·d) d − up, δq = (up·δd) d + (up·d) δd, δn = (δq − n (n·δq))/|q|.
     pub fn d_at_d_dir(&self, s: f64, dd: DVec3) -> DVec3 {
-        let [a, b, ..] = self.coeffs(s);
-        if self.kappa == 0.0 {
-            return a * dd;
-        }
-        let dq = self.up.dot(dd) * self.dir + self.up.dot(self.dir) * dd;
-        let dn = (dq - self.bend * self.bend.dot(dq)) * self.inv_q;
-        a * dd + b * dn
+        arc_dir_derivative(&self.ray(), &self.coeffs(s), dd.into()).into()
     }
-}
-
-/// [`Path`]'s (α, β, α′, β′, α″, β″) at arc length s for |κ s| <
-/// [`SERIES_MAX_ANGLE`]: sin t and 1 − cos t (t = κ s) by their series. For
-/// |t| < 0.05 (2000 km of path at k = 0.13) the first omitted terms are
-/// below 1e-16 of the value, and no libm call is made. With sin t = t S and
-/// 1 − cos t = (t²/2) V, α = sin(t)/κ = s S and β = (1 − cos t)/κ
-/// = (κ s²/2) V need no division.
-#[inline(always)]
-pub(crate) fn series_coeffs<T: Real>(k: f64, s: T) -> [T; 6] {
-    let one = T::splat(1.0);
-    let t = s * k;
-    let t2 = t * t;
-    let sv = one - t2 * INV_6 * (one - t2 * INV_20 * (one - t2 * INV_42));
-    let vv = one - t2 * INV_12 * (one - t2 * INV_30 * (one - t2 * INV_56));
-    let (alpha, beta, sn, vers) = (s * sv, s * (0.5 * k) * s * vv, t * sv, t2 * 0.5 * vv);
-    let cs = one - vers;
-    [alpha, beta, cs, sn, sn * -k, cs * k]
 }
 
 /// Where a ray meets the surface.
@@ -251,27 +222,18 @@ impl Surface {
 ///    the true surface, to [`HEIGHT_TOL_M`]. If g(s_m) > 0 the ray clears
 ///    the true surface: above the horizon.
 fn cross_height(ell: &Ellipsoid, path: &Path, height: f64) -> Result<Crossing, LocateError> {
-    let ia2 = 1.0 / ((ell.a() + height) * (ell.a() + height));
-    let ib2 = 1.0 / ((ell.b() + height) * (ell.b() + height));
+    let c = path.origin;
+    let q = crossing_quadric(ell, height, c, V3::from(path.dir));
     // <x, y> = (x₁y₁ + x₂y₂)/A² + x₃y₃/B²; the quadric is <X, X> = 1.
-    let form = |x: DVec3, y: DVec3| (x.x * y.x + x.y * y.y) * ia2 + x.z * y.z * ib2;
-    let (c, d) = (path.origin, path.dir);
-    let qa = form(d, d);
-    let qb = 2.0 * form(c, d);
-    let qc = form(c, c) - 1.0;
-    if qb >= 0.0 {
+    let form = |x: DVec3, y: DVec3| (x.x * y.x + x.y * y.y) * q.ia2 + x.z * y.z * q.ib2;
+    if q.qb >= 0.0 {
         // Moving away from the surface from the start; bending less than the
         // sea (k ≤ REFRACTION_MAX), it never returns.
         return Err(LocateError::AboveHorizon);
     }
-    let s_min_straight = -qb / (2.0 * qa);
-    let disc = qb * qb - 4.0 * qa * qc;
-    // Stable root of qa s² + qb s + qc = 0 (qb < 0): 2qc / (−qb + √disc).
-    let s_root_straight = if disc >= 0.0 {
-        2.0 * qc / (-qb + sqrt(disc))
-    } else {
-        f64::NAN
-    };
+    // Stable root of qa s² + qb s + qc = 0 (qb < 0): 2qc / (−qb + √disc),
+    // NaN for disc < 0.
+    let (s_root_straight, s_min_straight, disc) = straight_crossing(&q);
 
     let (start, s_hi) = if path.kappa == 0.0 {
         if disc < 0.0 {
@@ -283,13 +245,11 @@ fn cross_height(ell: &Ellipsoid, path: &Path, height: f64) -> Result<Crossing, L
         // G(s) ≈ qc + qb s + (qa + κ<C, n>) s². Its verdict and roots stand when
         // its discriminant is clearly away from zero (EFFECTIVE_RADIUS_MARGIN);
         // near grazing the exact closest approach below decides.
-        let qa_eff = qa + path.kappa * form(c, path.bend);
-        let disc_eff = qb * qb - 4.0 * qa_eff * qc;
-        if qa_eff > 0.0 && disc_eff > EFFECTIVE_RADIUS_MARGIN * qb * qb {
-            let start = 2.0 * qc / (-qb + sqrt(disc_eff));
-            return refine_height(ell, path, height, start, -qb / (2.0 * qa_eff));
+        let eff = effective_crossing(&q, path.kappa, c, V3::from(path.bend));
+        if eff.qa > 0.0 && eff.disc > eff.margin {
+            return refine_height(ell, path, height, eff.start, eff.far);
         }
-        if qa_eff > 0.0 && disc_eff < -EFFECTIVE_RADIUS_MARGIN * qb * qb {
+        if eff.qa > 0.0 && eff.disc < -eff.margin {
             return Err(LocateError::AboveHorizon);
         }
         // Closest approach along the arc: Newton on G′(s) = 2<P, P′>,
@@ -353,8 +313,7 @@ fn refine_height(
     };
     for _ in 0..REFINE_MAX_ITER {
         let (p, tangent) = path.at_and_tangent(s);
-        let r = ell.reverse(p);
-        let g = r.h - height;
+        let (r, g, gp, newton) = height_at(ell, height, p, tangent, s);
         if abs(g) <= HEIGHT_TOL_M {
             return Ok(crossing(s, p, r));
         }
@@ -364,8 +323,7 @@ fn refine_height(
             hi = s;
             hi_below = true;
         }
-        let gp = r.normal.dot(tangent);
-        let mut next = s - g / gp;
+        let mut next = newton;
         if !(gp < 0.0 && next > lo && next < hi) {
             if !hi_below {
                 // Does the ray reach the true surface at all? Check its deepest point.
@@ -388,4 +346,32 @@ fn refine_height(
         s = next;
     }
     Err(LocateError::NoConvergence)
+}
+
+/// [`height_step`] at one point: the geodetic reverse of `p`, g = h − H,
+/// g′ = N·P′ and the Newton step s − g/g′. Where one Bowring step is not
+/// exact (|h| > 300 m, the axis, the centre) the full
+/// [`Ellipsoid::reverse`] instead.
+#[inline(always)]
+fn height_at(
+    ell: &Ellipsoid,
+    height: f64,
+    p: DVec3,
+    tangent: DVec3,
+    s: f64,
+) -> (Reverse, f64, f64, f64) {
+    let st = height_step(ell, height, V3::from(p), V3::from(tangent), s);
+    if st.rho > 0.0 && abs(st.h) <= ONE_STEP_MAX_H_M {
+        let r = Reverse {
+            sin_lat: st.sin_lat,
+            cos_lat: st.cos_lat,
+            h: st.h,
+            normal: st.normal.into(),
+        };
+        return (r, st.g, st.gp, st.next);
+    }
+    let r = ell.reverse(p);
+    let g = r.h - height;
+    let gp = r.normal.dot(tangent);
+    (r, g, gp, s - g / gp)
 }
