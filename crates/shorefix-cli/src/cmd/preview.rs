@@ -34,8 +34,9 @@ use imageproc::drawing::{
     draw_filled_rect_mut, draw_hollow_circle_mut, draw_line_segment_mut, draw_text_mut, text_size,
 };
 use imageproc::rect::Rect;
+use shorefix_config::Points;
 use shorefix_core::calibrate::horizon_residual;
-use shorefix_core::{Attitude, Camera, ProjectError, Surface};
+use shorefix_core::{Attitude, Camera, Fix, ProjectError};
 
 use crate::CliError;
 
@@ -197,47 +198,6 @@ fn pt(u: f64, v: f64) -> (f32, f32) {
     (u as f32, v as f32)
 }
 
-/// The water's ellipsoidal height at (lat, lon): the surface height, or for
-/// the plane model the height at which that vertical meets the plane (Newton
-/// on (P(h) − P_H)·n = 0, dP/dh = up).
-fn surface_h(cam: &Camera, lat: f64, lon: f64) -> f64 {
-    let hs = cam.surface_height();
-    match *cam.surface() {
-        Surface::Ellipsoid { height_m } => height_m,
-        Surface::Plane { point, normal } => {
-            let ell = cam.ellipsoid();
-            let mut h = hs;
-            for _ in 0..4 {
-                let g = shorefix_core::Geodetic::new(lat, lon, h);
-                let p = ell.to_ecef(g);
-                let up = ell.to_ecef(shorefix_core::Geodetic::new(lat, lon, h + 1.0)) - p;
-                h -= (p - point).dot(normal) / up.dot(normal);
-            }
-            h
-        }
-    }
-}
-
-/// The pixel of a water point, if the camera sees it (in the image, and
-/// `locate` of the pixel finds that point again rather than a nearer one).
-fn visible(cam: &Camera, lat: f64, lon: f64) -> Option<(f64, f64)> {
-    visible_at(cam, lat, lon).map(|(u, v, _)| (u, v))
-}
-
-/// [`visible`] and the point's horizontal distance from the nadir, metres.
-fn visible_at(cam: &Camera, lat: f64, lon: f64) -> Option<(f64, f64, f64)> {
-    let h = surface_h(cam, lat, lon);
-    let px = match cam.project(lat, lon, h) {
-        Ok(p) => p,
-        Err(ProjectError::OutsideImage { .. }) | Err(_) => return None,
-    };
-    let fix = cam.locate(px.u, px.v).ok()?;
-    let r = fix.range_m;
-    let dlat = (fix.lat_deg - lat).to_radians() * 6.371e6;
-    let dlon = (fix.lon_deg - lon).to_radians() * 6.371e6 * lat.to_radians().cos();
-    (dlat.hypot(dlon) < 0.5 + 1e-3 * r).then_some((px.u, px.v, fix.east_m.hypot(fix.north_m)))
-}
-
 /// A "nice" step (1, 2 or 5 × 10ⁿ) near `x`.
 fn nice(x: f64) -> f64 {
     let e = x.log10().floor();
@@ -287,82 +247,21 @@ fn coord(x: f64, step: f64, pos: char, neg: char) -> String {
     format!("{:.*}°{hemi}", decimals, x.abs())
 }
 
-/// Runs `preview`.
+/// Runs `preview`: checks the arguments, draws the canvas (the frame or
+/// sea and sky), the overlays in order (sensitivity, graticule and range
+/// rings, horizon, target, control points, legends) and writes the PNG.
 pub fn run(args: Args) -> Result<(), CliError> {
     let (cam, _, parsed) = super::load_camera_parsed(&args.camera)?;
-    let mut inputs = vec![("camera file", args.camera.as_path())];
-    inputs.extend(args.frame.as_deref().map(|f| ("--frame image", f)));
-    inputs.extend(args.points.as_deref().map(|p| ("--points file", p)));
-    inputs.extend(super::grid_input(&parsed).map(|g| ("geoid grid", g)));
-    super::check_output(&args.output, &inputs)?;
-    if let Some(g) = args.graticule {
-        if !(g.is_finite() && g > 0.0) {
-            return Err(CliError(format!(
-                "--graticule: must be a positive number of degrees, got {g}"
-            )));
-        }
-    }
+    check_args(&args, &parsed)?;
     let points = args
         .points
         .as_deref()
         .map(super::calibrate::read_points)
         .transpose()?;
-    let (w, h) = (cam.lens().width, cam.lens().height);
-    // The preview is drawn at the camera's size, 3 bytes a pixel: bounded
-    // like a lookup map (at most 16384 x 16384, 805 MB), before anything is
-    // drawn.
-    let pixels = u64::from(w) * u64::from(h);
-    if pixels > shorefix_lut::MAX_MAP_PIXELS {
-        return Err(CliError(format!(
-            "camera.width: a {w} x {h} preview has {pixels} pixels, more than a preview may have ({}, 16384 x 16384)",
-            shorefix_lut::MAX_MAP_PIXELS
-        )));
-    }
+    check_size(&cam)?;
     let font = FontRef::try_from_slice(FONT).map_err(|e| CliError(format!("font: {e}")))?;
-
-    // Horizon samples.
-    let mut columns: Vec<u32> = (0..w).step_by(HORIZON_STEP_PX as usize).collect();
-    if columns.last() != Some(&(w - 1)) {
-        columns.push(w - 1);
-    }
-    let horizon: Vec<Option<(f64, f64)>> = columns
-        .iter()
-        .map(|&u| {
-            cam.horizon_row(f64::from(u), HORIZON_BISECTIONS)
-                .map(|v| (f64::from(u), v))
-        })
-        .collect();
-
-    let mut img = match &args.frame {
-        Some(path) => {
-            let frame = read_frame(path)?;
-            if frame.dimensions() != (w, h) {
-                return Err(CliError(format!(
-                    "--frame {}: the image is {}x{}, the camera is {w}x{h}",
-                    path.display(),
-                    frame.width(),
-                    frame.height()
-                )));
-            }
-            frame
-        }
-        None => {
-            let mut img = RgbImage::from_pixel(w, h, SEA);
-            // Sky above the horizon, column by column (interpolating the samples).
-            for u in 0..w {
-                let v_h = horizon_at(&cam, &horizon, &columns, u);
-                let top = match v_h {
-                    Some(v) => v.ceil().clamp(0.0, f64::from(h)) as u32,
-                    None if cam.locate(f64::from(u), f64::from(h) - 0.5).is_err() => h,
-                    None => 0,
-                };
-                for v in 0..top {
-                    img.put_pixel(u, v, SKY);
-                }
-            }
-            img
-        }
-    };
+    let horizon = horizon_samples(&cam);
+    let mut img = canvas(&args, &cam, &horizon)?;
 
     let mut summary = Vec::new();
     if args.sensitivity {
@@ -371,8 +270,135 @@ pub fn run(args: Args) -> Result<(), CliError> {
             None => summary.push("tide sensitivity: no sea in view".to_owned()),
         }
     }
+    let seen = seen_water(&cam);
+    if !seen.is_empty() {
+        let mut labels = Vec::new();
+        summary.push(draw_graticule(
+            &mut img,
+            &cam,
+            &seen,
+            args.graticule,
+            &mut labels,
+        ));
+        summary.push(draw_range_rings(&mut img, &cam, &seen, &mut labels));
+        for (x, y, text, color) in &labels {
+            label(&mut img, &font, *x, *y, text, *color);
+        }
+    }
+    summary.push(draw_horizon(&mut img, &horizon));
+    summary.extend(draw_target(&mut img, &font, &cam));
+    if let Some(pts) = &points {
+        summary.push(draw_points(&mut img, &font, &cam, pts));
+    }
+    draw_legend(&mut img, &font);
+    if args.sensitivity {
+        sensitivity_legend(&mut img, &font);
+    }
+    write_png(&args.output, &img)?;
+    let (w, h) = img.dimensions();
+    crate::output::emit_report(
+        &format!(
+            "wrote {} ({w}x{h}): {}\n",
+            args.output.display(),
+            summary.join("; ")
+        ),
+        &args.output,
+    )
+}
 
-    // What the camera sees: a grid of located pixels.
+/// Checks the arguments before anything is read or drawn: `-o` is not an
+/// input (the camera file, `--frame`, `--points`, the geoid grid) and
+/// `--graticule` is a positive number of degrees.
+fn check_args(args: &Args, parsed: &shorefix_config::Parsed) -> Result<(), CliError> {
+    let mut inputs = vec![("camera file", args.camera.as_path())];
+    inputs.extend(args.frame.as_deref().map(|f| ("--frame image", f)));
+    inputs.extend(args.points.as_deref().map(|p| ("--points file", p)));
+    inputs.extend(super::grid_input(parsed).map(|g| ("geoid grid", g)));
+    super::check_output(&args.output, &inputs)?;
+    if let Some(g) = args.graticule {
+        if !(g.is_finite() && g > 0.0) {
+            return Err(CliError(format!(
+                "--graticule: must be a positive number of degrees, got {g}"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The preview is drawn at the camera's size, 3 bytes a pixel: bounded like
+/// a lookup map (at most [`shorefix_lut::MAX_MAP_PIXELS`], 16384 x 16384,
+/// 805 MB), before anything is drawn.
+fn check_size(cam: &Camera) -> Result<(), CliError> {
+    let (w, h) = (cam.lens().width, cam.lens().height);
+    let pixels = u64::from(w) * u64::from(h);
+    if pixels > shorefix_lut::MAX_MAP_PIXELS {
+        return Err(CliError(format!(
+            "camera.width: a {w} x {h} preview has {pixels} pixels, more than a preview may have ({}, 16384 x 16384)",
+            shorefix_lut::MAX_MAP_PIXELS
+        )));
+    }
+    Ok(())
+}
+
+/// The horizon sampled every [`HORIZON_STEP_PX`] columns and at the last
+/// one: (column, [`Camera::horizon_row`] with [`HORIZON_BISECTIONS`] steps).
+fn horizon_samples(cam: &Camera) -> Vec<(u32, Option<f64>)> {
+    let w = cam.lens().width;
+    let mut columns: Vec<u32> = (0..w).step_by(HORIZON_STEP_PX as usize).collect();
+    if columns.last() != Some(&(w - 1)) {
+        columns.push(w - 1);
+    }
+    columns
+        .into_iter()
+        .map(|u| (u, cam.horizon_row(f64::from(u), HORIZON_BISECTIONS)))
+        .collect()
+}
+
+/// The horizon samples as image points (column, row), `None` where a column
+/// has no horizon.
+fn horizon_points(horizon: &[(u32, Option<f64>)]) -> Vec<Option<(f64, f64)>> {
+    horizon
+        .iter()
+        .map(|&(u, v)| v.map(|v| (f64::from(u), v)))
+        .collect()
+}
+
+/// What the overlays are drawn on: the `--frame` image (which must be the
+/// camera's size), or a blank canvas: sea, with sky above the horizon
+/// column by column ([`Camera::horizon_row_between`] the samples; a column
+/// without a horizon is all sky when its bottom pixel sees no water).
+fn canvas(args: &Args, cam: &Camera, horizon: &[(u32, Option<f64>)]) -> Result<RgbImage, CliError> {
+    let (w, h) = (cam.lens().width, cam.lens().height);
+    if let Some(path) = &args.frame {
+        let frame = read_frame(path)?;
+        if frame.dimensions() != (w, h) {
+            return Err(CliError(format!(
+                "--frame {}: the image is {}x{}, the camera is {w}x{h}",
+                path.display(),
+                frame.width(),
+                frame.height()
+            )));
+        }
+        return Ok(frame);
+    }
+    let mut img = RgbImage::from_pixel(w, h, SEA);
+    for u in 0..w {
+        let top = match cam.horizon_row_between(horizon, u, HORIZON_BISECTIONS) {
+            Some(v) => v.ceil().clamp(0.0, f64::from(h)) as u32,
+            None if cam.locate(f64::from(u), f64::from(h) - 0.5).is_err() => h,
+            None => 0,
+        };
+        for v in 0..top {
+            img.put_pixel(u, v, SKY);
+        }
+    }
+    Ok(img)
+}
+
+/// What the camera sees: the water under every 16th pixel of every 16th
+/// row.
+fn seen_water(cam: &Camera) -> Vec<Fix> {
+    let (w, h) = (cam.lens().width, cam.lens().height);
     let mut seen = Vec::new();
     for v in (0..h).step_by(16) {
         for u in (0..w).step_by(16) {
@@ -381,203 +407,236 @@ pub fn run(args: Args) -> Result<(), CliError> {
             }
         }
     }
-    if !seen.is_empty() {
-        let mut ranges: Vec<f64> = seen.iter().map(|f| f.east_m.hypot(f.north_m)).collect();
-        ranges.sort_by(f64::total_cmp);
-        let near = ranges[0];
-        let far = ranges[ranges.len() - 1];
-        // The step suits the nearest 90 % of the sampled pixels: the last rows
-        // below the horizon stretch to its distance and would make the grid
-        // too coarse to read.
-        let extent = |q: f64| {
-            let cap = ranges[((ranges.len() as f64 * q) as usize).min(ranges.len() - 1)];
-            extent_within(&seen, cap)
+    seen
+}
+
+/// A label to draw after every line: (x, y, text, colour).
+type Label = (f64, f64, String, Rgb<u8>);
+
+/// Draws the lat/lon graticule over the `seen` water (not empty) and queues
+/// each line's label; returns the summary ("graticule every …").
+///
+/// The step (`--graticule`, else a nice sixth of the extent of the nearest
+/// 90 % of the seen samples: the last rows below the horizon stretch to its
+/// distance and would make the grid too coarse to read). Perspective crowds
+/// the lines toward the horizon: lines Δ metres apart are f·H·Δ/r² pixels
+/// apart at range r (H: the camera's height above the water), so a line is
+/// drawn out to the range where its neighbours of its own rank come within
+/// [`MIN_LINE_GAP_PX`], r = √(f H Δ / gap). Every 5th and 10th line ranks 5×
+/// and 10× and reaches √5, √10 times as far.
+fn draw_graticule(
+    img: &mut RgbImage,
+    cam: &Camera,
+    seen: &[Fix],
+    graticule: Option<f64>,
+    labels: &mut Vec<Label>,
+) -> String {
+    let w = img.width();
+    let ranges = sorted_ranges(seen);
+    let extent = |q: f64| {
+        let cap = ranges[((ranges.len() as f64 * q) as usize).min(ranges.len() - 1)];
+        extent_within(seen, cap)
+    };
+    let (a0, a1, o0, o1) = extent(0.9);
+    let step = graticule.unwrap_or_else(|| nice(((a1 - a0).max(o1 - o0) / 6.0).max(1e-6)));
+    let fh = cam.lens().fy * (cam.config().pose.camera.h_m - cam.surface_height());
+    let reach = |spacing_m: f64| (fh * spacing_m / MIN_LINE_GAP_PX).sqrt();
+    let rank = |k: i64| [10i64, 5].into_iter().find(|m| k % m == 0).unwrap_or(1) as f64;
+    let metres_per_deg = 111_320.0;
+    let cap = reach(10.0 * step * metres_per_deg * (a0.to_radians().cos()));
+    let (lat0, lat1, lon0, lon1) = extent_within(seen, cap);
+    let mut lines = 0;
+    // Parallels (constant latitude), then meridians (constant longitude).
+    for meridians in [false, true] {
+        let (lo, hi) = if meridians {
+            (lon0, lon1)
+        } else {
+            (lat0, lat1)
         };
-        let (a0, a1, o0, o1) = extent(0.9);
-        let step = args
-            .graticule
-            .unwrap_or_else(|| nice(((a1 - a0).max(o1 - o0) / 6.0).max(1e-6)));
-        // Perspective crowds the lines toward the horizon: lines Δ metres apart
-        // are f·H·Δ/r² pixels apart at range r (H: camera height above the
-        // water), so a line is drawn out to the range where its neighbours of
-        // its own rank come within MIN_LINE_GAP_PX, r = √(f H Δ / gap). Every
-        // 5th and 10th line ranks 5× and 10× and reaches √5, √10 times as far.
-        let fh = cam.lens().fy * (cam.config().pose.camera.h_m - cam.surface_height());
-        let reach = |spacing_m: f64| (fh * spacing_m / MIN_LINE_GAP_PX).sqrt();
-        let rank = |k: i64| [10i64, 5].into_iter().find(|m| k % m == 0).unwrap_or(1) as f64;
-        let metres_per_deg = 111_320.0;
-        let cap = reach(10.0 * step * metres_per_deg * (a0.to_radians().cos()));
-        let (lat0, lat1, lon0, lon1) = extent_within(&seen, cap);
-        let mut lines = 0;
-        let mut labels: Vec<(f64, f64, String, Rgb<u8>)> = Vec::new();
-        // Parallels (constant latitude), then meridians (constant longitude).
-        for meridians in [false, true] {
-            let (lo, hi) = if meridians {
-                (lon0, lon1)
-            } else {
-                (lat0, lat1)
-            };
-            let (alo, ahi) = if meridians {
-                (lat0, lat1)
-            } else {
-                (lon0, lon1)
-            };
-            let mut k = (lo / step).floor() as i64;
-            while (k as f64) * step <= hi && lines < 400 {
-                let x = k as f64 * step;
-                let spacing = rank(k)
-                    * step
-                    * metres_per_deg
-                    * if meridians {
-                        a0.to_radians().cos()
-                    } else {
-                        1.0
-                    };
-                let limit = reach(spacing);
-                let pts: Vec<_> = (0..=LINE_SAMPLES)
-                    .map(|i| {
-                        let y = alo + (ahi - alo) * i as f64 / LINE_SAMPLES as f64;
-                        let (lat, lon) = if meridians { (y, x) } else { (x, y) };
-                        visible_at(&cam, lat, lon)
-                            .filter(|p| p.2 <= limit)
-                            .map(|(u, v, _)| (u, v))
-                    })
-                    .collect();
-                polyline(&mut img, &pts, GRATICULE, f64::from(w) / 8.0);
-                let end = if meridians {
-                    pts.iter().flatten().max_by(|a, b| a.1.total_cmp(&b.1))
+        let (alo, ahi) = if meridians {
+            (lat0, lat1)
+        } else {
+            (lon0, lon1)
+        };
+        let mut k = (lo / step).floor() as i64;
+        while (k as f64) * step <= hi && lines < 400 {
+            let x = k as f64 * step;
+            let spacing = rank(k)
+                * step
+                * metres_per_deg
+                * if meridians {
+                    a0.to_radians().cos()
                 } else {
-                    pts.iter().flatten().min_by(|a, b| a.0.total_cmp(&b.0))
+                    1.0
                 };
-                if let Some(&(u, v)) = end {
-                    let text = if meridians {
-                        coord(x, step, 'E', 'W')
-                    } else {
-                        coord(x, step, 'N', 'S')
-                    };
-                    labels.push((u + 4.0, v - 19.0, text, GRATICULE));
-                    lines += 1;
-                }
-                k += 1;
-            }
-        }
-        summary.push(format!("graticule every {step}° ({lines} lines)"));
-        // Range rings: nice distances between the nearest and farthest seen.
-        let mut rings = Vec::new();
-        for r in [50.0, 100.0, 200.0, 500.0, 1e3, 2e3, 5e3, 1e4, 2e4, 5e4, 1e5] {
-            if r < near || r > far {
-                continue;
-            }
-            let pts: Vec<_> = (0..RING_SAMPLES)
+            let limit = reach(spacing);
+            let pts: Vec<_> = (0..=LINE_SAMPLES)
                 .map(|i| {
-                    let a = (i as f64 / RING_SAMPLES as f64) * std::f64::consts::TAU;
-                    let g = cam.surface_point(r * a.sin(), r * a.cos())?;
-                    visible(&cam, g.lat_deg, g.lon_deg)
+                    let y = alo + (ahi - alo) * i as f64 / LINE_SAMPLES as f64;
+                    let (lat, lon) = if meridians { (y, x) } else { (x, y) };
+                    cam.visible_pixel_at(lat, lon)
+                        .filter(|p| p.1 <= limit)
+                        .map(|(px, _)| (px.u, px.v))
                 })
                 .collect();
-            polyline(&mut img, &pts, RINGS, f64::from(w) / 8.0);
-            let target_u = 0.12 * f64::from(w);
-            if let Some(&(u, v)) = pts
-                .iter()
-                .flatten()
-                .min_by(|a, b| (a.0 - target_u).abs().total_cmp(&(b.0 - target_u).abs()))
-            {
-                let text = if r >= 1e3 {
-                    format!("{} km", r / 1e3)
+            polyline(img, &pts, GRATICULE, f64::from(w) / 8.0);
+            let end = if meridians {
+                pts.iter().flatten().max_by(|a, b| a.1.total_cmp(&b.1))
+            } else {
+                pts.iter().flatten().min_by(|a, b| a.0.total_cmp(&b.0))
+            };
+            if let Some(&(u, v)) = end {
+                let text = if meridians {
+                    coord(x, step, 'E', 'W')
                 } else {
-                    format!("{r} m")
+                    coord(x, step, 'N', 'S')
                 };
-                labels.push((u + 4.0, v + 3.0, text, RINGS));
-                rings.push(r);
+                labels.push((u + 4.0, v - 19.0, text, GRATICULE));
+                lines += 1;
             }
-        }
-        summary.push(format!(
-            "range rings {} m",
-            rings
-                .iter()
-                .map(|r| r.to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
-        ));
-        for (x, y, text, color) in &labels {
-            label(&mut img, &font, *x, *y, text, *color);
+            k += 1;
         }
     }
+    format!("graticule every {step}° ({lines} lines)")
+}
 
-    // The horizon, two pixels thick (its row and the one above).
-    let drawn = horizon.iter().flatten().count();
-    polyline(
-        &mut img,
-        &horizon,
-        HORIZON,
-        f64::from(HORIZON_STEP_PX) * 4.0,
-    );
-    let above: Vec<_> = horizon
-        .iter()
-        .map(|p| p.map(|(u, v)| (u, v - 1.0)))
-        .collect();
-    polyline(&mut img, &above, HORIZON, f64::from(HORIZON_STEP_PX) * 4.0);
-    summary.push(format!(
-        "horizon in {drawn} of {} sampled columns",
-        horizon.len()
-    ));
+/// The seen samples' horizontal distances from the nadir, metres, ascending.
+fn sorted_ranges(seen: &[Fix]) -> Vec<f64> {
+    let mut ranges: Vec<f64> = seen.iter().map(|f| f.east_m.hypot(f.north_m)).collect();
+    ranges.sort_by(f64::total_cmp);
+    ranges
+}
 
-    // The target P_H.
-    if let Attitude::TwoPoint { target, .. } = cam.config().pose.attitude {
-        if let Ok(p) = cam.project(target.lat_deg, target.lon_deg, target.h_m) {
-            let (u, v) = (p.u, p.v);
-            draw_line_segment_mut(&mut img, pt(u - 12.0, v), pt(u + 12.0, v), TARGET);
-            draw_line_segment_mut(&mut img, pt(u, v - 12.0), pt(u, v + 12.0), TARGET);
-            draw_hollow_circle_mut(&mut img, (u.round() as i32, v.round() as i32), 7, TARGET);
-            label(&mut img, &font, u + 10.0, v + 8.0, "P_H", TARGET);
-            summary.push(format!("P_H at ({u:.1}, {v:.1})"));
+/// Draws the range rings — nice distances from the nadir between the nearest
+/// and the farthest `seen` water (not empty), through
+/// [`Camera::surface_point`] and [`Camera::visible_pixel`] — and queues
+/// their labels; returns the summary ("range rings … m").
+fn draw_range_rings(
+    img: &mut RgbImage,
+    cam: &Camera,
+    seen: &[Fix],
+    labels: &mut Vec<Label>,
+) -> String {
+    let w = img.width();
+    let ranges = sorted_ranges(seen);
+    let (near, far) = (ranges[0], ranges[ranges.len() - 1]);
+    let mut rings = Vec::new();
+    for r in [50.0, 100.0, 200.0, 500.0, 1e3, 2e3, 5e3, 1e4, 2e4, 5e4, 1e5] {
+        if r < near || r > far {
+            continue;
+        }
+        let pts: Vec<_> = (0..RING_SAMPLES)
+            .map(|i| {
+                let a = (i as f64 / RING_SAMPLES as f64) * std::f64::consts::TAU;
+                let g = cam.surface_point(r * a.sin(), r * a.cos())?;
+                cam.visible_pixel(g.lat_deg, g.lon_deg)
+                    .map(|px| (px.u, px.v))
+            })
+            .collect();
+        polyline(img, &pts, RINGS, f64::from(w) / 8.0);
+        let target_u = 0.12 * f64::from(w);
+        if let Some(&(u, v)) = pts
+            .iter()
+            .flatten()
+            .min_by(|a, b| (a.0 - target_u).abs().total_cmp(&(b.0 - target_u).abs()))
+        {
+            let text = if r >= 1e3 {
+                format!("{} km", r / 1e3)
+            } else {
+                format!("{r} m")
+            };
+            labels.push((u + 4.0, v + 3.0, text, RINGS));
+            rings.push(r);
         }
     }
+    format!(
+        "range rings {} m",
+        rings
+            .iter()
+            .map(|r| r.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+}
 
-    // Control points: measured vs predicted.
-    if let Some(pts) = &points {
-        let mut marks = Vec::new();
-        for cp in &pts.control {
-            let g = cp.point;
-            let pred = match cam.project(g.lat_deg, g.lon_deg, g.h_m) {
-                Ok(p) => Some((p.u, p.v)),
-                Err(ProjectError::OutsideImage { u, v }) => Some((u, v)),
-                Err(_) => None,
-            };
-            marks.push(((cp.u, cp.v), pred));
-        }
-        for hp in &pts.horizon {
-            let pred = horizon_residual(&cam, hp.u, hp.v).map(|(du, dv)| (hp.u + du, hp.v + dv));
-            marks.push(((hp.u, hp.v), pred));
-        }
-        // Labels and residual lines first, the marks on top of them.
-        for &((u, v), pred) in &marks {
-            let text = match pred {
-                Some((pu, pv)) => {
-                    draw_line_segment_mut(&mut img, pt(u, v), pt(pu, pv), RESIDUAL);
-                    format!("{:.1} px", (pu - u).hypot(pv - v))
-                }
-                None => "not visible".to_owned(),
-            };
-            label(&mut img, &font, u + 9.0, v + 6.0, &text, RESIDUAL);
-        }
-        for &((u, v), pred) in &marks {
-            let c = (u.round() as i32, v.round() as i32);
-            draw_hollow_circle_mut(&mut img, c, 6, MEASURED);
-            draw_hollow_circle_mut(&mut img, c, 7, MEASURED);
-            if let Some((pu, pv)) = pred {
-                draw_line_segment_mut(&mut img, pt(pu - 6.0, pv), pt(pu + 6.0, pv), PREDICTED);
-                draw_line_segment_mut(&mut img, pt(pu, pv - 6.0), pt(pu, pv + 6.0), PREDICTED);
+/// Draws the predicted horizon two pixels thick (its row and the one above)
+/// through the samples; returns the summary ("horizon in … columns").
+fn draw_horizon(img: &mut RgbImage, horizon: &[(u32, Option<f64>)]) -> String {
+    let pts = horizon_points(horizon);
+    let drawn = pts.iter().flatten().count();
+    let max_jump = f64::from(HORIZON_STEP_PX) * 4.0;
+    polyline(img, &pts, HORIZON, max_jump);
+    let above: Vec<_> = pts.iter().map(|p| p.map(|(u, v)| (u, v - 1.0))).collect();
+    polyline(img, &above, HORIZON, max_jump);
+    format!("horizon in {drawn} of {} sampled columns", pts.len())
+}
+
+/// Marks the target P_H of a two-point pose (a cross in a circle, labelled)
+/// where it projects; returns the summary ("P_H at (u, v)"), `None` for an
+/// explicit pose or a target that does not project.
+fn draw_target(img: &mut RgbImage, font: &FontRef, cam: &Camera) -> Option<String> {
+    let Attitude::TwoPoint { target, .. } = cam.config().pose.attitude else {
+        return None;
+    };
+    let p = cam
+        .project(target.lat_deg, target.lon_deg, target.h_m)
+        .ok()?;
+    let (u, v) = (p.u, p.v);
+    draw_line_segment_mut(img, pt(u - 12.0, v), pt(u + 12.0, v), TARGET);
+    draw_line_segment_mut(img, pt(u, v - 12.0), pt(u, v + 12.0), TARGET);
+    draw_hollow_circle_mut(img, (u.round() as i32, v.round() as i32), 7, TARGET);
+    label(img, font, u + 10.0, v + 8.0, "P_H", TARGET);
+    Some(format!("P_H at ({u:.1}, {v:.1})"))
+}
+
+/// Marks the control points (measured circle, predicted cross: `project`
+/// of the position, also outside the image) and horizon points (the nearest
+/// point of the predicted horizon), with residual lines and labels under the
+/// marks; returns the summary ("… control and … horizon points").
+fn draw_points(img: &mut RgbImage, font: &FontRef, cam: &Camera, pts: &Points) -> String {
+    let mut marks = Vec::new();
+    for cp in &pts.control {
+        let g = cp.point;
+        let pred = match cam.project(g.lat_deg, g.lon_deg, g.h_m) {
+            Ok(p) => Some((p.u, p.v)),
+            Err(ProjectError::OutsideImage { u, v }) => Some((u, v)),
+            Err(_) => None,
+        };
+        marks.push(((cp.u, cp.v), pred));
+    }
+    for hp in &pts.horizon {
+        let pred = horizon_residual(cam, hp.u, hp.v).map(|(du, dv)| (hp.u + du, hp.v + dv));
+        marks.push(((hp.u, hp.v), pred));
+    }
+    // Labels and residual lines first, the marks on top of them.
+    for &((u, v), pred) in &marks {
+        let text = match pred {
+            Some((pu, pv)) => {
+                draw_line_segment_mut(img, pt(u, v), pt(pu, pv), RESIDUAL);
+                format!("{:.1} px", (pu - u).hypot(pv - v))
             }
-        }
-        summary.push(format!(
-            "{} control and {} horizon points",
-            pts.control.len(),
-            pts.horizon.len()
-        ));
+            None => "not visible".to_owned(),
+        };
+        label(img, font, u + 9.0, v + 6.0, &text, RESIDUAL);
     }
+    for &((u, v), pred) in &marks {
+        let c = (u.round() as i32, v.round() as i32);
+        draw_hollow_circle_mut(img, c, 6, MEASURED);
+        draw_hollow_circle_mut(img, c, 7, MEASURED);
+        if let Some((pu, pv)) = pred {
+            draw_line_segment_mut(img, pt(pu - 6.0, pv), pt(pu + 6.0, pv), PREDICTED);
+            draw_line_segment_mut(img, pt(pu, pv - 6.0), pt(pu, pv + 6.0), PREDICTED);
+        }
+    }
+    format!(
+        "{} control and {} horizon points",
+        pts.control.len(),
+        pts.horizon.len()
+    )
+}
 
-    // Legend.
+/// The overlays' legend, top left on black.
+fn draw_legend(img: &mut RgbImage, font: &FontRef) {
     let legend = [
         ("graticule (lat/lon)", GRATICULE),
         ("range rings (from the nadir)", RINGS),
@@ -587,32 +646,24 @@ pub fn run(args: Args) -> Result<(), CliError> {
         ("predicted point", PREDICTED),
     ];
     draw_filled_rect_mut(
-        &mut img,
+        img,
         Rect::at(4, 4).of_size(250, 6 + 17 * legend.len() as u32),
         Rgb([0, 0, 0]),
     );
     for (i, (text, color)) in legend.iter().enumerate() {
         let y = 8 + 17 * i as i32;
-        draw_filled_rect_mut(&mut img, Rect::at(10, y + 4).of_size(12, 8), *color);
-        draw_text_mut(&mut img, *color, 28, y, PxScale::from(14.0), &font, text);
+        draw_filled_rect_mut(img, Rect::at(10, y + 4).of_size(12, 8), *color);
+        draw_text_mut(img, *color, 28, y, PxScale::from(14.0), font, text);
     }
+}
 
-    if args.sensitivity {
-        sensitivity_legend(&mut img, &font);
-    }
-
+/// Encodes the image as PNG and writes it through [`shorefix_io::write_file`]
+/// (atomic for a file, docs/files.md).
+fn write_png(output: &std::path::Path, img: &RgbImage) -> Result<(), CliError> {
     let mut png = Vec::new();
     img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
         .map_err(|e| CliError(format!("PNG: {e}")))?;
-    shorefix_io::write_file(&args.output, &png).map_err(|e| CliError(e.0))?;
-    crate::output::emit_report(
-        &format!(
-            "wrote {} ({w}x{h}): {}\n",
-            args.output.display(),
-            summary.join("; ")
-        ),
-        &args.output,
-    )
+    shorefix_io::write_file(output, &png).map_err(|e| CliError(e.0))
 }
 
 /// Reads the `--frame` image (PNG or JPEG) whole, at most
@@ -628,7 +679,7 @@ fn read_frame(path: &std::path::Path) -> Result<RgbImage, CliError> {
 }
 
 /// The lat/lon bounds of the located samples within `cap` metres of the nadir.
-fn extent_within(seen: &[shorefix_core::Fix], cap: f64) -> (f64, f64, f64, f64) {
+fn extent_within(seen: &[Fix], cap: f64) -> (f64, f64, f64, f64) {
     let (mut lat0, mut lat1, mut lon0, mut lon1) = (90.0f64, -90.0f64, 180.0f64, -180.0f64);
     for f in seen.iter().filter(|f| f.east_m.hypot(f.north_m) <= cap) {
         lat0 = lat0.min(f.lat_deg);
@@ -637,23 +688,4 @@ fn extent_within(seen: &[shorefix_core::Fix], cap: f64) -> (f64, f64, f64, f64) 
         lon1 = lon1.max(f.lon_deg);
     }
     (lat0, lat1, lon0, lon1)
-}
-
-/// The horizon row at integer column u, linear between the samples.
-fn horizon_at(
-    cam: &Camera,
-    samples: &[Option<(f64, f64)>],
-    columns: &[u32],
-    u: u32,
-) -> Option<f64> {
-    let i = columns.partition_point(|&c| c <= u);
-    let right = samples.get(i).copied().flatten();
-    let left = i
-        .checked_sub(1)
-        .and_then(|j| samples.get(j).copied().flatten());
-    match (left, right) {
-        (Some(a), Some(b)) => Some(a.1 + (b.1 - a.1) * (f64::from(u) - a.0) / (b.0 - a.0)),
-        (Some(a), None) if a.0 == f64::from(u) => Some(a.1),
-        _ => cam.horizon_row(f64::from(u), HORIZON_BISECTIONS),
-    }
 }
