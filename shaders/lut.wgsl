@@ -10,12 +10,16 @@
 // the shader to re-derive what the core computed (rotation, centre, up, κ,
 // frame).
 //
-// Pipeline per pixel (u, v) = (column, row):
-//  1. distortion inverse: Newton on OpenCV's forward model, at most
+// Pipeline per pixel (u, v) = (column, row); the functions carry the names
+// of the core's stages (crates/shorefix-core/src/pipeline.rs; the table is
+// docs/pipeline.md):
+//  1. distortion inverse (pixel_to_distorted, distort, undistort_residual,
+//     undistort_step, undistorted_jacobian): Newton on OpenCV's forward model, at most
 //     `dims.w` steps, from the same starts as the core's `Lens::undistort`,
 //     every iterate on the lens's branch `cam.branch` as in the core;
-//  2. ray d = unit(R (x', y', 1)), R: camera → frame (columns x, y, z);
-//  3. surface crossing:
+//  2. ray d = unit(R (x', y', 1)), R: camera → frame (columns x, y, z)
+//     (ray_direction, ray_derivatives, bend_direction);
+//  3. surface crossing (cross_plane, effective_crossing, arc_coeffs):
 //     - ellipsoid: the quadric with semi-axes (a + H, b + H) written in the
 //       local frame and scaled to metres,
 //         f(p) = q₀ + ĝ·p + pᵀ S p            (f ≈ height above the surface),
@@ -26,13 +30,14 @@
 //       effective-radius quadratic γ + B s + (A + κ Bₙ/2) s² and finished by
 //       Newton on the exact f(P(s));
 //     - plane: s = −H / (d·n) (paper eqs. 8–10);
-//  4. geodetic latitude by Newton on the distance of the point from the
+//  4. geodetic latitude (lat_lon_deg) by Newton on the distance of the point from the
 //     normal line at φ₀ + δ, in the meridian plane, expanded about the origin
 //     so nothing large cancels; longitude λ₀ + atan2 in the origin's meridian
 //     frame; both with arithmetic-only sin/cos/atan (WGSL's built-in
 //     transcendentals allow 2⁻¹¹ absolute / 4096 ULP error);
 //  5. range |P − C|, east/north = the point's frame coordinates, footprint
-//     from the implicit derivative of the crossing (as `Camera::locate`).
+//     from the implicit derivative of the crossing (as `Camera::locate`:
+//     arc_dir_derivative, crossing_derivative, footprint).
 //
 // A pixel with no crossing or no convergence is NaN in all seven channels.
 
@@ -107,7 +112,7 @@ const DEG: f32 = 57.2957795130823;
 // effective-radius quadratic, whose root is already within millimetres (the
 // terms it leaves out are O(κ²s³) and O(κ s² · s/R)); Newton is quadratic.
 const ARC_NEWTON_STEPS: i32 = 3;
-// The latitude: Newton steps with the fixed slope M₀ + h₀ (see geodetic()):
+// The latitude: Newton steps with the fixed slope M₀ + h₀ (see lat_lon_deg()):
 // each multiplies the error by |1 − (M + h)/(M₀ + h₀)| ≲ 1e-4, so from δ = 0
 // three steps leave < 1e-12 of δ.
 const LAT_NEWTON_STEPS: i32 = 3;
@@ -225,14 +230,57 @@ fn on_branch(x: f32, y: f32) -> bool {
     return x * x + y * y < cam.branch.x;
 }
 
-// Newton on the forward model from (x0, y0) for distorted (xd, yd), every
-// iterate on the branch (a step off it ends the run, as in the core's
-// `Lens::newton`); `a` = ∂(x_d, y_d)/∂(u, v).
-fn newton(x0: f32, y0: f32, xd: f32, yd: f32, a: vec4<f32>) -> Undistorted {
-    let fail = Undistorted(vec2<f32>(0.0, 0.0), a, false);
+// The forward model at a Newton iterate (x, y) of the distortion inverse
+// for distorted (xd, yd): J (row-major), det J, the rational denominator,
+// e = distort(x, y) − (xd, yd) and e in pixels, (f_x e_x + skew e_y, f_y e_y).
+struct Residual {
+    j: vec4<f32>,
+    det: f32,
+    den: f32,
+    e: vec2<f32>,
+    e_px: vec2<f32>,
+}
+
+fn undistort_residual(x: f32, y: f32, xd: f32, yd: f32) -> Residual {
     let fx = cam.intrinsics.x;
     let fy = cam.intrinsics.y;
     let skew = cam.intrinsics2.x;
+    let f = distort(x, y);
+    let j = f.j;
+    let det = j.x * j.w - j.y * j.z;
+    let ex = f.pd.x - xd;
+    let ey = f.pd.y - yd;
+    let eu = fx * ex + skew * ey;
+    let ev = fy * ey;
+    return Residual(j, det, f.pd.z, vec2<f32>(ex, ey), vec2<f32>(eu, ev));
+}
+
+// The Newton step J⁻¹ e (subtracted from the iterate).
+fn undistort_step(r: Residual) -> vec2<f32> {
+    let j = r.j;
+    let dx = (j.w * r.e.x - j.y * r.e.y) / r.det;
+    let dy = (-j.z * r.e.x + j.x * r.e.y) / r.det;
+    return vec2<f32>(dx, dy);
+}
+
+// ∂(x, y)/∂(u, v) = J⁻¹ · a, a = ∂(x_d, y_d)/∂(u, v) (row-major vec4s).
+fn undistorted_jacobian(r: Residual, a: vec4<f32>) -> vec4<f32> {
+    let j = r.j;
+    let det = r.det;
+    let inv = vec4<f32>(j.w / det, -j.y / det, -j.z / det, j.x / det);
+    return vec4<f32>(
+        inv.x * a.x + inv.y * a.z,
+        inv.x * a.y + inv.y * a.w,
+        inv.z * a.x + inv.w * a.z,
+        inv.z * a.y + inv.w * a.w,
+    );
+}
+
+// Newton on the forward model from (x0, y0) for distorted (xd, yd), every
+// iterate on the branch (a step off it ends the run, as in the core's
+// `Lens::newton`); `a` = ∂(x_d, y_d)/∂(u, v).
+fn undistort_newton(x0: f32, y0: f32, xd: f32, yd: f32, a: vec4<f32>) -> Undistorted {
+    let fail = Undistorted(vec2<f32>(0.0, 0.0), a, false);
     let tol = cam.intrinsics2.w;
     var x = x0;
     var y = y0;
@@ -240,37 +288,24 @@ fn newton(x0: f32, y0: f32, xd: f32, yd: f32, a: vec4<f32>) -> Undistorted {
         if (!on_branch(x, y)) {
             return fail;
         }
-        let f = distort(x, y);
-        let j = f.j;
-        let det = j.x * j.w - j.y * j.z;
-        if (f.pd.z <= 0.0 || !(det > 0.0)) {
+        let r = undistort_residual(x, y, xd, yd);
+        if (r.den <= 0.0 || !(r.det > 0.0)) {
             return fail;
         }
-        let ex = f.pd.x - xd;
-        let ey = f.pd.y - yd;
-        let eu = fx * ex + skew * ey;
-        let ev = fy * ey;
-        let dx = (j.w * ex - j.y * ey) / det;
-        let dy = (-j.z * ex + j.x * ey) / det;
-        if (abs(eu) < tol && abs(ev) < tol) {
+        let step = undistort_step(r);
+        if (abs(r.e_px.x) < tol && abs(r.e_px.y) < tol) {
             // Converged to within `tol`: one more Newton step takes the
             // iterate down to f32 rounding (when it stays on the branch);
             // J changes negligibly over it.
-            let inv = vec4<f32>(j.w / det, -j.y / det, -j.z / det, j.x / det);
-            let jac = vec4<f32>(
-                inv.x * a.x + inv.y * a.z,
-                inv.x * a.y + inv.y * a.w,
-                inv.z * a.x + inv.w * a.z,
-                inv.z * a.y + inv.w * a.w,
-            );
-            var last = vec2<f32>(x - dx, y - dy);
+            let jac = undistorted_jacobian(r, a);
+            var last = vec2<f32>(x - step.x, y - step.y);
             if (!on_branch(last.x, last.y)) {
                 last = vec2<f32>(x, y);
             }
             return Undistorted(last, jac, true);
         }
-        x = x - dx;
-        y = y - dy;
+        x = x - step.x;
+        y = y - step.y;
     }
     return fail;
 }
@@ -315,12 +350,26 @@ fn radial_start(xd: f32, yd: f32) -> vec3<f32> {
     return vec3<f32>(xd * scale, yd * scale, 1.0);
 }
 
-fn undistort(u: f32, v: f32) -> Undistorted {
+// Pixel → distorted normalised (x_d, y_d), the inverse of the intrinsics:
+// y_d = (v − c_y)/f_y, x_d = (u − c_x − skew y_d)/f_x, the principal point
+// in two f32 parts (hi, lo).
+fn pixel_to_distorted(u: f32, v: f32) -> vec2<f32> {
     let fx = cam.intrinsics.x;
     let fy = cam.intrinsics.y;
     let skew = cam.intrinsics2.x;
     let yd = ((v - cam.intrinsics.w) - cam.intrinsics2.z) / fy;
     let xd = ((u - cam.intrinsics.z) - cam.intrinsics2.y - skew * yd) / fx;
+    return vec2<f32>(xd, yd);
+}
+
+// The distortion inverse of pixel (u, v) (the core's `Lens::undistort`).
+fn undistort(u: f32, v: f32) -> Undistorted {
+    let fx = cam.intrinsics.x;
+    let fy = cam.intrinsics.y;
+    let skew = cam.intrinsics2.x;
+    let pd = pixel_to_distorted(u, v);
+    let xd = pd.x;
+    let yd = pd.y;
     // ∂(x_d, y_d)/∂(u, v) of the affine part of K⁻¹.
     let a = vec4<f32>(1.0 / fx, -skew / (fx * fy), 0.0, 1.0 / fy);
     if (cam.flags.x == 0u) {
@@ -341,7 +390,7 @@ fn undistort(u: f32, v: f32) -> Undistorted {
         x = xd / q0;
         y = yd / q0;
     }
-    let first = newton(x, y, xd, yd, a);
+    let first = undistort_newton(x, y, xd, yd, a);
     if (first.ok) {
         return first;
     }
@@ -350,7 +399,7 @@ fn undistort(u: f32, v: f32) -> Undistorted {
     if (start.z == 0.0) {
         return first;
     }
-    return newton(start.x, start.y, xd, yd, a);
+    return undistort_newton(start.x, start.y, xd, yd, a);
 }
 
 // ---------------------------------------------------------------------------
@@ -380,7 +429,7 @@ fn s_mul(p: vec3<f32>) -> vec3<f32> {
 // every term small or exactly scaled. G′ = M + h (the normal turns about the
 // centre of meridian curvature), so Newton with the origin's M₀ + h₀
 // contracts by ~|Δh|/M per step.
-fn geodetic(p: vec3<f32>) -> vec2<f32> {
+fn lat_lon_deg(p: vec3<f32>) -> vec2<f32> {
     let dx = dot(cam.mer_x.xyz, p);
     let dy = dot(cam.mer_y.xyz, p);
     let dz = dot(cam.mer_z.xyz, p);
@@ -429,6 +478,117 @@ fn geodetic(p: vec3<f32>) -> vec2<f32> {
 }
 
 // ---------------------------------------------------------------------------
+// The ray (frame ENU, unit direction) and its derivatives.
+
+// d = unit(R (x, y, 1)) and |R (x, y, 1)| (the core's `ray_direction`).
+fn ray_direction(xy: vec2<f32>) -> vec4<f32> {
+    let w = cam.rot_x.xyz * xy.x + cam.rot_y.xyz * xy.y + cam.rot_z.xyz;
+    let len = length(w);
+    return vec4<f32>(w / len, len);
+}
+
+struct RayDerivatives {
+    du: vec3<f32>,
+    dv: vec3<f32>,
+}
+
+// ∂d/∂u, ∂d/∂v from ∂(x, y)/∂(u, v) = jac: ∂unit(w) = (δw − d (d·δw)) / |w|.
+fn ray_derivatives(d: vec3<f32>, len: f32, jac: vec4<f32>) -> RayDerivatives {
+    let rx = cam.rot_x.xyz;
+    let ry = cam.rot_y.xyz;
+    let wu = rx * jac.x + ry * jac.z;
+    let wv = rx * jac.y + ry * jac.w;
+    return RayDerivatives((wu - d * dot(d, wu)) / len, (wv - d * dot(d, wv)) / len);
+}
+
+// The bending vector q = (up·d) d − up and |q|: the ray bends toward
+// n = q/|q| (toward the earth).
+fn bend_direction(d: vec3<f32>) -> vec4<f32> {
+    let up = cam.up.xyz;
+    let qv = dot(up, d) * d - up;
+    return vec4<f32>(qv, length(qv));
+}
+
+// ---------------------------------------------------------------------------
+// The crossing.
+
+// Plane (paper eqs. 8–10): H = (C − P_H)·n, s = −H / (d·n); y = 1 when the
+// ray descends toward the plane, else 0.
+fn cross_plane(d: vec3<f32>) -> vec2<f32> {
+    let hd = dot(d, cam.surf.xyz);
+    if (!(hd < 0.0)) {
+        return vec2<f32>(0.0, 0.0);
+    }
+    return vec2<f32>(-cam.surf.w / hd, 1.0);
+}
+
+// The near root of γ + B s + (A + κ Bₙ/2) s² (straight: κ = 0, exact;
+// refracted: the effective-radius quadratic), B = `bd` < 0, A = `sdd`,
+// Bₙ = `bn`; y = 1 when found, 0 when the ray misses.
+fn effective_crossing(bd: f32, sdd: f32, bn: f32, kappa: f32) -> vec2<f32> {
+    let gamma = cam.surf.w;
+    let a2 = sdd + 0.5 * kappa * bn;
+    let disc = bd * bd - 4.0 * a2 * gamma;
+    if (disc < 0.0 || !(a2 > 0.0)) {
+        return vec2<f32>(0.0, 0.0);
+    }
+    // Stable near root of a2 s² + bd s + γ = 0 (bd < 0, γ > 0).
+    return vec2<f32>(2.0 * gamma / (-bd + sqrt(disc)), 1.0);
+}
+
+// The arc's (α, β, α′, β′) at arc length s: α = sin(κs)/κ,
+// β = (1 − cos κs)/κ, α′ = cos κs, β′ = sin κs (κ > 0).
+fn arc_coeffs(kappa: f32, s: f32) -> vec4<f32> {
+    let sv = sin_vers(kappa * s);
+    return vec4<f32>(sv.x / kappa, sv.y / kappa, 1.0 - sv.y, sv.x);
+}
+
+// ---------------------------------------------------------------------------
+// The footprint: the implicit derivative of the crossing.
+
+// F_d δd = α δd + β δn, δn = (δq − n (n·δq))/|q|, δq = (up·δd) d + (up·d) δd
+// (straight: α δd).
+fn arc_dir_derivative(
+    dd: vec3<f32>,
+    d: vec3<f32>,
+    bend: vec3<f32>,
+    qlen: f32,
+    alpha: f32,
+    beta: f32,
+    kappa: f32,
+) -> vec3<f32> {
+    var f = alpha * dd;
+    if (kappa > 0.0) {
+        let up = cam.up.xyz;
+        let dq = dot(up, dd) * d + dot(up, d) * dd;
+        let dn = (dq - bend * dot(bend, dq)) / qlen;
+        f = f + beta * dn;
+    }
+    return f;
+}
+
+// dP = F − P′ (N·F)/(N·P′), n_t = N·P′.
+fn crossing_derivative(f: vec3<f32>, tangent: vec3<f32>, normal: vec3<f32>, n_t: f32) -> vec3<f32> {
+    return f - tangent * (dot(normal, f) / n_t);
+}
+
+// (along, cross) = (|J_u·a| + |J_v·a|, |J_u·c| + |J_v·c|), a the horizontal
+// unit vector from the nadir toward the point p (north at the nadir), c
+// across it.
+fn footprint(pu: vec3<f32>, pv: vec3<f32>, p: vec3<f32>) -> vec2<f32> {
+    let dist = length(p.xy);
+    var ae = 0.0;
+    var an = 1.0;
+    if (dist > 0.0) {
+        ae = p.x / dist;
+        an = p.y / dist;
+    }
+    let along = abs(pu.x * ae + pu.y * an) + abs(pv.x * ae + pv.y * an);
+    let cross = abs(-pu.x * an + pu.y * ae) + abs(-pv.x * an + pv.y * ae);
+    return vec2<f32>(along, cross);
+}
+
+// ---------------------------------------------------------------------------
 
 // The canonical quiet NaN, f32 bits (WGSL has no NaN literal).
 const NAN_BITS: u32 = 0x7fc00000u;
@@ -459,23 +619,19 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     // 2. the ray, and ∂d/∂u, ∂d/∂v of its unit direction:
     //    ∂unit(w) = (δw − d (d·δw)) / |w|.
-    let rx = cam.rot_x.xyz;
-    let ry = cam.rot_y.xyz;
-    let rz = cam.rot_z.xyz;
-    let w = rx * und.xy.x + ry * und.xy.y + rz;
-    let len = length(w);
-    let d = w / len;
-    let wu = rx * und.jac.x + ry * und.jac.z;
-    let wv = rx * und.jac.y + ry * und.jac.w;
-    let du = (wu - d * dot(d, wu)) / len;
-    let dv = (wv - d * dot(d, wv)) / len;
+    let ray = ray_direction(und.xy);
+    let d = ray.xyz;
+    let len = ray.w;
+    let dd = ray_derivatives(d, len, und.jac);
+    let du = dd.du;
+    let dv = dd.dv;
 
     let c = cam.centre.xyz;
     var kappa = cam.centre.w;
-    let up = cam.up.xyz;
     // Bending direction n = unit((up·d) d − up), toward the earth.
-    let qv = dot(up, d) * d - up;
-    let qlen = length(qv);
+    let q = bend_direction(d);
+    let qv = q.xyz;
+    let qlen = q.w;
     if (qlen < VERTICAL_TOL) {
         kappa = 0.0;
     }
@@ -491,16 +647,14 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     var tangent = d;
     var normal = vec3<f32>(0.0, 0.0, 1.0);
     if (cam.dims.z == 1u) {
-        // Plane (paper eqs. 8–10): H = (C − P_H)·n, s = −H / (d·n).
-        let nrm = cam.surf.xyz;
-        let hd = dot(d, nrm);
-        if (!(hd < 0.0)) {
+        let crossing = cross_plane(d);
+        if (crossing.y == 0.0) {
             write_nan(base, stride);
             return;
         }
-        s = -cam.surf.w / hd;
+        s = crossing.x;
         alpha = s;
-        normal = nrm;
+        normal = cam.surf.xyz;
     } else {
         let gamma = cam.surf.w;
         let bc = cam.surf.xyz;
@@ -514,14 +668,12 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         }
         let bn = dot(bc, bend);
         // Straight: exact; refracted: the effective-radius quadratic.
-        let a2 = sdd + 0.5 * kappa * bn;
-        let disc = bd * bd - 4.0 * a2 * gamma;
-        if (disc < 0.0 || !(a2 > 0.0)) {
+        let start = effective_crossing(bd, sdd, bn, kappa);
+        if (start.y == 0.0) {
             write_nan(base, stride);
             return;
         }
-        // Stable near root of a2 s² + bd s + γ = 0 (bd < 0, γ > 0).
-        s = 2.0 * gamma / (-bd + sqrt(disc));
+        s = start.x;
         alpha = s;
         if (kappa > 0.0) {
             let sn = s_mul(bend);
@@ -529,11 +681,11 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
             let snn = dot(bend, sn);
             var f = 0.0;
             for (var i = 0; i < ARC_NEWTON_STEPS; i = i + 1) {
-                let sv = sin_vers(kappa * s);
-                let al = sv.x / kappa;
-                let be = sv.y / kappa;
-                let a1 = 1.0 - sv.y;
-                let b1 = sv.x;
+                let ab = arc_coeffs(kappa, s);
+                let al = ab.x;
+                let be = ab.y;
+                let a1 = ab.z;
+                let b1 = ab.w;
                 f = gamma + al * bd + be * bn + al * al * sdd + 2.0 * al * be * sdn + be * be * snn;
                 let fp = a1 * bd + b1 * bn + 2.0 * al * a1 * sdd
                     + 2.0 * (a1 * be + al * b1) * sdn + 2.0 * be * b1 * snn;
@@ -542,9 +694,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                 }
                 s = s - f / fp;
             }
-            let sv = sin_vers(kappa * s);
-            alpha = sv.x / kappa;
-            beta = sv.y / kappa;
+            let ab = arc_coeffs(kappa, s);
+            alpha = ab.x;
+            beta = ab.y;
             f = gamma + alpha * bd + beta * bn + alpha * alpha * sdd
                 + 2.0 * alpha * beta * sdn + beta * beta * snn;
             // Newton left the root: a ray that grazes the surface.
@@ -552,7 +704,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                 write_nan(base, stride);
                 return;
             }
-            tangent = (1.0 - sv.y) * d + sv.x * bend;
+            tangent = ab.z * d + ab.w * bend;
         }
         // ∇f at P = ∇f(C) + 2 S (P − C).
         normal = bc + 2.0 * s_mul(alpha * d + beta * bend);
@@ -564,30 +716,16 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     //    the crossing); F_d δd = α δd + β δn, δn = (δq − n (n·δq))/|q|,
     //    δq = (up·δd) d + (up·d) δd.
     let n_t = dot(normal, tangent);
-    var fdu = alpha * du;
-    var fdv = alpha * dv;
-    if (kappa > 0.0) {
-        let dqu = dot(up, du) * d + dot(up, d) * du;
-        let dqv = dot(up, dv) * d + dot(up, d) * dv;
-        let dnu = (dqu - bend * dot(bend, dqu)) / qlen;
-        let dnv = (dqv - bend * dot(bend, dqv)) / qlen;
-        fdu = fdu + beta * dnu;
-        fdv = fdv + beta * dnv;
-    }
-    let pu = fdu - tangent * (dot(normal, fdu) / n_t);
-    let pv = fdv - tangent * (dot(normal, fdv) / n_t);
-    let dist = length(p.xy);
-    var ae = 0.0;
-    var an = 1.0;
-    if (dist > 0.0) {
-        ae = p.x / dist;
-        an = p.y / dist;
-    }
-    let along = abs(pu.x * ae + pu.y * an) + abs(pv.x * ae + pv.y * an);
-    let cross = abs(-pu.x * an + pu.y * ae) + abs(-pv.x * an + pv.y * ae);
+    let fdu = arc_dir_derivative(du, d, bend, qlen, alpha, beta, kappa);
+    let fdv = arc_dir_derivative(dv, d, bend, qlen, alpha, beta, kappa);
+    let pu = crossing_derivative(fdu, tangent, normal, n_t);
+    let pv = crossing_derivative(fdv, tangent, normal, n_t);
+    let fp = footprint(pu, pv, p);
+    let along = fp.x;
+    let cross = fp.y;
 
     // 4. geodetic result.
-    let ll = geodetic(p);
+    let ll = lat_lon_deg(p);
     var range = s;
     if (kappa > 0.0) {
         range = length(rel);
