@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 use shorefix_config::{parse_points, Points};
-use shorefix_core::calibrate::{calibrate, Free, Options, PointKey, Residual};
+use shorefix_core::calibrate::{calibrate, Calibration, Free, Options, PointKey, Residual};
 use shorefix_core::Sigmas;
 
 use crate::CliError;
@@ -115,7 +115,9 @@ struct SummaryJson {
     output: String,
 }
 
-/// Runs `calibrate`.
+/// Runs `calibrate`: checks `-o`, reads the camera's `[uncertainty]` and the
+/// points, solves, writes the calibrated camera file and reports the
+/// residuals and parameters (tables, or JSON lines with `--json`).
 pub fn run(args: Args) -> Result<(), CliError> {
     let (camera, text, parsed) = super::load_camera_parsed(&args.camera)?;
     // The camera file may be calibrated in place; the points are survey
@@ -126,12 +128,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let input_sigmas = shorefix_config::uncertainty(&text)
         .map_err(|e| CliError(format!("{}: {e}", args.camera.display())))?;
     let pts = read_points(&args.points)?;
-    let free = Free {
-        height: args.free.contains(&FreeParam::Height),
-        position: args.free.contains(&FreeParam::Position),
-        focal: args.free.contains(&FreeParam::Focal),
-        k1: args.free.contains(&FreeParam::K1),
-    };
+    let free = free_of(&args.free);
     let options = Options {
         free,
         ..Options::default()
@@ -152,39 +149,73 @@ pub fn run(args: Args) -> Result<(), CliError> {
         &mut residuals,
         &mut scratch,
     )
-    .map_err(|e| {
-        use shorefix_core::calibrate::CalibrateError as E;
-        // Name the file's rows rather than the solver's point indices.
-        let row = |i: usize| rows.get(i).copied().unwrap_or(0);
-        let msg = match e {
-            E::InvalidPoint { index } | E::PointNotVisible { index } => {
-                format!("row {}: {}", row(index), e)
-            }
-            E::CoincidentPoints { first, second } => {
-                // The first such pair in the file, as the solver reports it.
-                let what = if first < pts.control.len() {
-                    format!(
-                        "the same position to within {} m",
-                        shorefix_core::calibrate::COINCIDENT_M
-                    )
-                } else {
-                    format!(
-                        "the same horizon pixel to within {} px",
-                        shorefix_core::calibrate::COINCIDENT_PX
-                    )
-                };
-                format!(
-                    "rows {} and {}: the points coincide ({what})",
-                    row(first),
-                    row(second)
-                )
-            }
-            _ => e.to_string(),
-        };
-        CliError(format!("{}: {msg}", args.points.display()))
-    })?;
+    .map_err(|e| in_points_file(&args.points, &e, &rows, pts.control.len()))?;
+    let sigmas = written_sigmas(&cal, &pts, &options, input_sigmas.unwrap_or_default());
+    let comment = file_comment(&args.points, &pts, free, &cal);
+    write_calibrated(&args.output, &cal, &sigmas, &comment)?;
+    let report = if args.json {
+        json_report(&cal, &pts, &residuals, &rows, free, &args.output)?
+    } else {
+        table_report(&cal, &pts, &residuals, &rows, &args.output)
+    };
+    crate::output::emit_report(&report, &args.output)
+}
 
-    // The written file's [uncertainty] table.
+/// The `--free` list as the solver's [`Free`].
+fn free_of(list: &[FreeParam]) -> Free {
+    Free {
+        height: list.contains(&FreeParam::Height),
+        position: list.contains(&FreeParam::Position),
+        focal: list.contains(&FreeParam::Focal),
+        k1: list.contains(&FreeParam::K1),
+    }
+}
+
+/// A calibration error as one line starting with the points file, naming the
+/// file's rows (`rows`: the row of each point, control points first;
+/// `control`: how many control points) rather than the solver's point
+/// indices.
+fn in_points_file(
+    points: &Path,
+    e: &shorefix_core::calibrate::CalibrateError,
+    rows: &[usize],
+    control: usize,
+) -> CliError {
+    use shorefix_core::calibrate::CalibrateError as E;
+    let row = |i: usize| rows.get(i).copied().unwrap_or(0);
+    let msg = match *e {
+        E::InvalidPoint { index } | E::PointNotVisible { index } => {
+            format!("row {}: {}", row(index), e)
+        }
+        E::CoincidentPoints { first, second } => {
+            // The first such pair in the file, as the solver reports it.
+            let what = if first < control {
+                format!(
+                    "the same position to within {} m",
+                    shorefix_core::calibrate::COINCIDENT_M
+                )
+            } else {
+                format!(
+                    "the same horizon pixel to within {} px",
+                    shorefix_core::calibrate::COINCIDENT_PX
+                )
+            };
+            format!(
+                "rows {} and {}: the points coincide ({what})",
+                row(first),
+                row(second)
+            )
+        }
+        _ => e.to_string(),
+    };
+    CliError(format!("{}: {msg}", points.display()))
+}
+
+/// The written file's `[uncertainty]` table: `sigma_px` = s₀ × the RMS of
+/// the points' σ (the default for a point without one), the attitude's σ
+/// (and the camera height's, if freed) from the calibration, `sigma_water`
+/// and an unfreed `sigma_camera_h` from the input's table (`kept`).
+fn written_sigmas(cal: &Calibration, pts: &Points, options: &Options, kept: Sigmas) -> Sigmas {
     let sig_rms = {
         let all: Vec<f64> = pts
             .control
@@ -195,15 +226,19 @@ pub fn run(args: Args) -> Result<(), CliError> {
             .collect();
         (all.iter().map(|s| s * s).sum::<f64>() / all.len() as f64).sqrt()
     };
-    let kept = input_sigmas.unwrap_or_default();
-    let sigmas = Sigmas {
+    Sigmas {
         px: cal.sigma0 * sig_rms,
         yaw_deg: cal.sigma.yaw_deg,
         pitch_deg: cal.sigma.pitch_deg,
         roll_deg: cal.sigma.roll_deg,
         camera_h_m: cal.sigma.camera_h_m.unwrap_or(kept.camera_h_m),
         water_m: kept.water_m,
-    };
+    }
+}
+
+/// The comment at the top of the written file: the points file's name, the
+/// counts, what was freed, the fit (RMS, s₀, iterations).
+fn file_comment(points: &Path, pts: &Points, free: Free, cal: &Calibration) -> String {
     let mut freed = vec!["yaw", "pitch", "roll"];
     for (on, name) in [
         (free.position, "position"),
@@ -215,120 +250,156 @@ pub fn run(args: Args) -> Result<(), CliError> {
             freed.push(name);
         }
     }
-    let comment = format!(
+    format!(
         "Calibrated by `shorefix calibrate` from {} ({} control points, {} horizon points).\nFree: {}. RMS {:.3} px, s0 {:.3}, {} iterations.",
-        args.points
+        points
             .file_name()
-            .map_or_else(|| args.points.display().to_string(), |n| n.to_string_lossy().into_owned()),
+            .map_or_else(|| points.display().to_string(), |n| n.to_string_lossy().into_owned()),
         pts.control.len(),
         pts.horizon.len(),
         freed.join(", "),
         cal.rms_px,
         cal.sigma0,
         cal.iterations
-    );
-    let toml = shorefix_config::to_toml(&cal.config, Some(&sigmas), &comment);
+    )
+}
+
+/// Writes the calibrated camera file through [`shorefix_io::write_file`]
+/// (atomic for a file), after checking that its text loads.
+fn write_calibrated(
+    output: &Path,
+    cal: &Calibration,
+    sigmas: &Sigmas,
+    comment: &str,
+) -> Result<(), CliError> {
+    let toml = shorefix_config::to_toml(&cal.config, Some(sigmas), comment);
     // The file must load as what was solved.
     shorefix_config::load_str(&toml).map_err(|e| CliError(format!("internal: {e}")))?;
-    shorefix_io::write_file(&args.output, toml.as_bytes()).map_err(|e| CliError(e.0))?;
+    shorefix_io::write_file(output, toml.as_bytes()).map_err(|e| CliError(e.0))
+}
 
-    let kinds = pts
-        .control
+/// Each point's (kind, measured u, measured v), control points first.
+fn point_kinds(pts: &Points) -> impl Iterator<Item = (&'static str, f64, f64)> + '_ {
+    pts.control
         .iter()
         .map(|p| ("control", p.u, p.v))
-        .chain(pts.horizon.iter().map(|p| ("horizon", p.u, p.v)));
+        .chain(pts.horizon.iter().map(|p| ("horizon", p.u, p.v)))
+}
+
+/// `--json`: one object per point (row, kind, pixel, residual), then one with
+/// the parameters, their σ, the fit and the output's path.
+fn json_report(
+    cal: &Calibration,
+    pts: &Points,
+    residuals: &[Residual],
+    rows: &[usize],
+    free: Free,
+    output: &Path,
+) -> Result<String, CliError> {
     let c = cal.config;
     let s = cal.sigma;
-    let out = args.output.display().to_string();
     let mut text = String::new();
-    if args.json {
-        for ((r, (kind, u, v)), row) in residuals.iter().zip(kinds).zip(&rows) {
-            let line = PointJson {
-                row: *row,
-                kind,
-                u,
-                v,
-                du: r.du_px,
-                dv: r.dv_px,
-                px: r.px,
-                metres: r.metres,
-            };
-            text.push_str(&serde_json::to_string(&line)?);
-            text.push('\n');
-        }
-        let pos = free.position;
-        let summary = SummaryJson {
-            yaw: cal.yaw_deg,
-            sigma_yaw: s.yaw_deg,
-            pitch: cal.pitch_deg,
-            sigma_pitch: s.pitch_deg,
-            roll: cal.roll_deg,
-            sigma_roll: s.roll_deg,
-            lat: pos.then_some(c.pose.camera.lat_deg),
-            sigma_east: s.east_m,
-            lon: pos.then_some(c.pose.camera.lon_deg),
-            sigma_north: s.north_m,
-            camera_h: s.camera_h_m.map(|_| c.pose.camera.h_m),
-            sigma_camera_h: s.camera_h_m,
-            fx: s.fx_px.map(|_| c.lens.fx),
-            sigma_fx: s.fx_px,
-            k1: s.k1.map(|_| c.lens.distortion.0[0]),
-            sigma_k1: s.k1,
-            rms_px: cal.rms_px,
-            sigma0: cal.sigma0,
-            iterations: cal.iterations,
-            output: out,
+    for ((r, (kind, u, v)), row) in residuals.iter().zip(point_kinds(pts)).zip(rows) {
+        let line = PointJson {
+            row: *row,
+            kind,
+            u,
+            v,
+            du: r.du_px,
+            dv: r.dv_px,
+            px: r.px,
+            metres: r.metres,
         };
-        text.push_str(&serde_json::to_string(&summary)?);
+        text.push_str(&serde_json::to_string(&line)?);
         text.push('\n');
-    } else {
-        text.push_str(&format!(
-            "{:>5}  {:<8} {:>10} {:>10} {:>9} {:>9} {:>8} {:>9}\n",
-            "row", "kind", "u", "v", "du_px", "dv_px", "px", "metres"
-        ));
-        for ((r, (kind, u, v)), row) in residuals.iter().zip(kinds).zip(&rows) {
-            let m = r
-                .metres
-                .map_or_else(|| "-".to_owned(), |m| format!("{m:.3}"));
-            text.push_str(&format!(
-                "{row:>5}  {kind:<8} {u:>10.3} {v:>10.3} {:>9.3} {:>9.3} {:>8.3} {m:>9}\n",
-                r.du_px, r.dv_px, r.px
-            ));
-        }
-        text.push_str(&format!(
-            "\nrms {:.3} px over {} points, s0 {:.3} ({} equations, {} parameters), {} iterations\n\n",
-            cal.rms_px,
-            residuals.len(),
-            cal.sigma0,
-            cal.equations,
-            cal.parameters,
-            cal.iterations
-        ));
-        text.push_str(&format!(
-            "{:<10} {:>16} {:>12}\n",
-            "parameter", "value", "1 sigma"
-        ));
-        let mut row = |name: &str, value: f64, sigma: f64, unit: &str| {
-            text.push_str(&format!("{name:<10} {value:>16.9} {sigma:>12.6} {unit}\n"));
-        };
-        row("yaw", cal.yaw_deg, s.yaw_deg, "deg");
-        row("pitch", cal.pitch_deg, s.pitch_deg, "deg");
-        row("roll", cal.roll_deg, s.roll_deg, "deg");
-        if let (Some(se), Some(sn)) = (s.east_m, s.north_m) {
-            row("lat", c.pose.camera.lat_deg, se, "m (east)");
-            row("lon", c.pose.camera.lon_deg, sn, "m (north)");
-        }
-        if let Some(sh) = s.camera_h_m {
-            row("camera_h", c.pose.camera.h_m, sh, "m");
-        }
-        if let Some(sf) = s.fx_px {
-            row("fx", c.lens.fx, sf, "px");
-            row("fy", c.lens.fy, sf * c.lens.fy / c.lens.fx, "px");
-        }
-        if let Some(sk) = s.k1 {
-            row("k1", c.lens.distortion.0[0], sk, "");
-        }
-        text.push_str(&format!("\nwrote {out}\n"));
     }
-    crate::output::emit_report(&text, &args.output)
+    let pos = free.position;
+    let summary = SummaryJson {
+        yaw: cal.yaw_deg,
+        sigma_yaw: s.yaw_deg,
+        pitch: cal.pitch_deg,
+        sigma_pitch: s.pitch_deg,
+        roll: cal.roll_deg,
+        sigma_roll: s.roll_deg,
+        lat: pos.then_some(c.pose.camera.lat_deg),
+        sigma_east: s.east_m,
+        lon: pos.then_some(c.pose.camera.lon_deg),
+        sigma_north: s.north_m,
+        camera_h: s.camera_h_m.map(|_| c.pose.camera.h_m),
+        sigma_camera_h: s.camera_h_m,
+        fx: s.fx_px.map(|_| c.lens.fx),
+        sigma_fx: s.fx_px,
+        k1: s.k1.map(|_| c.lens.distortion.0[0]),
+        sigma_k1: s.k1,
+        rms_px: cal.rms_px,
+        sigma0: cal.sigma0,
+        iterations: cal.iterations,
+        output: output.display().to_string(),
+    };
+    text.push_str(&serde_json::to_string(&summary)?);
+    text.push('\n');
+    Ok(text)
+}
+
+/// The text report: the residual table (one row per point), the fit's line,
+/// the parameter table (value, 1σ, unit; the freed ones only) and the
+/// output's path.
+fn table_report(
+    cal: &Calibration,
+    pts: &Points,
+    residuals: &[Residual],
+    rows: &[usize],
+    output: &Path,
+) -> String {
+    let c = cal.config;
+    let s = cal.sigma;
+    let mut text = String::new();
+    text.push_str(&format!(
+        "{:>5}  {:<8} {:>10} {:>10} {:>9} {:>9} {:>8} {:>9}\n",
+        "row", "kind", "u", "v", "du_px", "dv_px", "px", "metres"
+    ));
+    for ((r, (kind, u, v)), row) in residuals.iter().zip(point_kinds(pts)).zip(rows) {
+        let m = r
+            .metres
+            .map_or_else(|| "-".to_owned(), |m| format!("{m:.3}"));
+        text.push_str(&format!(
+            "{row:>5}  {kind:<8} {u:>10.3} {v:>10.3} {:>9.3} {:>9.3} {:>8.3} {m:>9}\n",
+            r.du_px, r.dv_px, r.px
+        ));
+    }
+    text.push_str(&format!(
+        "\nrms {:.3} px over {} points, s0 {:.3} ({} equations, {} parameters), {} iterations\n\n",
+        cal.rms_px,
+        residuals.len(),
+        cal.sigma0,
+        cal.equations,
+        cal.parameters,
+        cal.iterations
+    ));
+    text.push_str(&format!(
+        "{:<10} {:>16} {:>12}\n",
+        "parameter", "value", "1 sigma"
+    ));
+    let mut row = |name: &str, value: f64, sigma: f64, unit: &str| {
+        text.push_str(&format!("{name:<10} {value:>16.9} {sigma:>12.6} {unit}\n"));
+    };
+    row("yaw", cal.yaw_deg, s.yaw_deg, "deg");
+    row("pitch", cal.pitch_deg, s.pitch_deg, "deg");
+    row("roll", cal.roll_deg, s.roll_deg, "deg");
+    if let (Some(se), Some(sn)) = (s.east_m, s.north_m) {
+        row("lat", c.pose.camera.lat_deg, se, "m (east)");
+        row("lon", c.pose.camera.lon_deg, sn, "m (north)");
+    }
+    if let Some(sh) = s.camera_h_m {
+        row("camera_h", c.pose.camera.h_m, sh, "m");
+    }
+    if let Some(sf) = s.fx_px {
+        row("fx", c.lens.fx, sf, "px");
+        row("fy", c.lens.fy, sf * c.lens.fy / c.lens.fx, "px");
+    }
+    if let Some(sk) = s.k1 {
+        row("k1", c.lens.distortion.0[0], sk, "");
+    }
+    text.push_str(&format!("\nwrote {}\n", output.display()));
+    text
 }
