@@ -514,3 +514,151 @@ fn a_header_declaring_a_huge_map_is_a_size_status_not_an_abort() {
     assert!(m.contains("bomb.exr") && m.contains("100000x100000"), "{m}");
     assert!(!m.contains('\n'), "{m}");
 }
+
+/// Set in the child process of
+/// `a_datum_map_opens_without_its_geoid_grid`: the map to open.
+const GRID_CHILD_ENV: &str = "SHOREFIX_FFI_NO_GRID_CHILD_MAP";
+
+/// `examples/cameras/gdynia-datum.toml` (a `[datum]` with a relative
+/// `geoid_grid = "egm96_15.gtx"`) with its image and intrinsics divided by
+/// 10: the same view at 192 × 108 pixels.
+fn datum_camera_text() -> String {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/cameras/gdynia-datum.toml");
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut in_camera = false;
+    let mut out = String::new();
+    for line in text.lines() {
+        if line.starts_with('[') {
+            in_camera = line.trim() == "[camera]";
+        }
+        let key = line.split('=').next().unwrap_or("").trim();
+        let value = line.split_once('=').map(|(_, v)| v.trim());
+        let scaled = match (in_camera, key, value.and_then(|v| v.parse::<f64>().ok())) {
+            (true, "width" | "height", Some(x)) => format!("{key} = {}", (x / 10.0).round()),
+            (true, "fx" | "fy", Some(x)) => format!("{key} = {:?}", x / 10.0),
+            (true, "cx" | "cy", Some(x)) => format!("{key} = {:?}", (x + 0.5) / 10.0 - 0.5),
+            _ => line.to_owned(),
+        };
+        out.push_str(&scaled);
+        out.push('\n');
+    }
+    out
+}
+
+/// Opens the map named by [`GRID_CHILD_ENV`] with `sf_lut_open` and prints
+/// the bits of its samples at a grid of pixels (or the status and message)
+/// between `<<<` and `>>>`.
+fn print_c_samples(map: &Path) {
+    let (s, lut, msg) = open(map);
+    let mut body = String::new();
+    if s != SfStatus::Ok {
+        body = format!("status {s:?}: {msg}\n");
+    } else {
+        for j in 0..=10 {
+            for i in 0..=10 {
+                let (u, v) = (f64::from(i) * 19.1, f64::from(j) * 10.7);
+                let mut x = MaybeUninit::<SfLutSample>::uninit();
+                // SAFETY: live handle, valid out-pointer.
+                let st = unsafe { sf_lut_sample(lut, u, v, x.as_mut_ptr()) };
+                if st == SfStatus::Ok {
+                    // SAFETY: written on Ok.
+                    let x = unsafe { x.assume_init() };
+                    body += &format!(
+                        "{u} {v} {:x} {:x} {:x} {:x}\n",
+                        x.lat_deg.to_bits(),
+                        x.lon_deg.to_bits(),
+                        x.east_m.to_bits(),
+                        x.north_m.to_bits()
+                    );
+                } else {
+                    body += &format!("{u} {v} {st:?}\n");
+                }
+            }
+        }
+        // SAFETY: live handle.
+        unsafe { sf_lut_close(lut) };
+    }
+    println!("<<<\n{body}>>>");
+}
+
+/// A map of the datum example camera opens through `sf_lut_open` with
+/// PROJ_DATA and PROJ_LIB naming an empty folder and a bogus
+/// `egm96_15.gtx` (N = 5 m everywhere, the real N is 29 m) in the working
+/// directory, and samples as it does with the real grid: the map records
+/// its resolved camera and reads no grid.
+#[test]
+fn a_datum_map_opens_without_its_geoid_grid() {
+    if let Some(map) = std::env::var_os(GRID_CHILD_ENV) {
+        print_c_samples(Path::new(&map));
+        return;
+    }
+    let text = datum_camera_text();
+    let camera = match shorefix_config::load_str(&text) {
+        Ok(c) => c,
+        Err(e) if e.to_string().contains("not found") => {
+            assert!(
+                std::env::var("CI").as_deref() != Ok("true"),
+                "PROJ's egm96_15.gtx is needed (Debian's proj-data): {e}"
+            );
+            println!("skipped: {e}");
+            return;
+        }
+        Err(e) => panic!("camera: {e}"),
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let map = dir.path().join("datum.exr");
+    shorefix_lut::write_cpu_exr(
+        &map,
+        &camera,
+        &text,
+        shorefix_lut::MapCompression::Zip,
+        &mut |_| {},
+    )
+    .unwrap();
+    let run = |cwd: Option<&Path>| {
+        let mut c = std::process::Command::new(std::env::current_exe().unwrap());
+        c.args([
+            "a_datum_map_opens_without_its_geoid_grid",
+            "--exact",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .env(GRID_CHILD_ENV, &map);
+        if let Some(cwd) = cwd {
+            let empty = dir.path().join("empty");
+            std::fs::create_dir_all(&empty).unwrap();
+            c.current_dir(cwd)
+                .env("PROJ_DATA", &empty)
+                .env("PROJ_LIB", &empty);
+        }
+        let out = c.output().unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+        assert!(out.status.success(), "child failed: {stdout}");
+        let start = stdout.find("<<<").unwrap() + 4;
+        stdout[start..stdout.find(">>>").unwrap()].to_owned()
+    };
+    let with_grid = run(None);
+    assert!(
+        with_grid
+            .lines()
+            .filter(|l| l.split(' ').count() == 6)
+            .count()
+            > 30,
+        "{with_grid}"
+    );
+    let cwd = dir.path().join("cwd");
+    std::fs::create_dir_all(&cwd).unwrap();
+    let mut gtx = Vec::new();
+    for x in [-90.0f64, -180.0, 90.0, 90.0] {
+        gtx.extend_from_slice(&x.to_be_bytes());
+    }
+    for n in [3i32, 5] {
+        gtx.extend_from_slice(&n.to_be_bytes());
+    }
+    for _ in 0..15 {
+        gtx.extend_from_slice(&5.0f32.to_be_bytes());
+    }
+    std::fs::write(cwd.join("egm96_15.gtx"), gtx).unwrap();
+    assert_eq!(run(Some(&cwd)), with_grid);
+}

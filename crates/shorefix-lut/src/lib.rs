@@ -172,6 +172,7 @@ mod generate;
 mod integrity;
 mod limits;
 mod read;
+mod resolved;
 mod sampler;
 mod surface_fit;
 
@@ -179,14 +180,15 @@ pub use channels::{Channel, Channels, MapStats, SigmaChannel, MAX_MAP_PIXELS};
 pub use compression::MapCompression;
 pub use error::LutError;
 pub use exr_io::{
-    camera_at_height, write_cpu_exr, write_exr, write_exr_levels, write_exr_with_progress,
-    MapHeader, MapLayer, MapLevel, ATTR_CAMERA, ATTR_LEVEL, ATTR_LEVEL_H, ATTR_ORIGIN,
-    ATTR_VERSION,
+    camera_at_height, write_cpu_exr, write_exr, write_exr_camera, write_exr_codec,
+    write_exr_levels, write_exr_with_progress, MapHeader, MapLayer, MapLevel, ZipCodec,
+    ATTR_CAMERA, ATTR_LEVEL, ATTR_LEVEL_H, ATTR_ORIGIN, ATTR_VERSION,
 };
 pub use generate::{generate_cpu, generate_uncertainty_cpu, locate_pixel};
 pub use integrity::ATTR_CHECKSUM;
 pub use limits::{MAX_MAP_DECODED_BYTES, MAX_MAP_LEVELS, MAX_MAP_SIDE};
 pub use read::{read_exr, read_exr_layers, read_exr_layers_from_bytes};
+pub use resolved::{ResolvedCamera, ATTR_FORMAT, ATTR_RESOLVED, MAP_FORMAT, MAX_RESOLVED_BYTES};
 pub use sampler::{LevelSampleError, LocalSample, Lut, Sample, SampleError};
 
 /// Uniform numbers in [0, 1) from a xorshift generator seeded with `seed`,

@@ -18,8 +18,9 @@ use crate::exr_io::{camera_at_height, exr_message, ORIGIN_TOL_DEG, ORIGIN_TOL_M,
 use crate::integrity::{parse_checksum, sparse_check, Combined, ATTR_CHECKSUM};
 use crate::limits::{check_declared, PartShape};
 use crate::{
-    Channel, Channels, LutError, MapCompression, MapHeader, MapLayer, MapLevel, SigmaChannel,
-    ATTR_CAMERA, ATTR_LEVEL, ATTR_LEVEL_H, ATTR_ORIGIN, ATTR_VERSION,
+    Channel, Channels, LutError, MapCompression, MapHeader, MapLayer, MapLevel, ResolvedCamera,
+    SigmaChannel, ATTR_CAMERA, ATTR_FORMAT, ATTR_LEVEL, ATTR_LEVEL_H, ATTR_ORIGIN, ATTR_RESOLVED,
+    ATTR_VERSION, MAP_FORMAT, MAX_RESOLVED_BYTES,
 };
 
 /// A seekable byte source.
@@ -157,6 +158,11 @@ pub(crate) fn for_each_layer(
             if h.camera_toml != first.camera_toml {
                 return Err(LutError::Attribute(format!(
                     "{part}: attribute {ATTR_CAMERA} differs from part 0's: the parts of a layered map share one camera file"
+                )));
+            }
+            if (h.format, &h.resolved) != (first.format, &first.resolved) {
+                return Err(LutError::Attribute(format!(
+                    "{part}: attribute {ATTR_RESOLVED} or {ATTR_FORMAT} differs from part 0's: the parts of a layered map share one camera"
                 )));
             }
         }
@@ -479,8 +485,55 @@ fn check_header(
     } else {
         None
     };
-    let camera = shorefix_config::load_str(&camera_toml)
-        .map_err(|e| LutError::Camera(format!("{p}: attribute {ATTR_CAMERA}: {e}")))?;
+    // Format 2 on: the camera from the resolved numbers alone (no file,
+    // no grid, nothing in the working directory). Format 1 (no
+    // shorefix.format, no shorefix.resolved): from the camera text, as such
+    // maps were always opened.
+    let format = match find(ATTR_FORMAT) {
+        None => 1,
+        Some(AttributeValue::I32(v)) if (2..=MAP_FORMAT).contains(v) => *v,
+        Some(AttributeValue::I32(v)) => {
+            return Err(LutError::Attribute(format!(
+            "{p}: attribute {ATTR_FORMAT} is {v}: this reader opens map formats 1 to {MAP_FORMAT}"
+        )))
+        }
+        Some(other) => {
+            return Err(LutError::Attribute(format!(
+                "{p}: attribute {ATTR_FORMAT} has type {}, expected int",
+                String::from_utf8_lossy(other.kind_name())
+            )))
+        }
+    };
+    let resolved = match (format, find(ATTR_RESOLVED)) {
+        (1, None) => None,
+        (1, Some(_)) => {
+            return Err(LutError::Attribute(format!(
+                "{p}: attribute {ATTR_RESOLVED} without {ATTR_FORMAT} (a map of format {MAP_FORMAT} has both)"
+            )))
+        }
+        (_, None) => {
+            return Err(LutError::Attribute(format!(
+                "{p}: attribute {ATTR_RESOLVED} is missing (map format {format})"
+            )))
+        }
+        (_, Some(AttributeValue::Text(t))) if t.as_slice().len() > MAX_RESOLVED_BYTES => {
+            return Err(LutError::Size(format!(
+                "{p}: attribute {ATTR_RESOLVED} is {} bytes, at most {MAX_RESOLVED_BYTES}",
+                t.as_slice().len()
+            )))
+        }
+        (_, Some(_)) => Some(
+            ResolvedCamera::parse(&text(ATTR_RESOLVED)?)
+                .map_err(|m| LutError::Attribute(format!("{p}: attribute {ATTR_RESOLVED}: {m}")))?,
+        ),
+    };
+    let camera = match &resolved {
+        Some(r) => r
+            .camera()
+            .map_err(|e| LutError::Camera(format!("{p}: attribute {ATTR_RESOLVED}: {e}")))?,
+        None => shorefix_config::load_str(&camera_toml)
+            .map_err(|e| LutError::Camera(format!("{p}: attribute {ATTR_CAMERA}: {e}")))?,
+    };
     let camera = match level {
         Some(l) => camera_at_height(&camera, l.level_h)
             .map_err(|e| LutError::Camera(format!("{p}: {ATTR_LEVEL_H} {}: {e}", l.level_h)))?,
@@ -508,6 +561,8 @@ fn check_header(
             camera_toml,
             origin,
             compression,
+            format,
+            resolved,
             camera,
         },
         level,

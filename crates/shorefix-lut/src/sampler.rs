@@ -405,6 +405,8 @@ impl Lut {
             camera_toml: camera_toml.to_owned(),
             origin: camera.frame_origin(),
             compression: MapCompression::default(),
+            format: crate::MAP_FORMAT,
+            resolved: Some(crate::ResolvedCamera::from_camera(&camera, camera_toml)),
             camera,
         };
         Self::from_layers(vec![MapLayer {
@@ -461,8 +463,9 @@ impl Lut {
     pub fn header(&self) -> &MapHeader {
         &self.layers[0].header
     }
-    /// The camera of the first layer (rebuilt from `shorefix.camera`, with
-    /// the surface at the layer's level for a layered map).
+    /// The camera of the first layer (built from `shorefix.resolved`, or
+    /// from `shorefix.camera` in a map of format 1; with the surface at the
+    /// layer's level for a layered map).
     pub fn camera(&self) -> &Camera {
         &self.layers[0].header.camera
     }

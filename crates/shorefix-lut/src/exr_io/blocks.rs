@@ -2,7 +2,7 @@
 //! through its compression's encoder, and handed to exr's chunk writer in
 //! increasing y with the pixel checksum combined on the way.
 
-use super::zip::zip_block;
+use super::zip::{libdeflate_block, zip_block, ZipCodec};
 use crate::integrity::block_checksum;
 use crate::{Channel, Channels, MapCompression, SigmaChannel};
 
@@ -45,15 +45,20 @@ pub(crate) fn block_encoder(
     compression: MapCompression,
     headers: &exr::meta::Headers,
     layer: usize,
+    codec: ZipCodec,
 ) -> Box<BlockEncoder> {
+    let zip = matches!(compression, MapCompression::Zip | MapCompression::Zips);
     match compression {
-        MapCompression::Zip | MapCompression::Zips => {
+        _ if zip && codec == ZipCodec::Hand => {
             Box::new(|planes: &[&[f32]], w: usize, rows, _| zip_block(planes, w, rows))
+        }
+        _ if zip && codec == ZipCodec::Libdeflate => {
+            Box::new(|planes: &[&[f32]], w: usize, rows, _| libdeflate_block(planes, w, rows))
         }
         MapCompression::None => {
             Box::new(|planes: &[&[f32]], w: usize, rows, _| raw_rows(planes, w, rows, true))
         }
-        MapCompression::Rle | MapCompression::Piz => {
+        MapCompression::Rle | MapCompression::Piz | MapCompression::Zip | MapCompression::Zips => {
             let headers = headers.clone();
             Box::new(
                 move |planes: &[&[f32]], w: usize, rows: std::ops::Range<usize>, y: usize| {

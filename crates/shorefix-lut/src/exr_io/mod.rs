@@ -13,4 +13,8 @@ pub use schema::{
     ATTR_ORIGIN, ATTR_VERSION,
 };
 pub(crate) use schema::{ORIGIN_TOL_DEG, ORIGIN_TOL_M, V3D};
-pub use write::{write_cpu_exr, write_exr, write_exr_levels, write_exr_with_progress};
+pub use write::{
+    write_cpu_exr, write_exr, write_exr_camera, write_exr_codec, write_exr_levels,
+    write_exr_with_progress,
+};
+pub use zip::ZipCodec;

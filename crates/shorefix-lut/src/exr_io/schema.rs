@@ -41,8 +41,15 @@ pub struct MapHeader {
     pub origin: Geodetic,
     /// The file's (lossless) compression.
     pub compression: MapCompression,
-    /// The camera rebuilt from `camera_toml` (validated; its image size is the
-    /// map's and its frame origin is `origin`).
+    /// `shorefix.format`: the map file's format version, 1 for a map
+    /// written before the attribute existed.
+    pub format: i32,
+    /// `shorefix.resolved`, read: the numbers the camera is built from
+    /// (`None` in a map of format 1).
+    pub resolved: Option<crate::ResolvedCamera>,
+    /// The map's camera (validated; its image size is the map's and its
+    /// frame origin is `origin`): built from `resolved`, or in a map of
+    /// format 1 rebuilt from `camera_toml`.
     pub camera: Camera,
 }
 
@@ -90,6 +97,7 @@ pub fn camera_at_height(camera: &Camera, h_m: f64) -> Result<Camera, LutError> {
 /// attributes of its camera plus the level's.
 pub(crate) fn level_headers(
     camera_toml: &str,
+    resolved: &str,
     levels: &[MapLevel],
     cameras: &[Camera],
     width: u32,
@@ -100,7 +108,7 @@ pub(crate) fn level_headers(
         .iter()
         .zip(cameras)
         .map(|(l, cam)| {
-            let mut attributes = base_attributes(camera_toml, cam.frame_origin());
+            let mut attributes = base_attributes(camera_toml, resolved, cam.frame_origin());
             attributes.layer_name = Some(Text::from(format!("level {}", l.level).as_str()));
             attributes
                 .other
@@ -175,10 +183,24 @@ pub(crate) fn map_headers(
     }
 }
 
-/// `shorefix.version`, `shorefix.camera`, `shorefix.origin` and
-/// `shorefix.checksum` (a placeholder until the blocks are written).
-pub(crate) fn base_attributes(camera_toml: &str, origin: Geodetic) -> LayerAttributes {
+/// `shorefix.format`, `shorefix.version`, `shorefix.camera`,
+/// `shorefix.resolved` (`resolved`, [`crate::ResolvedCamera::to_text`]),
+/// `shorefix.origin` and `shorefix.checksum` (a placeholder until the blocks
+/// are written).
+pub(crate) fn base_attributes(
+    camera_toml: &str,
+    resolved: &str,
+    origin: Geodetic,
+) -> LayerAttributes {
     let mut attributes = LayerAttributes::default();
+    attributes.other.insert(
+        Text::from(crate::ATTR_FORMAT),
+        AttributeValue::I32(crate::MAP_FORMAT),
+    );
+    attributes.other.insert(
+        Text::from(crate::ATTR_RESOLVED),
+        AttributeValue::Text(Text::from_slice_unchecked(resolved.as_bytes())),
+    );
     attributes.other.insert(
         Text::from(ATTR_CHECKSUM),
         AttributeValue::Text(Text::from(PLACEHOLDER)),

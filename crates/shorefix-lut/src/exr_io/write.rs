@@ -6,6 +6,7 @@ use std::fs::File;
 use std::io::{BufWriter, Seek, Write};
 use std::path::Path;
 
+use exr::prelude::LayerAttributes;
 use shorefix_core::{Camera, Geodetic};
 
 use super::blocks::{
@@ -13,9 +14,12 @@ use super::blocks::{
     BlockEncoder, EncodedBlock,
 };
 use super::schema::{
-    base_attributes, camera_at_height, level_headers, map_headers, MapLevel, ATTR_ORIGIN,
+    base_attributes, camera_at_height, level_headers, map_headers, MapLevel, ATTR_CAMERA,
+    ATTR_ORIGIN, ORIGIN_TOL_DEG, ORIGIN_TOL_M,
 };
+use super::zip::ZipCodec;
 use crate::integrity::{patch_checksums, Marking};
+use crate::resolved::{ResolvedCamera, ATTR_RESOLVED};
 use crate::{Channel, Channels, LutError, MapCompression};
 
 /// Writes `channels` as a map file (`docs/map.md`) at `path`, atomically: the
@@ -25,8 +29,12 @@ use crate::{Channel, Channels, LutError, MapCompression};
 ///
 /// `camera_toml` is the camera file's text and `origin` its frame origin
 /// ([`Camera::frame_origin`]); they become `shorefix.camera` and
-/// `shorefix.origin`. Pixels stream from the buffers into exr's block
-/// encoder (compressing blocks on all cores): no second copy of the map.
+/// `shorefix.origin`. The resolved camera (`shorefix.resolved`) is the
+/// text's camera, a relative `datum.geoid_grid` looked for from the working
+/// directory ([`shorefix_config::parse`]); it must have `origin` as its frame
+/// origin. [`write_exr_camera`] takes the camera itself. Pixels stream from
+/// the buffers into exr's block encoder (compressing blocks on all cores):
+/// no second copy of the map.
 pub fn write_exr(
     path: &Path,
     channels: &Channels,
@@ -63,10 +71,89 @@ pub fn write_exr_with_progress(
             origin.lat_deg, origin.lon_deg, origin.h_m
         )));
     }
+    let parsed = shorefix_config::parse_file(camera_toml, None)
+        .map_err(|e| LutError::Camera(format!("{ATTR_CAMERA}: {e}")))?;
+    let camera =
+        Camera::new(&parsed.config).map_err(|e| LutError::Camera(format!("{ATTR_CAMERA}: {e}")))?;
+    let fo = camera.frame_origin();
+    if !((origin.lat_deg - fo.lat_deg).abs() <= ORIGIN_TOL_DEG
+        && (origin.lon_deg - fo.lon_deg).abs() <= ORIGIN_TOL_DEG
+        && (origin.h_m - fo.h_m).abs() <= ORIGIN_TOL_M)
+    {
+        return Err(LutError::Attribute(format!(
+            "{ATTR_ORIGIN}: ({}, {}, {}) is not the frame origin of the camera in the camera text ({}, {}, {})",
+            origin.lat_deg, origin.lon_deg, origin.h_m, fo.lat_deg, fo.lon_deg, fo.h_m
+        )));
+    }
+    write_exr_camera(path, channels, &camera, camera_toml, compression, progress)
+}
+
+/// [`write_exr_with_progress`] of the map of `camera` (the camera the
+/// channels were made with; its configuration becomes `shorefix.resolved`,
+/// its frame origin `shorefix.origin`), `camera_toml` the camera file's
+/// text it was loaded from (`shorefix.camera`).
+pub fn write_exr_camera(
+    path: &Path,
+    channels: &Channels,
+    camera: &Camera,
+    camera_toml: &str,
+    compression: MapCompression,
+    progress: &mut dyn FnMut(f64),
+) -> Result<(), LutError> {
+    channels.check_sizes()?;
+    let (cw, ch) = (camera.lens().width, camera.lens().height);
+    if (channels.width, channels.height) != (cw, ch) {
+        return Err(LutError::Size(format!(
+            "the channels are {}x{} pixels, the camera's image {cw}x{ch}",
+            channels.width, channels.height
+        )));
+    }
+    write_exr_codec(
+        path,
+        channels,
+        camera,
+        camera_toml,
+        compression,
+        ZipCodec::Hand,
+        progress,
+    )
+}
+
+/// [`write_exr_camera`] with ZIP blocks made by `codec` (a measurement
+/// hook: `examples/zip_codecs.rs`).
+#[doc(hidden)]
+pub fn write_exr_codec(
+    path: &Path,
+    channels: &Channels,
+    camera: &Camera,
+    camera_toml: &str,
+    compression: MapCompression,
+    codec: ZipCodec,
+    progress: &mut dyn FnMut(f64),
+) -> Result<(), LutError> {
+    let attributes = base_attributes(
+        camera_toml,
+        &resolved_text(camera, camera_toml)?,
+        camera.frame_origin(),
+    );
     write_atomic(path, |w| {
-        encode(w, channels, camera_toml, origin, compression, progress)
+        encode(w, channels, attributes, compression, codec, progress)
             .map_err(|e| LutError::Io(format!("{}: {}", path.display(), exr_message(&e))))
     })
+}
+
+/// `shorefix.resolved` of `camera`, checked to read back to its very
+/// configuration.
+fn resolved_text(camera: &Camera, camera_toml: &str) -> Result<String, LutError> {
+    let bad = |m: String| LutError::Attribute(format!("{ATTR_RESOLVED}: {m}"));
+    let text = ResolvedCamera::from_camera(camera, camera_toml)
+        .to_text()
+        .map_err(bad)?;
+    let back = ResolvedCamera::parse(&text).map_err(bad)?;
+    if back.config != *camera.config() {
+        return Err(bad("does not read back to the camera's numbers".into()));
+    }
+    Ok(text)
 }
 
 /// Writes a layered map: one part per water level in `levels` (strictly
@@ -125,9 +212,18 @@ pub fn write_exr_levels(
         .collect::<Result<Vec<_>, _>>()?;
     let (width, height) = (camera.lens().width, camera.lens().height);
     let mut channels = Channels::new(width, height)?;
-    let headers = level_headers(camera_toml, levels, &cameras, width, height, compression);
+    let resolved = resolved_text(camera, camera_toml)?;
+    let headers = level_headers(
+        camera_toml,
+        &resolved,
+        levels,
+        &cameras,
+        width,
+        height,
+        compression,
+    );
     let encoders: Vec<Box<BlockEncoder>> = (0..levels.len())
-        .map(|k| block_encoder(compression, &headers, k))
+        .map(|k| block_encoder(compression, &headers, k, ZipCodec::Hand))
         .collect();
     let lines = lines_per_block(compression);
     let mut failed: Option<LutError> = None;
@@ -203,9 +299,13 @@ pub fn write_cpu_exr(
         height,
         compression,
         false,
-        vec![base_attributes(camera_toml, camera.frame_origin())],
+        vec![base_attributes(
+            camera_toml,
+            &resolved_text(camera, camera_toml)?,
+            camera.frame_origin(),
+        )],
     );
-    let encoder = block_encoder(compression, &headers, 0);
+    let encoder = block_encoder(compression, &headers, 0, ZipCodec::Hand);
     // The planes in the file's channel order (OpenEXR sorts names bytewise).
     let mut order: [usize; 7] = [0, 1, 2, 3, 4, 5, 6];
     order.sort_by_key(|&k| Channel::ALL[k].name());
@@ -315,9 +415,9 @@ pub(crate) fn write_atomic(
 fn encode<W: Write + Seek>(
     mut w: W,
     channels: &Channels,
-    camera_toml: &str,
-    origin: Geodetic,
+    attributes: LayerAttributes,
     compression: MapCompression,
+    codec: ZipCodec,
     progress: &mut dyn FnMut(f64),
 ) -> Result<(), exr::error::Error> {
     let headers = map_headers(
@@ -325,9 +425,9 @@ fn encode<W: Write + Seek>(
         channels.height,
         compression,
         channels.sigma.is_some(),
-        vec![base_attributes(camera_toml, origin)],
+        vec![attributes],
     );
-    let encoder = block_encoder(compression, &headers, 0);
+    let encoder = block_encoder(compression, &headers, 0, codec);
     let lines = lines_per_block(compression);
     let mut crc = 0;
     let mut marking = Marking::new(&mut w, 1);
@@ -403,12 +503,17 @@ mod tests {
                     left: good.len() / 4,
                 };
                 wrote = 1;
+                let attributes = base_attributes(
+                    TOML,
+                    &resolved_text(&camera, TOML).expect("resolved"),
+                    camera.frame_origin(),
+                );
                 encode(
                     fail,
                     &ch,
-                    TOML,
-                    camera.frame_origin(),
+                    attributes,
                     compression,
+                    ZipCodec::Hand,
                     &mut |_| {},
                 )
                 .map_err(|e| LutError::Io(exr_message(&e)))

@@ -13,6 +13,44 @@ const ZLIB_SLACK_PER_RUN: usize = 16;
 /// ([`worth_deflating`]).
 const REPEATS_TO_DEFLATE: usize = 8;
 
+/// Which encoder makes a map's ZIP and ZIPS blocks (a measurement hook:
+/// the writers use [`ZipCodec::Hand`]).
+#[doc(hidden)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ZipCodec {
+    /// [`zip_block`]: the predictor, then zlib-rs, row segments deflated at
+    /// level 1 or stored.
+    Hand,
+    /// The predictor, then libdeflate at level [`LIBDEFLATE_LEVEL`] over the whole block.
+    Libdeflate,
+    /// exr's own ZIP compressor.
+    Exr,
+}
+
+/// libdeflate's level for [`ZipCodec::Libdeflate`].
+pub(crate) const LIBDEFLATE_LEVEL: i32 = 1;
+
+/// One ZIP block as [`zip_block`] makes it, deflated whole by libdeflate.
+pub(crate) fn libdeflate_block(
+    planes: &[&[f32]],
+    w: usize,
+    rows: std::ops::Range<usize>,
+) -> Result<Vec<u8>, exr::error::Error> {
+    let (t, _) = predicted(planes, w, rows.clone())?;
+    let err =
+        |e: &dyn std::fmt::Debug| exr::error::Error::Invalid(format!("libdeflate: {e:?}").into());
+    let level = libdeflater::CompressionLvl::new(LIBDEFLATE_LEVEL).map_err(|e| err(&e))?;
+    let mut c = libdeflater::Compressor::new(level);
+    let mut out = vec![0u8; c.zlib_compress_bound(t.len())];
+    let len = c.zlib_compress(&t, &mut out).map_err(|e| err(&e))?;
+    if len < t.len() {
+        out.truncate(len);
+        Ok(out)
+    } else {
+        raw_rows(planes, w, rows, true)
+    }
+}
+
 /// One OpenEXR ZIP block (rows `rows`): per row, per channel in file order,
 /// the little-endian samples; then OpenEXR's predictor (bytes split into
 /// even/odd halves, then byte deltas + 128) and zlib. Stored raw when
@@ -27,6 +65,70 @@ pub(crate) fn zip_block(
     w: usize,
     rows: std::ops::Range<usize>,
 ) -> Result<Vec<u8>, exr::error::Error> {
+    let (t, deflate) = predicted(planes, w, rows.clone())?;
+    let n = t.len();
+    let zlib_error =
+        |e: &dyn std::fmt::Debug| exr::error::Error::Invalid(format!("zlib: {e:?}").into());
+    let segment = 2 * w;
+    let runs = 1 + deflate.windows(2).filter(|p| p[0] != p[1]).count();
+    let mut out = vec![0u8; zlib_rs::compress_bound(n) + ZLIB_SLACK_PER_RUN * runs];
+    let level = |d: bool| if d { ZIP_LEVEL } else { 0 };
+    let mut z = zlib_rs::Deflate::new(level(deflate.first() == Some(&true)), true, 15);
+    let mut current = deflate.first().copied();
+    let mut k = 0;
+    loop {
+        let d = deflate.get(k).copied();
+        let end = deflate
+            .iter()
+            .skip(k)
+            .position(|&x| Some(x) != d)
+            .map_or(deflate.len(), |m| k + m);
+        if d != current {
+            z.set_level(level(d == Some(true)))
+                .map_err(|e| zlib_error(&e))?;
+            current = d;
+        }
+        let last = end >= deflate.len();
+        let input = t
+            .get(k * segment..if last { n } else { end * segment })
+            .ok_or_else(|| zlib_error(&"segment"))?;
+        let used = usize::try_from(z.total_out()).map_err(|e| zlib_error(&e))?;
+        let rest = out
+            .get_mut(used..)
+            .ok_or_else(|| zlib_error(&"output buffer"))?;
+        let flush = if last {
+            zlib_rs::DeflateFlush::Finish
+        } else {
+            zlib_rs::DeflateFlush::Block
+        };
+        let status = z.compress(input, rest, flush).map_err(|e| zlib_error(&e))?;
+        if last {
+            if status != zlib_rs::Status::StreamEnd {
+                return Err(zlib_error(&status));
+            }
+            break;
+        }
+        k = end;
+    }
+    let len = usize::try_from(z.total_out()).map_err(|e| zlib_error(&e))?;
+    if len < n {
+        out.truncate(len);
+        Ok(out)
+    } else {
+        // Incompressible: OpenEXR stores the raw samples.
+        raw_rows(planes, w, rows, true)
+    }
+}
+
+/// OpenEXR's ZIP predictor over rows `rows` of the planes (file order): the
+/// block's little-endian samples split into even and odd bytes, then byte
+/// deltas + 128; and per segment of it (one row of one channel in one half,
+/// in stream order) whether [`worth_deflating`] says to deflate it.
+pub(crate) fn predicted(
+    planes: &[&[f32]],
+    w: usize,
+    rows: std::ops::Range<usize>,
+) -> Result<(Vec<u8>, Vec<bool>), exr::error::Error> {
     let n = rows.len() * w * 4 * planes.len();
     // The predictor's first half holds the even bytes of the little-endian
     // stream, the second the odd ones. A row's run of samples starts at a
@@ -88,57 +190,7 @@ pub(crate) fn zip_block(
             }
         }
     }
-    let zlib_error =
-        |e: &dyn std::fmt::Debug| exr::error::Error::Invalid(format!("zlib: {e:?}").into());
-    let segment = 2 * w;
-    let runs = 1 + deflate.windows(2).filter(|p| p[0] != p[1]).count();
-    let mut out = vec![0u8; zlib_rs::compress_bound(n) + ZLIB_SLACK_PER_RUN * runs];
-    let level = |d: bool| if d { ZIP_LEVEL } else { 0 };
-    let mut z = zlib_rs::Deflate::new(level(deflate.first() == Some(&true)), true, 15);
-    let mut current = deflate.first().copied();
-    let mut k = 0;
-    loop {
-        let d = deflate.get(k).copied();
-        let end = deflate
-            .iter()
-            .skip(k)
-            .position(|&x| Some(x) != d)
-            .map_or(deflate.len(), |m| k + m);
-        if d != current {
-            z.set_level(level(d == Some(true)))
-                .map_err(|e| zlib_error(&e))?;
-            current = d;
-        }
-        let last = end >= deflate.len();
-        let input = t
-            .get(k * segment..if last { n } else { end * segment })
-            .ok_or_else(|| zlib_error(&"segment"))?;
-        let used = usize::try_from(z.total_out()).map_err(|e| zlib_error(&e))?;
-        let rest = out
-            .get_mut(used..)
-            .ok_or_else(|| zlib_error(&"output buffer"))?;
-        let flush = if last {
-            zlib_rs::DeflateFlush::Finish
-        } else {
-            zlib_rs::DeflateFlush::Block
-        };
-        let status = z.compress(input, rest, flush).map_err(|e| zlib_error(&e))?;
-        if last {
-            if status != zlib_rs::Status::StreamEnd {
-                return Err(zlib_error(&status));
-            }
-            break;
-        }
-        k = end;
-    }
-    let len = usize::try_from(z.total_out()).map_err(|e| zlib_error(&e))?;
-    if len < n {
-        out.truncate(len);
-        Ok(out)
-    } else {
-        // Incompressible: OpenEXR stores the raw samples.
-        raw_rows(planes, w, rows, true)
-    }
+    Ok((t, deflate))
 }
 
 /// OpenEXR's predictor over one run of bytes: `out[i] = bytes[i] −
