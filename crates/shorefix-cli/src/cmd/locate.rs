@@ -21,7 +21,7 @@ pub struct Args {
 
 /// Runs `locate`.
 pub fn run(args: Args) -> Result<(), CliError> {
-    if args.pixels.len() % 2 != 0 {
+    if !args.pixels.len().is_multiple_of(2) {
         return Err(CliError(format!(
             "U V: pixel coordinates come in pairs, got {} numbers",
             args.pixels.len()
