@@ -12,9 +12,8 @@ use std::time::Duration;
 
 use assert_cmd::Command;
 
-const TOML: &str = "[camera]\nwidth = 64\nheight = 36\nfx = 73.4\nfy = 73.1\ncx = 31.7\ncy = 17.6\n\
-distortion = [-0.1, 0.02]\n\
-[pose]\ncamera = { lat = 54.5330, lon = 18.5630, h = 73.0 }\ntarget = { lat = 54.5420, lon = 18.5900, h = 31.4 }\n";
+/// The Gdynia test camera, 64 × 36 (tests/data/cameras/).
+const TOML: &str = include_str!("../../../tests/data/cameras/gdynia-64x36.toml");
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")

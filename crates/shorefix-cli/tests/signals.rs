@@ -14,8 +14,8 @@ const BIG: &str = "[camera]\nwidth = 1280\nheight = 720\nfx = 1466.7\nfy = 1466.
 distortion = [-0.12, 0.03, 0.0, 0.0, 0.0]\n\
 [pose]\ncamera = { lat = 54.5330, lon = 18.5630, h = 73.0 }\ntarget = { lat = 54.5420, lon = 18.5900, h = 31.4 }\n";
 /// A map made in well under a second.
-const SMALL: &str = "[camera]\nwidth = 64\nheight = 36\nfx = 73.4\nfy = 73.1\ncx = 31.7\ncy = 17.6\n\
-[pose]\ncamera = { lat = 54.5330, lon = 18.5630, h = 73.0 }\ntarget = { lat = 54.5420, lon = 18.5900, h = 31.4 }\n";
+/// The Gdynia test camera, 64 × 36 (tests/data/cameras/).
+const SMALL: &str = include_str!("../../../tests/data/cameras/gdynia-64x36.toml");
 
 fn setup() -> (tempfile::TempDir, PathBuf) {
     let dir = tempfile::tempdir().expect("tempdir");
