@@ -575,74 +575,91 @@ pub fn step_of(name: &str) -> f64 {
     }
 }
 
+/// A parameter vector; entries at and past the layout's n are unused (0).
 type Vector = [f64; MAX_PARAMS];
+/// A parameter matrix; only the leading n × n block is used.
 type Matrix = [[f64; MAX_PARAMS]; MAX_PARAMS];
 
-fn get(v: &Vector, i: usize) -> f64 {
-    v.get(i).copied().unwrap_or(0.0)
-}
-fn set(v: &mut Vector, i: usize, x: f64) {
-    if let Some(e) = v.get_mut(i) {
-        *e = x;
-    }
-}
-fn mget(m: &Matrix, i: usize, j: usize) -> f64 {
-    m.get(i).and_then(|r| r.get(j)).copied().unwrap_or(0.0)
-}
-fn mset(m: &mut Matrix, i: usize, j: usize, x: f64) {
-    if let Some(e) = m.get_mut(i).and_then(|r| r.get_mut(j)) {
-        *e = x;
-    }
-}
+// The linear algebra below indexes its fixed MAX_PARAMS arrays with loop
+// counters below n, and n is first clamped to MAX_PARAMS (it never exceeds
+// it: `Layout::new` gives at most 3 + 5): every index is in bounds by
+// construction, so `clippy::indexing_slicing` is allowed on those functions.
 
 /// Cholesky A = L Lᵀ of the leading n × n block; `Err(j)` when pivot j is not
 /// above `tol` times A_jj (A not positive definite to that tolerance).
+#[allow(clippy::indexing_slicing)] // indices < n ≤ MAX_PARAMS, see above
 fn cholesky(a: &Matrix, n: usize, tol: f64) -> Result<Matrix, usize> {
+    let n = n.min(MAX_PARAMS);
     let mut l = [[0.0; MAX_PARAMS]; MAX_PARAMS];
     for j in 0..n {
-        let mut s = mget(a, j, j);
-        for k in 0..j {
-            s -= mget(&l, j, k) * mget(&l, j, k);
+        let mut s = a[j][j];
+        for x in &l[j][..j] {
+            s -= x * x;
         }
-        if !(s > tol * mget(a, j, j)) {
+        if !(s > tol * a[j][j]) {
             return Err(j);
         }
         let d = sqrt(s);
-        mset(&mut l, j, j, d);
+        l[j][j] = d;
         for i in j + 1..n {
-            let mut s = mget(a, i, j);
-            for k in 0..j {
-                s -= mget(&l, i, k) * mget(&l, j, k);
+            let mut s = a[i][j];
+            for (x, y) in l[i][..j].iter().zip(&l[j][..j]) {
+                s -= x * y;
             }
-            mset(&mut l, i, j, s / d);
+            l[i][j] = s / d;
         }
     }
     Ok(l)
 }
 
 /// Solves L Lᵀ x = b (n × n).
+#[allow(clippy::indexing_slicing)] // indices < n ≤ MAX_PARAMS, see above
 fn cholesky_solve(l: &Matrix, n: usize, b: &Vector) -> Vector {
+    let n = n.min(MAX_PARAMS);
     let mut y = [0.0; MAX_PARAMS];
     for i in 0..n {
-        let mut s = get(b, i);
+        let mut s = b[i];
         for k in 0..i {
-            s -= mget(l, i, k) * get(&y, k);
+            s -= l[i][k] * y[k];
         }
-        set(&mut y, i, s / mget(l, i, i));
+        y[i] = s / l[i][i];
     }
     let mut x = [0.0; MAX_PARAMS];
     for i in (0..n).rev() {
-        let mut s = get(&y, i);
+        let mut s = y[i];
         for k in i + 1..n {
-            s -= mget(l, k, i) * get(&x, k);
+            s -= l[k][i] * x[k];
         }
-        set(&mut x, i, s / mget(l, i, i));
+        x[i] = s / l[i][i];
     }
     x
 }
 
+/// D A D with D = diag(1/√A_kk) (unit diagonal), and D's diagonal; `None`
+/// if a diagonal entry is not positive (a parameter that moves no residual).
+#[allow(clippy::indexing_slicing)] // indices < n ≤ MAX_PARAMS, see above
+fn unit_diagonal(a: &Matrix, n: usize) -> Option<(Matrix, Vector)> {
+    let n = n.min(MAX_PARAMS);
+    let mut d = [0.0; MAX_PARAMS];
+    for k in 0..n {
+        let akk = a[k][k];
+        if !(akk > 0.0 && akk.is_finite()) {
+            return None;
+        }
+        d[k] = 1.0 / sqrt(akk);
+    }
+    let mut s = [[0.0; MAX_PARAMS]; MAX_PARAMS];
+    for i in 0..n {
+        for j in 0..n {
+            s[i][j] = a[i][j] * d[i] * d[j];
+        }
+    }
+    Some((s, d))
+}
+
 /// What stays fixed while the parameters move.
 struct Problem<'a> {
+    /// The start configuration, its surface height explicit.
     start: CameraConfig,
     layout: Layout,
     /// Start camera position and its radii (for east/north offsets).
@@ -655,8 +672,86 @@ struct Problem<'a> {
     default_sigma: f64,
 }
 
-impl Problem<'_> {
+/// Where Levenberg–Marquardt stopped: the parameters, the normal matrix
+/// JᵀWJ and χ² there, and the iterations used.
+struct Fit {
+    p: Vector,
+    a: Matrix,
+    chi2: f64,
+    iterations: usize,
+}
+
+/// The undamped system of one iteration, on the unit-diagonal scale
+/// ([`unit_diagonal`]).
+struct GaussNewton {
+    /// D A D.
+    scaled: Matrix,
+    /// D's diagonal: 1/√A_kk.
+    scale: Vector,
+    /// −D g.
+    gs: Vector,
+    /// The Gauss–Newton step in units of each parameter's own scale.
+    step: Vector,
+}
+
+impl<'a> Problem<'a> {
+    /// The problem of calibrating `config` (valid: `start_cam` is its camera)
+    /// from `points` and `horizon` with the `layout`'s parameters. The
+    /// surface height is made explicit (the start camera's), so every trial
+    /// camera, with its explicit pose, keeps the start's sea.
+    fn new(
+        config: &CameraConfig,
+        start_cam: &Camera,
+        layout: Layout,
+        points: &'a [ControlPoint],
+        horizon: &'a [HorizonPoint],
+        default_sigma: f64,
+    ) -> Self {
+        let origin = config.pose.camera;
+        let (m_radius, n_radius) = radii(start_cam.ellipsoid(), rad(origin.lat_deg));
+        let mut start = *config;
+        start.surface = SurfaceConfig {
+            height_m: Some(start_cam.surface_height()),
+            ..config.surface
+        };
+        Self {
+            start,
+            layout,
+            origin,
+            m_radius,
+            n_radius,
+            fy_over_fx: config.lens.fy / config.lens.fx,
+            points,
+            horizon,
+            default_sigma,
+        }
+    }
+
+    /// The start's parameter vector: the start camera's explicit angles
+    /// ([`explicit_angles`]), and where freed its height, fx and k1 (east and
+    /// north offsets start at 0).
+    #[allow(clippy::indexing_slicing)] // layout indices < n ≤ MAX_PARAMS (`Layout::new`)
+    fn start_parameters(&self, start_cam: &Camera) -> Vector {
+        let l = &self.layout;
+        let angles = explicit_angles(start_cam);
+        let mut p = [0.0; MAX_PARAMS];
+        p[0] = angles.yaw_deg;
+        p[1] = angles.pitch_deg;
+        p[2] = angles.roll_deg;
+        if let Some(i) = l.height {
+            p[i] = self.origin.h_m;
+        }
+        if let Some(i) = l.fx {
+            p[i] = self.start.lens.fx;
+        }
+        if let Some(i) = l.k1 {
+            p[i] = self.start.lens.distortion.0[0];
+        }
+        p
+    }
+
     /// The configuration for parameter vector p.
+    #[allow(clippy::indexing_slicing)] // layout indices < n ≤ MAX_PARAMS (`Layout::new`)
     fn config(&self, p: &Vector) -> CameraConfig {
         let mut c = self.start;
         let l = &self.layout;
@@ -666,26 +761,26 @@ impl Problem<'_> {
             // Offsets along the start camera's east and north, as arcs on the
             // meridian (radius M + h) and the prime vertical (N + h).
             let h = o.h_m;
-            cam.lat_deg = o.lat_deg + deg(get(p, inn) / (self.m_radius + h));
-            cam.lon_deg = o.lon_deg + deg(get(p, ie) / ((self.n_radius + h) * cos(rad(o.lat_deg))));
+            cam.lat_deg = o.lat_deg + deg(p[inn] / (self.m_radius + h));
+            cam.lon_deg = o.lon_deg + deg(p[ie] / ((self.n_radius + h) * cos(rad(o.lat_deg))));
         }
         if let Some(ih) = l.height {
-            cam.h_m = get(p, ih);
+            cam.h_m = p[ih];
         }
         c.pose = Pose {
             camera: cam,
             attitude: Attitude::Explicit {
-                yaw_deg: get(p, 0),
-                pitch_deg: get(p, 1),
-                roll_deg: get(p, 2),
+                yaw_deg: p[0],
+                pitch_deg: p[1],
+                roll_deg: p[2],
             },
         };
         if let Some(i) = l.fx {
-            c.lens.fx = get(p, i);
-            c.lens.fy = get(p, i) * self.fy_over_fx;
+            c.lens.fx = p[i];
+            c.lens.fy = p[i] * self.fy_over_fx;
         }
         if let Some(i) = l.k1 {
-            c.lens.distortion.0[0] = get(p, i);
+            c.lens.distortion.0[0] = p[i];
         }
         c
     }
@@ -696,6 +791,16 @@ impl Problem<'_> {
 
     fn sigma(&self, s: Option<f64>) -> f64 {
         s.unwrap_or(self.default_sigma)
+    }
+
+    /// Fails with [`CalibrateError::PointNotVisible`] for the first point
+    /// (control points first) that has no image in the camera of `p`.
+    fn check_visible(&self, p: &Vector) -> Result<(), CalibrateError> {
+        let cam = self.camera(p).ok_or(CalibrateError::NoConvergence)?;
+        match (0..self.count()).find(|&i| self.weighted(&cam, i).is_none()) {
+            Some(index) => Err(CalibrateError::PointNotVisible { index }),
+            None => Ok(()),
+        }
     }
 
     /// Weighted residuals of point i (control points first): two for a control
@@ -743,20 +848,21 @@ impl Problem<'_> {
     }
 
     /// Normal equations A = JᵀWJ and g = JᵀWr at p, by central differences.
+    #[allow(clippy::indexing_slicing)] // indices < n ≤ MAX_PARAMS, see above
     fn normal_equations(&self, p: &Vector) -> Option<(Matrix, Vector, f64)> {
-        let n = self.layout.n;
+        let n = self.layout.n.min(MAX_PARAMS);
         let base = self.camera(p)?;
         let mut plus = [base; MAX_PARAMS];
         let mut minus = [base; MAX_PARAMS];
         let mut steps = [0.0; MAX_PARAMS];
         for k in 0..n {
             let h = step_of(self.layout.name(k));
-            set(&mut steps, k, h);
+            steps[k] = h;
             let mut q = *p;
-            set(&mut q, k, get(p, k) + h);
-            *plus.get_mut(k)? = self.camera(&q)?;
-            set(&mut q, k, get(p, k) - h);
-            *minus.get_mut(k)? = self.camera(&q)?;
+            q[k] = p[k] + h;
+            plus[k] = self.camera(&q)?;
+            q[k] = p[k] - h;
+            minus[k] = self.camera(&q)?;
         }
         let mut a = [[0.0; MAX_PARAMS]; MAX_PARAMS];
         let mut g = [0.0; MAX_PARAMS];
@@ -766,25 +872,255 @@ impl Problem<'_> {
             chi2 += r[0] * r[0] + r[1] * r[1];
             let mut j = [[0.0; MAX_PARAMS]; 2];
             for k in 0..n {
-                let rp = self.weighted(plus.get(k)?, i)?;
-                let rm = self.weighted(minus.get(k)?, i)?;
-                let h2 = 2.0 * get(&steps, k);
+                let rp = self.weighted(&plus[k], i)?;
+                let rm = self.weighted(&minus[k], i)?;
+                let h2 = 2.0 * steps[k];
                 for (row, (a_, b_)) in j.iter_mut().zip(rp.iter().zip(rm.iter())) {
-                    set(row, k, (a_ - b_) / h2);
+                    row[k] = (a_ - b_) / h2;
                 }
             }
             for (row, ri) in j.iter().zip(r.iter()) {
                 for k in 0..n {
-                    let gk = get(&g, k) + get(row, k) * ri;
-                    set(&mut g, k, gk);
+                    g[k] += row[k] * ri;
                     for l in 0..n {
-                        let akl = mget(&a, k, l) + get(row, k) * get(row, l);
-                        mset(&mut a, k, l, akl);
+                        a[k][l] += row[k] * row[l];
                     }
                 }
             }
         }
         Some((a, g, chi2))
+    }
+
+    /// The undamped (Gauss–Newton) system at normal matrix `a` and gradient
+    /// `g`, on the unit-diagonal scale: [`CalibrateError::Degenerate`] when
+    /// a pivot falls below [`DEGENERATE_PIVOT`] (the rank check).
+    #[allow(clippy::indexing_slicing)] // indices < n ≤ MAX_PARAMS, see above
+    fn gauss_newton(&self, a: &Matrix, g: &Vector) -> Result<GaussNewton, CalibrateError> {
+        let n = self.layout.n.min(MAX_PARAMS);
+        let (scaled, scale, l) = self.unit_factor(a)?;
+        let mut gs = [0.0; MAX_PARAMS];
+        for k in 0..n {
+            gs[k] = -g[k] * scale[k];
+        }
+        let step = cholesky_solve(&l, n, &gs);
+        Ok(GaussNewton {
+            scaled,
+            scale,
+            gs,
+            step,
+        })
+    }
+
+    /// D A D ([`unit_diagonal`]), D's diagonal and the Cholesky factor of
+    /// D A D to [`DEGENERATE_PIVOT`]; [`CalibrateError::Degenerate`] naming
+    /// the parameter whose pivot is lost (the first one for a zero diagonal).
+    fn unit_factor(&self, a: &Matrix) -> Result<(Matrix, Vector, Matrix), CalibrateError> {
+        let n = self.layout.n;
+        let (scaled, scale) = unit_diagonal(a, n).ok_or(CalibrateError::Degenerate {
+            parameter: self.layout.name(0),
+        })?;
+        let l = cholesky(&scaled, n, DEGENERATE_PIVOT).map_err(|j| CalibrateError::Degenerate {
+            parameter: self.layout.name(j),
+        })?;
+        Ok((scaled, scale, l))
+    }
+
+    /// Marquardt's damped steps from `p` (damping λ·diag on the unit-diagonal
+    /// system, λ from `*lambda` raised tenfold up to [`LAMBDA_MAX`]) until one
+    /// lowers χ² below `chi2`: its parameters, with `*lambda` lowered tenfold
+    /// (at least 1e-12); `None` if none does.
+    #[allow(clippy::indexing_slicing)] // indices < n ≤ MAX_PARAMS, see above
+    fn damped_step(
+        &self,
+        p: &Vector,
+        gn: &GaussNewton,
+        chi2: f64,
+        lambda: &mut f64,
+    ) -> Option<Vector> {
+        let n = self.layout.n.min(MAX_PARAMS);
+        while *lambda <= LAMBDA_MAX {
+            let mut damped = gn.scaled;
+            for (k, row) in damped.iter_mut().enumerate().take(n) {
+                row[k] = gn.scaled[k][k] * (1.0 + *lambda);
+            }
+            let Ok(ld) = cholesky(&damped, n, 0.0) else {
+                *lambda *= 10.0;
+                continue;
+            };
+            let step = cholesky_solve(&ld, n, &gn.gs);
+            let mut q = *p;
+            for k in 0..n {
+                q[k] = p[k] + step[k] * gn.scale[k];
+            }
+            match self.chi2(&q) {
+                Some(c) if c < chi2 => {
+                    *lambda = (*lambda * 0.1).max(1e-12);
+                    return Some(q);
+                }
+                _ => *lambda *= 10.0,
+            }
+        }
+        None
+    }
+
+    /// Levenberg–Marquardt from `p`: converged when the Gauss–Newton step is
+    /// below [`STEP_TOL`] in every parameter, or when no damped step lowers
+    /// χ² and it is below [`STALL_TOL`]; [`CalibrateError::NoConvergence`]
+    /// when stuck or after `max_iterations`.
+    fn levenberg_marquardt(
+        &self,
+        mut p: Vector,
+        max_iterations: usize,
+    ) -> Result<Fit, CalibrateError> {
+        let n = self.layout.n.min(MAX_PARAMS);
+        let (mut a, mut g, mut chi2) = self
+            .normal_equations(&p)
+            .ok_or(CalibrateError::NoConvergence)?;
+        let mut lambda = 1e-3;
+        let mut iterations = 0;
+        while iterations < max_iterations {
+            iterations += 1;
+            // Rank and convergence from the undamped (Gauss–Newton) system.
+            let gn = self.gauss_newton(&a, &g)?;
+            let below = |tol: f64| gn.step.iter().take(n).all(|s| abs(*s) < tol);
+            if below(STEP_TOL) {
+                return Ok(Fit {
+                    p,
+                    a,
+                    chi2,
+                    iterations,
+                });
+            }
+            match self.damped_step(&p, &gn, chi2, &mut lambda) {
+                Some(q) => p = q,
+                // No damped step lowers χ²: at the minimum to rounding if the
+                // Gauss–Newton step is already tiny, otherwise stuck.
+                None if below(STALL_TOL) => {
+                    return Ok(Fit {
+                        p,
+                        a,
+                        chi2,
+                        iterations,
+                    })
+                }
+                None => return Err(CalibrateError::NoConvergence),
+            }
+            (a, g, chi2) = self
+                .normal_equations(&p)
+                .ok_or(CalibrateError::NoConvergence)?;
+        }
+        Err(CalibrateError::NoConvergence)
+    }
+
+    /// The parameters' covariance (JᵀWJ)⁻¹ at the fit, via the unit-diagonal
+    /// factor, C = D (LLᵀ)⁻¹ D, scaled by s₀² = χ²/(m − n) for
+    /// [`CovarianceScale::APosteriori`]; and s₀² (NaN when m = n).
+    #[allow(clippy::indexing_slicing)] // indices < n ≤ MAX_PARAMS, see above
+    fn covariance(
+        &self,
+        fit: &Fit,
+        m: usize,
+        scale_by: CovarianceScale,
+    ) -> Result<(Matrix, f64), CalibrateError> {
+        let n = self.layout.n.min(MAX_PARAMS);
+        let (_, scale, l) = self.unit_factor(&fit.a)?;
+        let dof = m - n;
+        let s02 = if dof > 0 {
+            fit.chi2 / dof as f64
+        } else {
+            f64::NAN
+        };
+        let factor = match scale_by {
+            CovarianceScale::APosteriori => s02,
+            CovarianceScale::Given => 1.0,
+        };
+        let mut cov = [[0.0; MAX_PARAMS]; MAX_PARAMS];
+        for j in 0..n {
+            let mut e = [0.0; MAX_PARAMS];
+            e[j] = 1.0;
+            let col = cholesky_solve(&l, n, &e);
+            for i in 0..n {
+                cov[i][j] = col[i] * scale[i] * scale[j] * factor;
+            }
+        }
+        Ok((cov, s02))
+    }
+
+    /// Writes each point's residual in camera `cam` into `residuals` (one
+    /// per point, control points first; the metres only for control points
+    /// whose pixels both see water); returns Σ px².
+    fn write_residuals(
+        &self,
+        cam: &Camera,
+        residuals: &mut [Residual],
+    ) -> Result<f64, CalibrateError> {
+        let mut sum2 = 0.0;
+        for (i, out) in residuals.iter_mut().enumerate() {
+            let (du, dv, _) = self.raw(cam, i).ok_or(CalibrateError::NoConvergence)?;
+            let px = hypot(du, dv);
+            sum2 += px * px;
+            let metres = self.points.get(i).and_then(|cp| {
+                let a = cam.locate(cp.u, cp.v).ok()?;
+                let b = cam.locate(cp.u + du, cp.v + dv).ok()?;
+                Some(hypot(a.east_m - b.east_m, a.north_m - b.north_m))
+            });
+            *out = Residual {
+                du_px: du,
+                dv_px: dv,
+                px,
+                metres,
+            };
+        }
+        Ok(sum2)
+    }
+
+    /// The result: the fit's configuration with the explicit angles of its
+    /// camera `cam`, the σ from `cov`, the RMS from Σ px² `sum2`.
+    #[allow(clippy::indexing_slicing)] // layout indices < n ≤ MAX_PARAMS (`Layout::new`)
+    fn calibration(
+        &self,
+        cam: &Camera,
+        fit: &Fit,
+        (cov, s02): (Matrix, f64),
+        sum2: f64,
+        m: usize,
+    ) -> Calibration {
+        let layout = &self.layout;
+        let sd = |i: Option<usize>| i.map(|i| sqrt(cov[i][i]));
+        let angles = explicit_angles(cam);
+        let config = self.config(&fit.p);
+        Calibration {
+            config: CameraConfig {
+                pose: Pose {
+                    camera: config.pose.camera,
+                    attitude: Attitude::Explicit {
+                        yaw_deg: angles.yaw_deg,
+                        pitch_deg: angles.pitch_deg,
+                        roll_deg: angles.roll_deg,
+                    },
+                },
+                ..config
+            },
+            yaw_deg: angles.yaw_deg,
+            pitch_deg: angles.pitch_deg,
+            roll_deg: angles.roll_deg,
+            sigma: ParameterSigmas {
+                yaw_deg: sqrt(cov[0][0]),
+                pitch_deg: sqrt(cov[1][1]),
+                roll_deg: sqrt(cov[2][2]),
+                east_m: sd(layout.east),
+                north_m: sd(layout.north),
+                camera_h_m: sd(layout.height),
+                fx_px: sd(layout.fx),
+                k1: sd(layout.k1),
+            },
+            rms_px: sqrt(sum2 / self.count() as f64),
+            sigma0: sqrt(s02),
+            equations: m,
+            parameters: layout.n,
+            iterations: fit.iterations,
+            covariance: cov,
+        }
     }
 }
 
@@ -819,6 +1155,37 @@ pub fn calibrate(
     if scratch.len() < total {
         return Err(CalibrateError::ScratchLength { needed: total });
     }
+    check_points(points, horizon)?;
+    let layout = Layout::new(options.free);
+    let m = check_equations(&layout, points, horizon, options.covariance)?;
+    let ell = *start_cam.ellipsoid();
+    check_coincident(&ell, points, horizon, scratch)?;
+    check_collinear(&ell, points, horizon, options.free)?;
+
+    let problem = Problem::new(
+        config,
+        &start_cam,
+        layout,
+        points,
+        horizon,
+        options.default_sigma_px,
+    );
+    let p0 = problem.start_parameters(&start_cam);
+    problem.check_visible(&p0)?;
+    let fit = problem.levenberg_marquardt(p0, options.max_iterations)?;
+    let cov = problem.covariance(&fit, m, options.covariance)?;
+    let cam = problem
+        .camera(&fit.p)
+        .ok_or(CalibrateError::NoConvergence)?;
+    let sum2 = problem.write_residuals(&cam, residuals)?;
+    Ok(problem.calibration(&cam, &fit, cov, sum2, m))
+}
+
+/// Fails with [`CalibrateError::InvalidPoint`] for the first point (control
+/// points first) with a non-finite number, |lat| > 90 or a σ not a positive
+/// finite number, and with [`CalibrateError::NoControlPoint`] when there is
+/// no control point.
+fn check_points(points: &[ControlPoint], horizon: &[HorizonPoint]) -> Result<(), CalibrateError> {
     let sigma_ok = |s: Option<f64>| s.is_none_or(|s| s.is_finite() && s > 0.0);
     for (i, cp) in points.iter().enumerate() {
         let g = cp.point;
@@ -839,236 +1206,27 @@ pub fn calibrate(
     if points.is_empty() {
         return Err(CalibrateError::NoControlPoint);
     }
-    let layout = Layout::new(options.free);
-    let n = layout.n;
+    Ok(())
+}
+
+/// m, the residual equations (2 per control point, 1 per horizon point);
+/// [`CalibrateError::TooFewPoints`] below the layout's n (n + 1 for
+/// [`CovarianceScale::APosteriori`], which needs a degree of freedom).
+fn check_equations(
+    layout: &Layout,
+    points: &[ControlPoint],
+    horizon: &[HorizonPoint],
+    covariance: CovarianceScale,
+) -> Result<usize, CalibrateError> {
     let m = 2 * points.len() + horizon.len();
-    let needed = match options.covariance {
-        CovarianceScale::APosteriori => n + 1,
-        CovarianceScale::Given => n,
+    let needed = match covariance {
+        CovarianceScale::APosteriori => layout.n + 1,
+        CovarianceScale::Given => layout.n,
     };
     if m < needed {
         return Err(CalibrateError::TooFewPoints { needed, given: m });
     }
-    let ell = *start_cam.ellipsoid();
-    check_coincident(&ell, points, horizon, scratch)?;
-    check_collinear(&ell, points, horizon, options.free)?;
-
-    let origin = config.pose.camera;
-    let (m_radius, n_radius) = radii(&ell, rad(origin.lat_deg));
-    let mut start = *config;
-    start.surface = SurfaceConfig {
-        height_m: Some(start_cam.surface_height()),
-        ..config.surface
-    };
-    let problem = Problem {
-        start,
-        layout,
-        origin,
-        m_radius,
-        n_radius,
-        fy_over_fx: config.lens.fy / config.lens.fx,
-        points,
-        horizon,
-        default_sigma: options.default_sigma_px,
-    };
-    let angles = explicit_angles(&start_cam);
-    let mut p = [0.0; MAX_PARAMS];
-    set(&mut p, 0, angles.yaw_deg);
-    set(&mut p, 1, angles.pitch_deg);
-    set(&mut p, 2, angles.roll_deg);
-    if let Some(i) = layout.height {
-        set(&mut p, i, origin.h_m);
-    }
-    if let Some(i) = layout.fx {
-        set(&mut p, i, config.lens.fx);
-    }
-    if let Some(i) = layout.k1 {
-        set(&mut p, i, config.lens.distortion.0[0]);
-    }
-    // Every point must have an image from the start pose.
-    let cam0 = problem.camera(&p).ok_or(CalibrateError::NoConvergence)?;
-    for i in 0..total {
-        if problem.weighted(&cam0, i).is_none() {
-            return Err(CalibrateError::PointNotVisible { index: i });
-        }
-    }
-
-    let (mut a, mut g, mut chi2) = problem
-        .normal_equations(&p)
-        .ok_or(CalibrateError::NoConvergence)?;
-    let mut lambda = 1e-3;
-    let mut iterations = 0;
-    let mut converged = false;
-    while iterations < options.max_iterations {
-        iterations += 1;
-        let mut neg_g = [0.0; MAX_PARAMS];
-        for k in 0..n {
-            set(&mut neg_g, k, -get(&g, k));
-        }
-        // Rank and convergence from the undamped (Gauss–Newton) system.
-        let (scaled, scale) = unit_diagonal(&a, n).ok_or(CalibrateError::Degenerate {
-            parameter: layout.name(0),
-        })?;
-        let l = cholesky(&scaled, n, DEGENERATE_PIVOT).map_err(|j| CalibrateError::Degenerate {
-            parameter: layout.name(j),
-        })?;
-        let mut gs = [0.0; MAX_PARAMS];
-        for k in 0..n {
-            set(&mut gs, k, get(&neg_g, k) * get(&scale, k));
-        }
-        let gn = cholesky_solve(&l, n, &gs);
-        // gn is the Gauss–Newton step in units of each parameter's own scale.
-        if (0..n).all(|k| abs(get(&gn, k)) < STEP_TOL) {
-            converged = true;
-            break;
-        }
-        // Damped steps until one lowers χ².
-        let mut accepted = false;
-        while lambda <= LAMBDA_MAX {
-            let mut damped = scaled;
-            for k in 0..n {
-                mset(&mut damped, k, k, mget(&scaled, k, k) * (1.0 + lambda));
-            }
-            let Ok(ld) = cholesky(&damped, n, 0.0) else {
-                lambda *= 10.0;
-                continue;
-            };
-            let step = cholesky_solve(&ld, n, &gs);
-            let mut q = p;
-            for k in 0..n {
-                set(&mut q, k, get(&p, k) + get(&step, k) * get(&scale, k));
-            }
-            match problem.chi2(&q) {
-                Some(c) if c < chi2 => {
-                    p = q;
-                    lambda = (lambda * 0.1).max(1e-12);
-                    accepted = true;
-                    break;
-                }
-                _ => lambda *= 10.0,
-            }
-        }
-        if !accepted {
-            // No damped step lowers χ²: at the minimum to rounding if the
-            // Gauss–Newton step is already tiny, otherwise stuck.
-            if (0..n).all(|k| abs(get(&gn, k)) < STALL_TOL) {
-                converged = true;
-                break;
-            }
-            return Err(CalibrateError::NoConvergence);
-        }
-        let ne = problem
-            .normal_equations(&p)
-            .ok_or(CalibrateError::NoConvergence)?;
-        a = ne.0;
-        g = ne.1;
-        chi2 = ne.2;
-    }
-    if !converged {
-        return Err(CalibrateError::NoConvergence);
-    }
-
-    // Covariance (JᵀWJ)⁻¹, via the unit-diagonal factor: C = S (LLᵀ)⁻¹ S.
-    let (scaled, scale) = unit_diagonal(&a, n).ok_or(CalibrateError::Degenerate {
-        parameter: layout.name(0),
-    })?;
-    let l = cholesky(&scaled, n, DEGENERATE_PIVOT).map_err(|j| CalibrateError::Degenerate {
-        parameter: layout.name(j),
-    })?;
-    let dof = m - n;
-    let s02 = if dof > 0 { chi2 / dof as f64 } else { f64::NAN };
-    let factor = match options.covariance {
-        CovarianceScale::APosteriori => s02,
-        CovarianceScale::Given => 1.0,
-    };
-    let mut cov = [[0.0; MAX_PARAMS]; MAX_PARAMS];
-    for j in 0..n {
-        let mut e = [0.0; MAX_PARAMS];
-        set(&mut e, j, 1.0);
-        let col = cholesky_solve(&l, n, &e);
-        for i in 0..n {
-            mset(
-                &mut cov,
-                i,
-                j,
-                get(&col, i) * get(&scale, i) * get(&scale, j) * factor,
-            );
-        }
-    }
-    let sd = |i: Option<usize>| i.map(|i| sqrt(mget(&cov, i, i)));
-
-    let cam = problem.camera(&p).ok_or(CalibrateError::NoConvergence)?;
-    let mut sum2 = 0.0;
-    for (i, out) in residuals.iter_mut().enumerate() {
-        let (du, dv, _) = problem.raw(&cam, i).ok_or(CalibrateError::NoConvergence)?;
-        let px = hypot(du, dv);
-        sum2 += px * px;
-        let metres = points.get(i).and_then(|cp| {
-            let a = cam.locate(cp.u, cp.v).ok()?;
-            let b = cam.locate(cp.u + du, cp.v + dv).ok()?;
-            Some(hypot(a.east_m - b.east_m, a.north_m - b.north_m))
-        });
-        *out = Residual {
-            du_px: du,
-            dv_px: dv,
-            px,
-            metres,
-        };
-    }
-    let angles = explicit_angles(&cam);
-    let config = problem.config(&p);
-    Ok(Calibration {
-        config: CameraConfig {
-            pose: Pose {
-                camera: config.pose.camera,
-                attitude: Attitude::Explicit {
-                    yaw_deg: angles.yaw_deg,
-                    pitch_deg: angles.pitch_deg,
-                    roll_deg: angles.roll_deg,
-                },
-            },
-            ..config
-        },
-        yaw_deg: angles.yaw_deg,
-        pitch_deg: angles.pitch_deg,
-        roll_deg: angles.roll_deg,
-        sigma: ParameterSigmas {
-            yaw_deg: sqrt(mget(&cov, 0, 0)),
-            pitch_deg: sqrt(mget(&cov, 1, 1)),
-            roll_deg: sqrt(mget(&cov, 2, 2)),
-            east_m: sd(layout.east),
-            north_m: sd(layout.north),
-            camera_h_m: sd(layout.height),
-            fx_px: sd(layout.fx),
-            k1: sd(layout.k1),
-        },
-        rms_px: sqrt(sum2 / total as f64),
-        sigma0: sqrt(s02),
-        equations: m,
-        parameters: n,
-        iterations,
-        covariance: cov,
-    })
-}
-
-/// D A D with D = diag(1/√A_kk) (unit diagonal), and D's diagonal; `None`
-/// if a diagonal entry is not positive (a parameter that moves no residual).
-fn unit_diagonal(a: &Matrix, n: usize) -> Option<(Matrix, Vector)> {
-    let mut d = [0.0; MAX_PARAMS];
-    for k in 0..n {
-        let akk = mget(a, k, k);
-        if !(akk > 0.0 && akk.is_finite()) {
-            return None;
-        }
-        set(&mut d, k, 1.0 / sqrt(akk));
-    }
-    let mut s = [[0.0; MAX_PARAMS]; MAX_PARAMS];
-    for i in 0..n {
-        for j in 0..n {
-            mset(&mut s, i, j, mget(a, i, j) * get(&d, i) * get(&d, j));
-        }
-    }
-    Some((s, d))
+    Ok(m)
 }
 
 /// Fails with [`CalibrateError::CoincidentPoints`] if two control points lie
