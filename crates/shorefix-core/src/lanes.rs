@@ -220,8 +220,8 @@ type Mask = [bool; LANES];
 #[inline(always)]
 fn test(a: Lanes, f: impl Fn(f64) -> bool) -> Mask {
     let mut out = [false; LANES];
-    for (o, x) in out.iter_mut().zip(a.0) {
-        *o = f(x);
+    for (o, x) in out.iter_mut().zip(&a.0) {
+        *o = f(*x);
     }
     out
 }
@@ -230,8 +230,8 @@ fn test(a: Lanes, f: impl Fn(f64) -> bool) -> Mask {
 #[inline(always)]
 fn test2(a: Lanes, b: Lanes, f: impl Fn(f64, f64) -> bool) -> Mask {
     let mut out = [false; LANES];
-    for (o, (x, y)) in out.iter_mut().zip(a.0.into_iter().zip(b.0)) {
-        *o = f(x, y);
+    for (o, (x, y)) in out.iter_mut().zip(a.0.iter().zip(&b.0)) {
+        *o = f(*x, *y);
     }
     out
 }
@@ -239,8 +239,8 @@ fn test2(a: Lanes, b: Lanes, f: impl Fn(f64, f64) -> bool) -> Mask {
 #[inline(always)]
 fn and(a: Mask, b: Mask) -> Mask {
     let mut out = a;
-    for (o, y) in out.iter_mut().zip(b) {
-        *o &= y;
+    for (o, y) in out.iter_mut().zip(&b) {
+        *o &= *y;
     }
     out
 }
@@ -248,15 +248,19 @@ fn and(a: Mask, b: Mask) -> Mask {
 #[inline(always)]
 fn or(a: Mask, b: Mask) -> Mask {
     let mut out = a;
-    for (o, y) in out.iter_mut().zip(b) {
-        *o |= y;
+    for (o, y) in out.iter_mut().zip(&b) {
+        *o |= *y;
     }
     out
 }
 
 #[inline(always)]
 fn not(a: Mask) -> Mask {
-    a.map(|x| !x)
+    let mut out = a;
+    for o in out.iter_mut() {
+        *o = !*o;
+    }
+    out
 }
 
 /// What became of a lane.
@@ -283,8 +287,8 @@ fn open(state: &[Lane; LANES]) -> Mask {
 /// The open lanes where `mask` holds become `to`.
 #[inline(always)]
 fn mark(state: &mut [Lane; LANES], mask: Mask, to: Lane) {
-    for (st, m) in state.iter_mut().zip(mask) {
-        if *st == Lane::Open && m {
+    for (st, m) in state.iter_mut().zip(&mask) {
+        if *st == Lane::Open && *m {
             *st = to;
         }
     }
@@ -324,9 +328,9 @@ struct Hit {
 fn jacobians(j: [[Lanes; 2]; 2]) -> [Jacobian2; LANES] {
     let [[a, b], [c, d]] = j;
     let mut out = [[[0.0; 2]; 2]; LANES];
-    let lanes = a.0.into_iter().zip(b.0).zip(c.0.into_iter().zip(d.0));
+    let lanes = a.0.iter().zip(&b.0).zip(c.0.iter().zip(&d.0));
     for (o, ((a, b), (c, d))) in out.iter_mut().zip(lanes) {
-        *o = [[a, b], [c, d]];
+        *o = [[*a, *b], [*c, *d]];
     }
     out
 }
@@ -388,10 +392,10 @@ impl Camera {
             .iter_mut()
             .zip(state)
             .zip(hints.iter_mut())
-            .zip(found.into_iter().zip(und))
-            .zip(u.into_iter().zip(v));
-        for ((((o, s), hint), (fix, solved)), (uk, vk)) in lanes {
-            *o = match (s, fix, solved) {
+            .zip(found.iter().zip(&und))
+            .zip(u.iter().zip(&v));
+        for ((((o, s), hint), (fix, solved)), (&uk, &vk)) in lanes {
+            *o = match (s, *fix, *solved) {
                 (Lane::Open, Some(fix), Some(n)) => {
                     hint.push(uk, vk, Some(n));
                     Ok(fix)
@@ -434,12 +438,13 @@ impl Camera {
         // The solutions, for the hints of the lanes finished here (the
         // caller moves those on; a lane handed to locate_near is moved on
         // there, from the hint as it was).
+        let jacobians = jacobians(solved.jac);
         let lanes = und
             .iter_mut()
             .zip(state.iter())
-            .zip(solved.x.0.into_iter().zip(solved.y.0))
-            .zip(jacobians(solved.jac));
-        for (((n, st), (x, y)), jacobian) in lanes {
+            .zip(solved.x.0.iter().zip(&solved.y.0))
+            .zip(&jacobians);
+        for (((n, st), (&x, &y)), &jacobian) in lanes {
             if *st == Lane::Open {
                 *n = Some(Undistorted { x, y, jacobian });
             }
@@ -751,26 +756,22 @@ impl Camera {
             .zip(state.iter_mut())
             .zip(
                 east.0
-                    .into_iter()
-                    .zip(north.0)
-                    .zip(range.0.into_iter().zip(along.0)),
+                    .iter()
+                    .zip(&north.0)
+                    .zip(range.0.iter().zip(&along.0)),
             )
-            .zip(
-                cross
-                    .0
-                    .into_iter()
-                    .zip(dist.0)
-                    .zip(dl_e.0.into_iter().zip(dl_n.0)),
-            )
+            .zip(cross.0.iter().zip(&dist.0).zip(dl_e.0.iter().zip(&dl_n.0)))
             .zip(
                 hit.sin_lat
                     .0
-                    .into_iter()
-                    .zip(hit.cos_lat.0)
-                    .zip(hit.p.x.0.into_iter().zip(hit.p.y.0).zip(hit.h.0)),
+                    .iter()
+                    .zip(&hit.cos_lat.0)
+                    .zip(hit.p.x.0.iter().zip(&hit.p.y.0).zip(&hit.h.0)),
             );
-        for ((((o, st), ((e, n), (r, al))), ((cr, di), (de, dn))), ((sp, cp), ((px, py), h))) in
-            lanes
+        for (
+            (((o, st), ((&e, &n), (&r, &al))), ((&cr, &di), (&de, &dn))),
+            ((&sp, &cp), ((&px, &py), &h)),
+        ) in lanes
         {
             if *st != Lane::Open {
                 continue;
