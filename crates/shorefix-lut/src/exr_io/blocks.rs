@@ -2,7 +2,9 @@
 //! through its compression's encoder, and handed to exr's chunk writer in
 //! increasing y with the pixel checksum combined on the way.
 
-use super::zip::{libdeflate_block, zip_block, ZipCodec};
+#[cfg(feature = "zip-codecs")]
+use super::zip::libdeflate_block;
+use super::zip::{zip_block, ZipCodec};
 use crate::integrity::block_checksum;
 use crate::{Channel, Channels, MapCompression, SigmaChannel};
 
@@ -52,6 +54,7 @@ pub(crate) fn block_encoder(
         _ if zip && codec == ZipCodec::Hand => {
             Box::new(|planes: &[&[f32]], w: usize, rows, _| zip_block(planes, w, rows))
         }
+        #[cfg(feature = "zip-codecs")]
         _ if zip && codec == ZipCodec::Libdeflate => {
             Box::new(|planes: &[&[f32]], w: usize, rows, _| libdeflate_block(planes, w, rows))
         }

@@ -1,5 +1,17 @@
 //! OpenEXR's ZIP blocks made here: the predictor, then one zlib stream
 //! whose segments are deflated or stored row by row.
+//!
+//! Kept against the maintained libraries for its speed, measured on this
+//! 2-core VM, 2026-12-17, writing the maps from their channels, best of 5
+//! (`cargo run --release -p shorefix-lut --features zip-codecs --example
+//! zip_codecs -- examples/cameras/cliff200.toml examples/cameras/gdynia.toml`;
+//! BENCHMARKS.md, "ZIP blocks: library against hand code"): the 4K
+//! `cliff200` map 0.85 s and 112 MB here, 1.80 s and 87.6 MB with
+//! libdeflate at its fastest level over whole blocks, 5.78 s and 85.5 MB
+//! with exr's own ZIP; the Gdynia map 0.23 s and 23.7 MB, 0.49 s and
+//! 16.6 MB, 1.65 s and 15.8 MB. libdeflate makes smaller files at twice the
+//! time: the code here stores the precise channels' noise-like rows without
+//! trying to deflate them, which one libdeflate call over a block cannot.
 
 use super::blocks::raw_rows;
 
@@ -21,16 +33,20 @@ pub enum ZipCodec {
     /// [`zip_block`]: the predictor, then zlib-rs, row segments deflated at
     /// level 1 or stored.
     Hand,
-    /// The predictor, then libdeflate at level [`LIBDEFLATE_LEVEL`] over the whole block.
+    /// The predictor, then libdeflate at level [`LIBDEFLATE_LEVEL`] over the
+    /// whole block (feature `zip-codecs`).
+    #[cfg(feature = "zip-codecs")]
     Libdeflate,
     /// exr's own ZIP compressor.
     Exr,
 }
 
-/// libdeflate's level for [`ZipCodec::Libdeflate`].
+/// libdeflate's level for `ZipCodec::Libdeflate`: its fastest.
+#[cfg(feature = "zip-codecs")]
 pub(crate) const LIBDEFLATE_LEVEL: i32 = 1;
 
 /// One ZIP block as [`zip_block`] makes it, deflated whole by libdeflate.
+#[cfg(feature = "zip-codecs")]
 pub(crate) fn libdeflate_block(
     planes: &[&[f32]],
     w: usize,
