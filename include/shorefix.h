@@ -10,7 +10,14 @@
  * SF_STATUS_OUTSIDE_IMAGE). The camera object is caller-owned memory of
  * SF_CAMERA_SIZE bytes; nothing is allocated, except by sf_lut_open (freed
  * by sf_lut_close). The sf_lut_* functions exist in host libraries built
- * with the `lut` feature (the default), never in the bare-metal library.
+ * with the `lut` feature (the default), sf_camera_from_toml in those built
+ * with the `camera-file` feature (the default), neither in the bare-metal
+ * library. Each function's comment says which threads may call it at once.
+ *
+ * Versions: SF_VERSION_MAJOR/MINOR/PATCH are the header's; sf_version() and
+ * sf_version_number() the linked library's. A minor version only adds (ABI
+ * policy in docs/c-abi.md); the SONAME libshorefix.so.<major> changes with
+ * an incompatible change.
  */
 
 #ifndef SHOREFIX_H
@@ -55,6 +62,32 @@
  * GRS80 inverse flattening 1/f.
  */
 #define SF_GRS80_INV_F 298.257222101
+
+/**
+ * The major version the header was made from (0 for 0.1.0). The shared
+ * library's SONAME is `libshorefix.so.<major>`: it changes only when the ABI
+ * changes incompatibly (docs/c-abi.md, "ABI policy").
+ */
+#define SF_VERSION_MAJOR 0
+
+/**
+ * The minor version the header was made from (1 for 0.1.0): a newer minor
+ * version of the same major only adds to the ABI.
+ */
+#define SF_VERSION_MINOR 1
+
+/**
+ * The patch version the header was made from (0 for 0.1.0): fixes only, the
+ * ABI unchanged.
+ */
+#define SF_VERSION_PATCH 0
+
+/**
+ * `SF_VERSION_MAJOR * 10000 + SF_VERSION_MINOR * 100 + SF_VERSION_PATCH`
+ * (100 for 0.1.0): what `sf_version_number()` returns for the library this
+ * header belongs to, and a number to compare in `#if`.
+ */
+#define SF_VERSION_NUMBER (((SF_VERSION_MAJOR * 10000) + (SF_VERSION_MINOR * 100)) + SF_VERSION_PATCH)
 
 /**
  * Which "up" the plane, the two-point pose and the result's ENU frame use:
@@ -111,7 +144,9 @@ typedef uint32_t SfPoseKind;
  * code per field and fault, the field's dotted camera-file key from
  * `sf_status_field`; 4300–4399 a lookup map that cannot be opened
  * (`sf_lut_open`, one code per kind of fault; the message naming the file
- * and what is wrong comes back through `sf_lut_open`'s `message`).
+ * and what is wrong comes back through `sf_lut_open`'s `message`);
+ * 4400–4499 a camera file's text that does not load (`sf_camera_from_toml`;
+ * the message naming the key comes back through its `message`).
  */
 enum SfStatus
 #ifdef __cplusplus
@@ -478,6 +513,15 @@ enum SfStatus
    * `sf_lut_open`: the path is not UTF-8.
    */
   SF_STATUS_LUT_PATH_NOT_UTF8 = 4307,
+  /**
+   * `sf_camera_from_toml`: the camera file's text does not parse (not
+   * TOML, not UTF-8, an unknown or missing key, a value of the wrong type,
+   * a `[datum]` that does not resolve, a bad `[uncertainty]` table); the
+   * one-line message naming the key (`camera.fx: invalid type: …`) comes
+   * back through `message`. A value that parses but is out of range is
+   * the field's own status (4200–4299) instead.
+   */
+  SF_STATUS_CAMERA_FILE = 4400,
 };
 #ifndef __cplusplus
 typedef uint32_t SfStatus;
@@ -884,12 +928,6 @@ extern "C" {
 #endif // __cplusplus
 
 /**
- * The library version, e.g. `"0.1.0"`: a static NUL-terminated string that
- * the caller must not free. Never NULL.
- */
-const char *sf_version(void);
-
-/**
  * Validates `*config` and builds the camera into `*camera`.
  *
  * Returns `SF_STATUS_OK`, `SF_STATUS_NULL_POINTER`, `SF_STATUS_MISALIGNED`
@@ -898,6 +936,9 @@ const char *sf_version(void);
  * name is `sf_status_field(status)`. `*camera` is written only on
  * `SF_STATUS_OK`: after a failure it is as it was (a camera that was valid
  * stays valid).
+ *
+ * Threads: writes `*camera`: no other thread may use that camera during the
+ * call; calls on different cameras may run at once (no global state).
  *
  * # Safety
  *
@@ -919,6 +960,11 @@ SfStatus sf_camera_init(struct SfCamera *camera, const struct SfCameraConfig *co
  * `SF_STATUS_MISALIGNED` or `SF_STATUS_CAMERA_NOT_INITIALIZED`. `*fix` is
  * written only on `SF_STATUS_OK`.
  *
+ * Threads: only reads `*camera`, keeps no state (no cache, lock or thread-
+ * local): one initialized camera may be used by any number of threads at once;
+ * not while another thread runs `sf_camera_init`, `sf_camera_from_toml` or
+ * `sf_lut_camera` on it.
+ *
  * # Safety
  *
  * `camera` must be NULL or point to `SF_CAMERA_SIZE` readable bytes (an
@@ -939,6 +985,11 @@ SfStatus sf_locate(const struct SfCamera *camera, double u, double v, struct SfF
  * `SF_STATUS_CAMERA_NOT_INITIALIZED`, or `SF_STATUS_BAD_LENGTH`
  * (`pixels_len` = 0, `fixes_len` or `statuses_len` < `pixels_len`, or a
  * slice larger than `PTRDIFF_MAX` bytes).
+ *
+ * Threads: only reads `*camera`, keeps no state (no cache, lock or thread-
+ * local): one initialized camera may be used by any number of threads at once;
+ * not while another thread runs `sf_camera_init`, `sf_camera_from_toml` or
+ * `sf_lut_camera` on it.
  *
  * # Safety
  *
@@ -970,6 +1021,11 @@ SfStatus sf_locate_batch(const struct SfCamera *camera,
  * or `SF_STATUS_CAMERA_NOT_INITIALIZED`. `*fix` and `*uncertainty` are
  * written only on `SF_STATUS_OK`, and then both.
  *
+ * Threads: only reads `*camera`, keeps no state (no cache, lock or thread-
+ * local): one initialized camera may be used by any number of threads at once;
+ * not while another thread runs `sf_camera_init`, `sf_camera_from_toml` or
+ * `sf_lut_camera` on it.
+ *
  * # Safety
  *
  * `camera` as for `sf_locate`; `sigmas` must be NULL or point to a readable
@@ -996,6 +1052,11 @@ SfStatus sf_locate_with_uncertainty(const struct SfCamera *camera,
  * `SF_STATUS_UNCERTAINTY_SIGMA_*` status, or `SF_STATUS_BAD_LENGTH`
  * (`pixels_len` = 0, an output shorter than `pixels_len`, or a slice larger
  * than `PTRDIFF_MAX` bytes).
+ *
+ * Threads: only reads `*camera`, keeps no state (no cache, lock or thread-
+ * local): one initialized camera may be used by any number of threads at once;
+ * not while another thread runs `sf_camera_init`, `sf_camera_from_toml` or
+ * `sf_lut_camera` on it.
  *
  * # Safety
  *
@@ -1031,6 +1092,11 @@ SfStatus sf_locate_with_uncertainty_batch(const struct SfCamera *camera,
  * **and on `SF_STATUS_OUTSIDE_IMAGE`** (u, v are still given), never
  * otherwise.
  *
+ * Threads: only reads `*camera`, keeps no state (no cache, lock or thread-
+ * local): one initialized camera may be used by any number of threads at once;
+ * not while another thread runs `sf_camera_init`, `sf_camera_from_toml` or
+ * `sf_lut_camera` on it.
+ *
  * # Safety
  *
  * `camera` as for `sf_locate`; `pixel` must be NULL or point to a writable
@@ -1053,6 +1119,11 @@ SfStatus sf_project(const struct SfCamera *camera,
  * `SF_STATUS_MISALIGNED`, `SF_STATUS_CAMERA_NOT_INITIALIZED` or
  * `SF_STATUS_BAD_LENGTH` (`points_len` = 0, `pixels_len` or `statuses_len`
  * < `points_len`, or a slice larger than `PTRDIFF_MAX` bytes).
+ *
+ * Threads: only reads `*camera`, keeps no state (no cache, lock or thread-
+ * local): one initialized camera may be used by any number of threads at once;
+ * not while another thread runs `sf_camera_init`, `sf_camera_from_toml` or
+ * `sf_lut_camera` on it.
  *
  * # Safety
  *
@@ -1077,6 +1148,11 @@ SfStatus sf_project_batch(const struct SfCamera *camera,
  * Returns `SF_STATUS_OK`, `SF_STATUS_NULL_POINTER`, `SF_STATUS_MISALIGNED` or
  * `SF_STATUS_CAMERA_NOT_INITIALIZED`; `*origin` is written only on `SF_STATUS_OK`.
  *
+ * Threads: only reads `*camera`, keeps no state (no cache, lock or thread-
+ * local): one initialized camera may be used by any number of threads at once;
+ * not while another thread runs `sf_camera_init`, `sf_camera_from_toml` or
+ * `sf_lut_camera` on it.
+ *
  * # Safety
  *
  * `camera` as for `sf_locate`; `origin` must be NULL or point to a writable
@@ -1094,6 +1170,11 @@ SfStatus sf_camera_frame_origin(const struct SfCamera *camera, struct SfGeodetic
  * the earth), `SF_STATUS_NULL_POINTER`, `SF_STATUS_MISALIGNED` or
  * `SF_STATUS_CAMERA_NOT_INITIALIZED`; `*point` is written only on `SF_STATUS_OK`.
  *
+ * Threads: only reads `*camera`, keeps no state (no cache, lock or thread-
+ * local): one initialized camera may be used by any number of threads at once;
+ * not while another thread runs `sf_camera_init`, `sf_camera_from_toml` or
+ * `sf_lut_camera` on it.
+ *
  * # Safety
  *
  * `camera` as for `sf_locate`; `point` must be NULL or point to a writable
@@ -1107,6 +1188,8 @@ SfStatus sf_camera_surface_point(const struct SfCamera *camera,
 /**
  * `SF_CAMERA_SIZE`, from the library: compare with `sizeof(SfCamera)` to
  * catch a header that does not match the linked library.
+ *
+ * Threads: safe from any thread at any time (a constant).
  */
 size_t sf_camera_size(void);
 
@@ -1118,6 +1201,9 @@ size_t sf_camera_size(void);
  * |lat| > 90), the `ellipsoid.a` / `ellipsoid.inv_f` statuses for an invalid
  * ellipsoid, `SF_STATUS_NULL_POINTER` or `SF_STATUS_MISALIGNED`; `*ecef` is
  * written only on `SF_STATUS_OK`.
+ *
+ * Threads: safe from any number of threads at once (pure: reads only its
+ * arguments, keeps no state).
  *
  * # Safety
  *
@@ -1143,6 +1229,9 @@ SfStatus sf_geodetic_to_ecef(const struct SfEllipsoid *ellipsoid,
  * coordinate or one beyond ±1e12 m), the `ellipsoid.*` statuses, `SF_STATUS_NULL_POINTER` or
  * `SF_STATUS_MISALIGNED`; `*geodetic` is written only on `SF_STATUS_OK`.
  *
+ * Threads: safe from any number of threads at once (pure: reads only its
+ * arguments, keeps no state).
+ *
  * # Safety
  *
  * `ellipsoid` must be NULL or point to a readable `SfEllipsoid`; `geodetic`
@@ -1164,6 +1253,9 @@ SfStatus sf_ecef_to_geodetic(const struct SfEllipsoid *ellipsoid,
  * `Ellipsoid::bowring_1976`). Prefer `sf_ecef_to_geodetic` unless the
  * paper's exact arithmetic is wanted. Statuses and writes as for
  * `sf_ecef_to_geodetic`.
+ *
+ * Threads: safe from any number of threads at once (pure: reads only its
+ * arguments, keeps no state).
  *
  * # Safety
  *
@@ -1205,6 +1297,9 @@ SfStatus sf_ecef_to_geodetic_bowring_1976(const struct SfEllipsoid *ellipsoid,
  * `SF_STATUS_MISALIGNED` (`lut`), `SF_STATUS_BAD_LENGTH` (`message_len`
  * larger than `PTRDIFF_MAX`).
  *
+ * Threads: may run in several threads at once (each open builds its own
+ * handle); the first open anywhere starts rayon's global thread pool.
+ *
  * # Safety
  *
  * `path` must be NULL or a NUL-terminated string; `message` must be NULL or
@@ -1218,6 +1313,9 @@ SfStatus sf_lut_open(const char *path,
 
 /**
  * Frees a map opened by `sf_lut_open`. NULL is allowed and does nothing.
+ *
+ * Threads: no other thread may use `lut` during or after the call, and a
+ * handle is closed once.
  *
  * # Safety
  *
@@ -1247,6 +1345,9 @@ void sf_lut_close(struct SfLut *lut);
  * shorefix); `SF_STATUS_NULL_POINTER`, `SF_STATUS_MISALIGNED`. `*sample` is
  * written only on `SF_STATUS_OK`.
  *
+ * Threads: only reads the map: one open `SfLut` may be used by any number of
+ * threads at once, never during or after its `sf_lut_close`.
+ *
  * # Safety
  *
  * `lut` must be NULL or a live handle from `sf_lut_open`; `sample` must be
@@ -1265,6 +1366,9 @@ SfStatus sf_lut_sample(const struct SfLut *lut, double u, double v, struct SfLut
  * return is `SF_STATUS_NULL_POINTER`, `SF_STATUS_MISALIGNED` or
  * `SF_STATUS_BAD_LENGTH` (`pixels_len` = 0, `samples_len` or `statuses_len`
  * < `pixels_len`, or a slice larger than `PTRDIFF_MAX` bytes).
+ *
+ * Threads: only reads the map: one open `SfLut` may be used by any number of
+ * threads at once, never during or after its `sf_lut_close`.
  *
  * # Safety
  *
@@ -1287,6 +1391,9 @@ SfStatus sf_lut_sample_batch(const struct SfLut *lut,
  * Returns `SF_STATUS_OK`, `SF_STATUS_NULL_POINTER` or `SF_STATUS_MISALIGNED`;
  * `*width` and `*height` are written only on `SF_STATUS_OK`.
  *
+ * Threads: only reads the map: one open `SfLut` may be used by any number of
+ * threads at once, never during or after its `sf_lut_close`.
+ *
  * # Safety
  *
  * `lut` as for `sf_lut_sample`; `width` and `height` must be NULL or point
@@ -1300,6 +1407,9 @@ SfStatus sf_lut_dimensions(const struct SfLut *lut, uint32_t *width, uint32_t *h
  *
  * Returns `SF_STATUS_OK`, `SF_STATUS_NULL_POINTER` or `SF_STATUS_MISALIGNED`;
  * `*origin` is written only on `SF_STATUS_OK`.
+ *
+ * Threads: only reads the map: one open `SfLut` may be used by any number of
+ * threads at once, never during or after its `sf_lut_close`.
  *
  * # Safety
  *
@@ -1316,6 +1426,10 @@ SfStatus sf_lut_frame_origin(const struct SfLut *lut, struct SfGeodetic *origin)
  * Returns `SF_STATUS_OK`, `SF_STATUS_NULL_POINTER` or `SF_STATUS_MISALIGNED`;
  * `*camera` is written only on `SF_STATUS_OK`.
  *
+ * Threads: only reads the map (any number of threads at once, never during or
+ * after its `sf_lut_close`) and writes `*camera`: no other thread may use that
+ * camera during the call.
+ *
  * # Safety
  *
  * `lut` as for `sf_lut_sample`; `camera` must be NULL or point to
@@ -1330,6 +1444,9 @@ SfStatus sf_lut_camera(const struct SfLut *lut, struct SfCamera *camera);
  *
  * Returns `SF_STATUS_OK`, `SF_STATUS_NULL_POINTER` or `SF_STATUS_MISALIGNED`;
  * `*n` is written only on `SF_STATUS_OK`.
+ *
+ * Threads: only reads the map: one open `SfLut` may be used by any number of
+ * threads at once, never during or after its `sf_lut_close`.
  *
  * # Safety
  *
@@ -1350,6 +1467,9 @@ SfStatus sf_lut_level_count(const struct SfLut *lut, size_t *n);
  * buffer untouched); `SF_STATUS_BAD_LENGTH` (`levels_len` < n, or larger
  * than `PTRDIFF_MAX` bytes), `SF_STATUS_NULL_POINTER`,
  * `SF_STATUS_MISALIGNED`, with nothing written.
+ *
+ * Threads: only reads the map: one open `SfLut` may be used by any number of
+ * threads at once, never during or after its `sf_lut_close`.
  *
  * # Safety
  *
@@ -1378,6 +1498,9 @@ SfStatus sf_lut_levels(const struct SfLut *lut, double *levels, size_t levels_le
  * The level is checked before the pixel. `*sample` is written only on
  * `SF_STATUS_OK`.
  *
+ * Threads: only reads the map: one open `SfLut` may be used by any number of
+ * threads at once, never during or after its `sf_lut_close`.
+ *
  * # Safety
  *
  * As for `sf_lut_sample`.
@@ -1399,6 +1522,9 @@ SfStatus sf_lut_sample_at_level(const struct SfLut *lut,
  * `samples[i]` exactly where `statuses[i] == SF_STATUS_OK`; otherwise
  * nothing is written and the return is `SF_STATUS_NULL_POINTER`,
  * `SF_STATUS_MISALIGNED` or `SF_STATUS_BAD_LENGTH`.
+ *
+ * Threads: only reads the map: one open `SfLut` may be used by any number of
+ * threads at once, never during or after its `sf_lut_close`.
  *
  * # Safety
  *
@@ -1427,6 +1553,8 @@ SfStatus sf_lut_sample_at_level_batch(const struct SfLut *lut,
  * status, `"unknown status"`.
  *
  * Takes the code as a plain `uint32_t`, so any value is safe to pass.
+ *
+ * Threads: safe from any thread at any time (static strings).
  */
 const char *sf_status_str(uint32_t status);
 
@@ -1437,8 +1565,54 @@ const char *sf_status_str(uint32_t status);
  * string the caller must not free. NULL for every status that names no field
  * (`SF_STATUS_OK`, the pixel statuses, the call errors, the lookup-map open
  * errors) and for a code that is no status.
+ *
+ * Threads: safe from any thread at any time (static strings).
  */
 const char *sf_status_field(uint32_t status);
+
+/**
+ * Builds the camera described by a camera file's text (TOML, every key as in
+ * `docs/camera-file.md`; `[datum]` heights converted as the command line
+ * converts them) into `*camera`.
+ *
+ * `text` is `text_len` bytes of UTF-8 (no NUL needed; at most 1 MiB). A
+ * relative `datum.geoid_grid` is looked for in the working directory, then
+ * in `PROJ_DATA` and `/usr/share/proj`; the `[uncertainty]` table is
+ * checked but its σ are not part of the camera.
+ *
+ * `message` (may be NULL) is a caller buffer of `message_len` bytes for the
+ * failure's one line, naming the key (`"camera.fx: must be greater than 0"`,
+ * `"camera: missing field `cx` (line 2)"`): it receives that text, cut to
+ * `message_len − 1` bytes at a character boundary and NUL-terminated (256
+ * bytes hold every message but one quoting a long value), on
+ * `SF_STATUS_CAMERA_FILE` and on a description status; on `SF_STATUS_OK` it
+ * receives the empty string; on a call error (NULL, misaligned, bad length)
+ * it is untouched.
+ *
+ * Returns `SF_STATUS_OK`; `SF_STATUS_CAMERA_FILE` (the text does not parse:
+ * not UTF-8, not TOML, an unknown or missing key, a wrong type, more than
+ * 1 MiB); the field's own status (4200–4299, `sf_status_field` gives its
+ * key) for a value that parses but is invalid; `SF_STATUS_NULL_POINTER`
+ * (`text` or `camera`), `SF_STATUS_MISALIGNED` (`camera`),
+ * `SF_STATUS_BAD_LENGTH` (`text_len` 0, or `text_len` or `message_len`
+ * larger than `PTRDIFF_MAX`). `*camera` is written only on `SF_STATUS_OK`.
+ *
+ * Threads: writes `*camera`, so no other thread may use that camera during
+ * the call; calls on different cameras may run at once (the call keeps no
+ * state: it only reads a geoid grid file when the text names one).
+ *
+ * # Safety
+ *
+ * `text` must be NULL or point to `text_len` readable bytes; `message` must
+ * be NULL or point to `message_len` writable bytes; `camera` must be NULL or
+ * point to `SF_CAMERA_SIZE` writable bytes; none may overlap. Anything else
+ * is undefined behaviour.
+ */
+SfStatus sf_camera_from_toml(const char *text,
+                             size_t text_len,
+                             char *message,
+                             size_t message_len,
+                             struct SfCamera *camera);
 
 /**
  * Fills `*config` with the documented defaults:
@@ -1462,12 +1636,34 @@ const char *sf_status_field(uint32_t status);
  * names it. Returns `SF_STATUS_OK`, or `SF_STATUS_NULL_POINTER` /
  * `SF_STATUS_MISALIGNED` (and then writes nothing).
  *
+ * Threads: safe from any number of threads at once (writes only `*config`; no
+ * global state).
+ *
  * # Safety
  *
  * `config` must be NULL or point to writable memory for one `SfCameraConfig`;
  * anything else is undefined behaviour.
  */
 SfStatus sf_camera_config_default(struct SfCameraConfig *config);
+
+/**
+ * The linked library's version, e.g. `"0.1.0"`: a static NUL-terminated
+ * string that the caller must not free. Never NULL.
+ *
+ * Threads: safe to call from any thread at any time (a constant).
+ */
+const char *sf_version(void);
+
+/**
+ * The linked library's version as one number, `major * 10000 +
+ * minor * 100 + patch` (100 for 0.1.0), to compare with the header's
+ * `SF_VERSION_NUMBER`: a program built against a header of version H runs
+ * with a library of version L when both have the same major version and L's
+ * minor version is at least H's (docs/c-abi.md, "ABI policy").
+ *
+ * Threads: safe to call from any thread at any time (a constant).
+ */
+uint32_t sf_version_number(void);
 
 #ifdef __cplusplus
 }  // extern "C"

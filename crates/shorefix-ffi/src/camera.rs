@@ -80,6 +80,9 @@ unsafe fn camera_ref<'a>(camera: *const SfCamera) -> Result<&'a Camera, SfStatus
 /// `SF_STATUS_OK`: after a failure it is as it was (a camera that was valid
 /// stays valid).
 ///
+/// Threads: writes `*camera`: no other thread may use that camera during the
+/// call; calls on different cameras may run at once (no global state).
+///
 /// # Safety
 ///
 /// `camera` must be NULL or point to `SF_CAMERA_SIZE` writable bytes;
@@ -130,6 +133,11 @@ pub(crate) unsafe fn store_camera(camera: *mut SfCamera, built: Camera) {
 /// `SF_STATUS_MISALIGNED` or `SF_STATUS_CAMERA_NOT_INITIALIZED`. `*fix` is
 /// written only on `SF_STATUS_OK`.
 ///
+/// Threads: only reads `*camera`, keeps no state (no cache, lock or thread-
+/// local): one initialized camera may be used by any number of threads at once;
+/// not while another thread runs `sf_camera_init`, `sf_camera_from_toml` or
+/// `sf_lut_camera` on it.
+///
 /// # Safety
 ///
 /// `camera` must be NULL or point to `SF_CAMERA_SIZE` readable bytes (an
@@ -166,6 +174,11 @@ pub unsafe extern "C" fn sf_locate(
 /// `SF_STATUS_CAMERA_NOT_INITIALIZED`, or `SF_STATUS_BAD_LENGTH`
 /// (`pixels_len` = 0, `fixes_len` or `statuses_len` < `pixels_len`, or a
 /// slice larger than `PTRDIFF_MAX` bytes).
+///
+/// Threads: only reads `*camera`, keeps no state (no cache, lock or thread-
+/// local): one initialized camera may be used by any number of threads at once;
+/// not while another thread runs `sf_camera_init`, `sf_camera_from_toml` or
+/// `sf_lut_camera` on it.
 ///
 /// # Safety
 ///
@@ -243,6 +256,11 @@ unsafe fn read_sigmas(sigmas: *const SfSigmas) -> Result<Sigmas, SfStatus> {
 /// or `SF_STATUS_CAMERA_NOT_INITIALIZED`. `*fix` and `*uncertainty` are
 /// written only on `SF_STATUS_OK`, and then both.
 ///
+/// Threads: only reads `*camera`, keeps no state (no cache, lock or thread-
+/// local): one initialized camera may be used by any number of threads at once;
+/// not while another thread runs `sf_camera_init`, `sf_camera_from_toml` or
+/// `sf_lut_camera` on it.
+///
 /// # Safety
 ///
 /// `camera` as for `sf_locate`; `sigmas` must be NULL or point to a readable
@@ -288,6 +306,11 @@ pub unsafe extern "C" fn sf_locate_with_uncertainty(
 /// `SF_STATUS_UNCERTAINTY_SIGMA_*` status, or `SF_STATUS_BAD_LENGTH`
 /// (`pixels_len` = 0, an output shorter than `pixels_len`, or a slice larger
 /// than `PTRDIFF_MAX` bytes).
+///
+/// Threads: only reads `*camera`, keeps no state (no cache, lock or thread-
+/// local): one initialized camera may be used by any number of threads at once;
+/// not while another thread runs `sf_camera_init`, `sf_camera_from_toml` or
+/// `sf_lut_camera` on it.
 ///
 /// # Safety
 ///
@@ -375,6 +398,11 @@ fn project_one(cam: &Camera, g: SfGeodetic) -> (SfStatus, Option<SfPixel>) {
 /// **and on `SF_STATUS_OUTSIDE_IMAGE`** (u, v are still given), never
 /// otherwise.
 ///
+/// Threads: only reads `*camera`, keeps no state (no cache, lock or thread-
+/// local): one initialized camera may be used by any number of threads at once;
+/// not while another thread runs `sf_camera_init`, `sf_camera_from_toml` or
+/// `sf_lut_camera` on it.
+///
 /// # Safety
 ///
 /// `camera` as for `sf_locate`; `pixel` must be NULL or point to a writable
@@ -415,6 +443,11 @@ pub unsafe extern "C" fn sf_project(
 /// `SF_STATUS_MISALIGNED`, `SF_STATUS_CAMERA_NOT_INITIALIZED` or
 /// `SF_STATUS_BAD_LENGTH` (`points_len` = 0, `pixels_len` or `statuses_len`
 /// < `points_len`, or a slice larger than `PTRDIFF_MAX` bytes).
+///
+/// Threads: only reads `*camera`, keeps no state (no cache, lock or thread-
+/// local): one initialized camera may be used by any number of threads at once;
+/// not while another thread runs `sf_camera_init`, `sf_camera_from_toml` or
+/// `sf_lut_camera` on it.
 ///
 /// # Safety
 ///
@@ -470,6 +503,11 @@ pub unsafe extern "C" fn sf_project_batch(
 /// Returns `SF_STATUS_OK`, `SF_STATUS_NULL_POINTER`, `SF_STATUS_MISALIGNED` or
 /// `SF_STATUS_CAMERA_NOT_INITIALIZED`; `*origin` is written only on `SF_STATUS_OK`.
 ///
+/// Threads: only reads `*camera`, keeps no state (no cache, lock or thread-
+/// local): one initialized camera may be used by any number of threads at once;
+/// not while another thread runs `sf_camera_init`, `sf_camera_from_toml` or
+/// `sf_lut_camera` on it.
+///
 /// # Safety
 ///
 /// `camera` as for `sf_locate`; `origin` must be NULL or point to a writable
@@ -495,6 +533,11 @@ pub unsafe extern "C" fn sf_camera_frame_origin(
 /// `SF_STATUS_NO_CONVERGENCE` (no crossing found, e.g. beyond a quarter of
 /// the earth), `SF_STATUS_NULL_POINTER`, `SF_STATUS_MISALIGNED` or
 /// `SF_STATUS_CAMERA_NOT_INITIALIZED`; `*point` is written only on `SF_STATUS_OK`.
+///
+/// Threads: only reads `*camera`, keeps no state (no cache, lock or thread-
+/// local): one initialized camera may be used by any number of threads at once;
+/// not while another thread runs `sf_camera_init`, `sf_camera_from_toml` or
+/// `sf_lut_camera` on it.
 ///
 /// # Safety
 ///
@@ -525,6 +568,8 @@ pub unsafe extern "C" fn sf_camera_surface_point(
 
 /// `SF_CAMERA_SIZE`, from the library: compare with `sizeof(SfCamera)` to
 /// catch a header that does not match the linked library.
+///
+/// Threads: safe from any thread at any time (a constant).
 #[no_mangle]
 pub extern "C" fn sf_camera_size() -> usize {
     SF_CAMERA_SIZE

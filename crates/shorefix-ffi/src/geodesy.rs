@@ -14,6 +14,9 @@ use crate::types::{SfEcef, SfEllipsoid, SfGeodetic};
 /// ellipsoid, `SF_STATUS_NULL_POINTER` or `SF_STATUS_MISALIGNED`; `*ecef` is
 /// written only on `SF_STATUS_OK`.
 ///
+/// Threads: safe from any number of threads at once (pure: reads only its
+/// arguments, keeps no state).
+///
 /// # Safety
 ///
 /// `ellipsoid` must be NULL or point to a readable `SfEllipsoid`; `ecef` must be
@@ -89,6 +92,9 @@ unsafe fn reverse(
 /// coordinate or one beyond ±1e12 m), the `ellipsoid.*` statuses, `SF_STATUS_NULL_POINTER` or
 /// `SF_STATUS_MISALIGNED`; `*geodetic` is written only on `SF_STATUS_OK`.
 ///
+/// Threads: safe from any number of threads at once (pure: reads only its
+/// arguments, keeps no state).
+///
 /// # Safety
 ///
 /// `ellipsoid` must be NULL or point to a readable `SfEllipsoid`; `geodetic`
@@ -114,6 +120,9 @@ pub unsafe extern "C" fn sf_ecef_to_geodetic(
 /// `Ellipsoid::bowring_1976`). Prefer `sf_ecef_to_geodetic` unless the
 /// paper's exact arithmetic is wanted. Statuses and writes as for
 /// `sf_ecef_to_geodetic`.
+///
+/// Threads: safe from any number of threads at once (pure: reads only its
+/// arguments, keeps no state).
 ///
 /// # Safety
 ///

@@ -10,7 +10,8 @@
 //! (`sf_locate_with_uncertainty`) and its sensitivity to the water
 //! level (`SfFix.d_east_d_level`). On hosts, the `lut` feature (on
 //! by default) adds the lookup-map sampler (`sf_lut_open`, `sf_lut_sample`,
-//! `sf_lut_close`). The header is `include/shorefix.h`, generated
+//! `sf_lut_close`) and the `camera-file` feature (on by default) a camera from
+//! the camera file's text (`sf_camera_from_toml`). The header is `include/shorefix.h`, generated
 //! from this crate by cbindgen (`cbindgen.toml`). `no_std` and
 //! allocation-free on bare-metal targets (`target_os = "none"`), where the
 //! `lut` part does not exist.
@@ -64,8 +65,11 @@
 //! ## Building
 //!
 //! Host (static and shared): `cargo build -p shorefix-ffi --release`
-//! (`libshorefix_ffi.a`, `libshorefix_ffi.so`; `--no-default-features` leaves
-//! the `lut` part out). Cortex-M4F:
+//! (`libshorefix_ffi.a`, `libshorefix_ffi.so` with the SONAME
+//! `libshorefix.so.<major>`; `--no-default-features` leaves the `lut` and
+//! `camera-file` parts out). Installed as `libshorefix.{a,so}` with a
+//! pkg-config file and a CMake package by the `CMakeLists.txt` at the
+//! repository root (`docs/c-abi.md`, "Installing"). Cortex-M4F:
 //! `cargo rustc -p shorefix-ffi --release --target thumbv7em-none-eabihf
 //! --lib --crate-type staticlib --features panic-handler`.
 #![cfg_attr(target_os = "none", no_std)]
@@ -84,30 +88,20 @@ mod geodesy;
 mod lut;
 mod ptr;
 mod status;
+#[cfg(all(feature = "camera-file", not(target_os = "none")))]
+mod toml;
 mod types;
+mod version;
 
 pub use camera::*;
 pub use geodesy::*;
 #[cfg(all(feature = "lut", not(target_os = "none")))]
 pub use lut::*;
 pub use status::*;
+#[cfg(all(feature = "camera-file", not(target_os = "none")))]
+pub use toml::*;
 pub use types::*;
-
-use core::ffi::{c_char, CStr};
-
-/// The library version as a NUL-terminated string (same as `shorefix_core::VERSION`).
-const VERSION_C: &CStr =
-    match CStr::from_bytes_with_nul(concat!(env!("CARGO_PKG_VERSION"), "\0").as_bytes()) {
-        Ok(s) => s,
-        Err(_) => c"unknown",
-    };
-
-/// The library version, e.g. `"0.1.0"`: a static NUL-terminated string that
-/// the caller must not free. Never NULL.
-#[no_mangle]
-pub extern "C" fn sf_version() -> *const c_char {
-    VERSION_C.as_ptr()
-}
+pub use version::*;
 
 /// The bare-metal panic handler (feature `panic-handler`): spins forever.
 ///

@@ -17,7 +17,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use shorefix_lut::{LevelSampleError, Lut, LutError, Sample, SampleError};
 
 use crate::camera::{store_camera, SfCamera};
-use crate::ptr::{check, check_mut, check_slice, tri};
+use crate::ptr::{check, check_mut, check_slice, tri, write_message};
 use crate::status::SfStatus;
 use crate::types::{SfGeodetic, SfPixel};
 
@@ -101,29 +101,6 @@ pub const fn level_sample_status(e: LevelSampleError) -> SfStatus {
     }
 }
 
-/// Copies `text` into the caller's `message` buffer: at most
-/// `message_len − 1` bytes, cut at a UTF-8 character boundary, then a NUL.
-///
-/// # Safety
-///
-/// `message` must be NULL or point to `message_len` writable bytes.
-unsafe fn write_message(message: *mut c_char, message_len: usize, text: &str) {
-    if message.is_null() || message_len == 0 {
-        return;
-    }
-    let mut n = text.len().min(message_len - 1);
-    while !text.is_char_boundary(n) {
-        n -= 1;
-    }
-    let bytes = text.as_bytes().get(..n).unwrap_or_default();
-    // SAFETY: `message` is non-null and writable for `message_len` > n bytes
-    // per the contract; `text` is a different allocation (Rust-owned).
-    unsafe {
-        core::ptr::copy_nonoverlapping(bytes.as_ptr(), message.cast::<u8>(), n);
-        message.add(n).write(0);
-    }
-}
-
 /// Opens and validates the lookup map at `path` (`docs/map.md`: one scanline
 /// OpenEXR file, the seven FLOAT channels, the `shorefix.*` attributes, a
 /// lossless compression, the embedded camera's size) and loads it for
@@ -152,6 +129,9 @@ unsafe fn write_message(message: *mut c_char, message_len: usize, text: &str) {
 /// `SF_STATUS_LUT_PATH_NOT_UTF8`; `SF_STATUS_NULL_POINTER` (`path` or `lut`),
 /// `SF_STATUS_MISALIGNED` (`lut`), `SF_STATUS_BAD_LENGTH` (`message_len`
 /// larger than `PTRDIFF_MAX`).
+///
+/// Threads: may run in several threads at once (each open builds its own
+/// handle); the first open anywhere starts rayon's global thread pool.
 ///
 /// # Safety
 ///
@@ -208,6 +188,9 @@ pub unsafe extern "C" fn sf_lut_open(
 
 /// Frees a map opened by `sf_lut_open`. NULL is allowed and does nothing.
 ///
+/// Threads: no other thread may use `lut` during or after the call, and a
+/// handle is closed once.
+///
 /// # Safety
 ///
 /// `lut` must be NULL or a handle from `sf_lut_open` not yet closed, and no
@@ -253,6 +236,9 @@ unsafe fn lut_ref<'a>(lut: *const SfLut) -> Result<&'a Lut, SfStatus> {
 /// shorefix); `SF_STATUS_NULL_POINTER`, `SF_STATUS_MISALIGNED`. `*sample` is
 /// written only on `SF_STATUS_OK`.
 ///
+/// Threads: only reads the map: one open `SfLut` may be used by any number of
+/// threads at once, never during or after its `sf_lut_close`.
+///
 /// # Safety
 ///
 /// `lut` must be NULL or a live handle from `sf_lut_open`; `sample` must be
@@ -287,6 +273,9 @@ pub unsafe extern "C" fn sf_lut_sample(
 /// return is `SF_STATUS_NULL_POINTER`, `SF_STATUS_MISALIGNED` or
 /// `SF_STATUS_BAD_LENGTH` (`pixels_len` = 0, `samples_len` or `statuses_len`
 /// < `pixels_len`, or a slice larger than `PTRDIFF_MAX` bytes).
+///
+/// Threads: only reads the map: one open `SfLut` may be used by any number of
+/// threads at once, never during or after its `sf_lut_close`.
 ///
 /// # Safety
 ///
@@ -377,6 +366,9 @@ unsafe fn sample_batch(
 /// Returns `SF_STATUS_OK`, `SF_STATUS_NULL_POINTER` or `SF_STATUS_MISALIGNED`;
 /// `*width` and `*height` are written only on `SF_STATUS_OK`.
 ///
+/// Threads: only reads the map: one open `SfLut` may be used by any number of
+/// threads at once, never during or after its `sf_lut_close`.
+///
 /// # Safety
 ///
 /// `lut` as for `sf_lut_sample`; `width` and `height` must be NULL or point
@@ -405,6 +397,9 @@ pub unsafe extern "C" fn sf_lut_dimensions(
 /// Returns `SF_STATUS_OK`, `SF_STATUS_NULL_POINTER` or `SF_STATUS_MISALIGNED`;
 /// `*origin` is written only on `SF_STATUS_OK`.
 ///
+/// Threads: only reads the map: one open `SfLut` may be used by any number of
+/// threads at once, never during or after its `sf_lut_close`.
+///
 /// # Safety
 ///
 /// `lut` as for `sf_lut_sample`; `origin` must be NULL or point to a writable
@@ -429,6 +424,10 @@ pub unsafe extern "C" fn sf_lut_frame_origin(
 /// Returns `SF_STATUS_OK`, `SF_STATUS_NULL_POINTER` or `SF_STATUS_MISALIGNED`;
 /// `*camera` is written only on `SF_STATUS_OK`.
 ///
+/// Threads: only reads the map (any number of threads at once, never during or
+/// after its `sf_lut_close`) and writes `*camera`: no other thread may use that
+/// camera during the call.
+///
 /// # Safety
 ///
 /// `lut` as for `sf_lut_sample`; `camera` must be NULL or point to
@@ -449,6 +448,9 @@ pub unsafe extern "C" fn sf_lut_camera(lut: *const SfLut, camera: *mut SfCamera)
 ///
 /// Returns `SF_STATUS_OK`, `SF_STATUS_NULL_POINTER` or `SF_STATUS_MISALIGNED`;
 /// `*n` is written only on `SF_STATUS_OK`.
+///
+/// Threads: only reads the map: one open `SfLut` may be used by any number of
+/// threads at once, never during or after its `sf_lut_close`.
 ///
 /// # Safety
 ///
@@ -475,6 +477,9 @@ pub unsafe extern "C" fn sf_lut_level_count(lut: *const SfLut, n: *mut usize) ->
 /// buffer untouched); `SF_STATUS_BAD_LENGTH` (`levels_len` < n, or larger
 /// than `PTRDIFF_MAX` bytes), `SF_STATUS_NULL_POINTER`,
 /// `SF_STATUS_MISALIGNED`, with nothing written.
+///
+/// Threads: only reads the map: one open `SfLut` may be used by any number of
+/// threads at once, never during or after its `sf_lut_close`.
 ///
 /// # Safety
 ///
@@ -523,6 +528,9 @@ pub unsafe extern "C" fn sf_lut_levels(
 /// The level is checked before the pixel. `*sample` is written only on
 /// `SF_STATUS_OK`.
 ///
+/// Threads: only reads the map: one open `SfLut` may be used by any number of
+/// threads at once, never during or after its `sf_lut_close`.
+///
 /// # Safety
 ///
 /// As for `sf_lut_sample`.
@@ -557,6 +565,9 @@ pub unsafe extern "C" fn sf_lut_sample_at_level(
 /// `samples[i]` exactly where `statuses[i] == SF_STATUS_OK`; otherwise
 /// nothing is written and the return is `SF_STATUS_NULL_POINTER`,
 /// `SF_STATUS_MISALIGNED` or `SF_STATUS_BAD_LENGTH`.
+///
+/// Threads: only reads the map: one open `SfLut` may be used by any number of
+/// threads at once, never during or after its `sf_lut_close`.
 ///
 /// # Safety
 ///

@@ -34,6 +34,34 @@ pub(crate) fn check_slice<T>(p: *const T, n: usize) -> Result<(), SfStatus> {
     Ok(())
 }
 
+#[cfg(all(any(feature = "lut", feature = "camera-file"), not(target_os = "none")))]
+/// Copies `text` into the caller's `message` buffer: at most
+/// `message_len − 1` bytes, cut at a UTF-8 character boundary, then a NUL.
+///
+/// # Safety
+///
+/// `message` must be NULL or point to `message_len` writable bytes.
+pub(crate) unsafe fn write_message(
+    message: *mut core::ffi::c_char,
+    message_len: usize,
+    text: &str,
+) {
+    if message.is_null() || message_len == 0 {
+        return;
+    }
+    let mut n = text.len().min(message_len - 1);
+    while !text.is_char_boundary(n) {
+        n -= 1;
+    }
+    let bytes = text.as_bytes().get(..n).unwrap_or_default();
+    // SAFETY: `message` is non-null and writable for `message_len` > n bytes
+    // per the contract; `text` is a different allocation (Rust-owned).
+    unsafe {
+        core::ptr::copy_nonoverlapping(bytes.as_ptr(), message.cast::<u8>(), n);
+        message.add(n).write(0);
+    }
+}
+
 /// Returns early with the status of an `Err`.
 macro_rules! tri {
     ($e:expr) => {

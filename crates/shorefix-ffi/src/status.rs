@@ -14,7 +14,9 @@ use shorefix_core::{ConfigError, ConfigErrorKind, LocateError, ProjectError};
 /// code per field and fault, the field's dotted camera-file key from
 /// `sf_status_field`; 4300–4399 a lookup map that cannot be opened
 /// (`sf_lut_open`, one code per kind of fault; the message naming the file
-/// and what is wrong comes back through `sf_lut_open`'s `message`).
+/// and what is wrong comes back through `sf_lut_open`'s `message`);
+/// 4400–4499 a camera file's text that does not load (`sf_camera_from_toml`;
+/// the message naming the key comes back through its `message`).
 #[repr(u32)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SfStatus {
@@ -212,10 +214,17 @@ pub enum SfStatus {
     LutCamera = 4306,
     /// `sf_lut_open`: the path is not UTF-8.
     LutPathNotUtf8 = 4307,
+    /// `sf_camera_from_toml`: the camera file's text does not parse (not
+    /// TOML, not UTF-8, an unknown or missing key, a value of the wrong type,
+    /// a `[datum]` that does not resolve, a bad `[uncertainty]` table); the
+    /// one-line message naming the key (`camera.fx: invalid type: …`) comes
+    /// back through `message`. A value that parses but is out of range is
+    /// the field's own status (4200–4299) instead.
+    CameraFile = 4400,
 }
 
 /// Every status, in code order.
-static ALL_STATUSES: [SfStatus; 83] = [
+static ALL_STATUSES: [SfStatus; 84] = [
     SfStatus::Ok,
     SfStatus::AboveHorizon,
     SfStatus::BehindCamera,
@@ -299,6 +308,7 @@ static ALL_STATUSES: [SfStatus; 83] = [
     SfStatus::LutCompression,
     SfStatus::LutCamera,
     SfStatus::LutPathNotUtf8,
+    SfStatus::CameraFile,
 ];
 
 impl SfStatus {
@@ -404,6 +414,7 @@ impl SfStatus {
             S::LutCompression => c"lut_compression: the lookup map's compression is not lossless for f32",
             S::LutCamera => c"lut_camera: the camera embedded in the lookup map does not load",
             S::LutPathNotUtf8 => c"lut_path_not_utf8: the lookup map's path is not UTF-8",
+            S::CameraFile => c"camera_file: the camera file's text does not load (the message of sf_camera_from_toml names the key)",
         }
     }
 
@@ -487,7 +498,8 @@ impl SfStatus {
             | S::LutAttribute
             | S::LutCompression
             | S::LutCamera
-            | S::LutPathNotUtf8 => return None,
+            | S::LutPathNotUtf8
+            | S::CameraFile => return None,
         })
     }
 }
@@ -594,6 +606,8 @@ pub const fn project_status(e: ProjectError) -> SfStatus {
 /// status, `"unknown status"`.
 ///
 /// Takes the code as a plain `uint32_t`, so any value is safe to pass.
+///
+/// Threads: safe from any thread at any time (static strings).
 #[no_mangle]
 pub extern "C" fn sf_status_str(status: u32) -> *const c_char {
     match SfStatus::from_code(status) {
@@ -608,6 +622,8 @@ pub extern "C" fn sf_status_str(status: u32) -> *const c_char {
 /// string the caller must not free. NULL for every status that names no field
 /// (`SF_STATUS_OK`, the pixel statuses, the call errors, the lookup-map open
 /// errors) and for a code that is no status.
+///
+/// Threads: safe from any thread at any time (static strings).
 #[no_mangle]
 pub extern "C" fn sf_status_field(status: u32) -> *const c_char {
     match SfStatus::from_code(status).and_then(SfStatus::field) {

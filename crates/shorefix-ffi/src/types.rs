@@ -464,6 +464,9 @@ impl From<Pixel> for SfPixel {
 /// names it. Returns `SF_STATUS_OK`, or `SF_STATUS_NULL_POINTER` /
 /// `SF_STATUS_MISALIGNED` (and then writes nothing).
 ///
+/// Threads: safe from any number of threads at once (writes only `*config`; no
+/// global state).
+///
 /// # Safety
 ///
 /// `config` must be NULL or point to writable memory for one `SfCameraConfig`;

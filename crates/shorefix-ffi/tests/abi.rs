@@ -315,9 +315,9 @@ fn mutations() -> Vec<Mutation> {
 #[test]
 fn status_codes_are_distinct_and_far_from_zero_and_errno() {
     let all = SfStatus::all();
-    assert_eq!(all.len(), 83);
+    assert_eq!(all.len(), 84);
     for (i, a) in all.iter().enumerate() {
-        assert!(*a as u32 >= 4000 && (*a as u32) < 4400, "{a:?}");
+        assert!(*a as u32 >= 4000 && (*a as u32) < 4500, "{a:?}");
         assert_eq!(SfStatus::from_code(*a as u32), Some(*a));
         for b in &all[i + 1..] {
             assert_ne!(*a as u32, *b as u32);
