@@ -107,8 +107,10 @@
 //!
 //! | attribute | OpenEXR type | content |
 //! |---|---|---|
+//! | `shorefix.format` | `int` | the map format version, [`MAP_FORMAT`] = 2 (absent in maps of format 1) |
 //! | `shorefix.version` | `string` | the shorefix version that wrote the map ([`shorefix_core::VERSION`]) |
-//! | `shorefix.camera` | `string` | the camera file's TOML text (UTF-8 bytes), so the map is reproducible |
+//! | `shorefix.camera` | `string` | the camera file's TOML text (UTF-8 bytes), for people; opening a map of format 2 does not read it |
+//! | `shorefix.resolved` | `string` | the resolved camera ([`ResolvedCamera`]): every number the map's camera is built from, datums resolved, each f64 bit-exact; opening reads no geoid grid, PROJ data or working directory |
 //! | `shorefix.origin` | `v3d` (three little-endian f64) | the ENU frame origin: latitude (degrees), longitude (degrees), ellipsoidal height (metres) — the camera's nadir on the water surface, [`shorefix_core::Camera::frame_origin`] |
 //! | `shorefix.checksum` | `string` | `crc32c:` and 8 lower-case hex digits: the CRC-32C of the part's decoded samples, row by row, channel by channel in file order, little-endian (`docs/map.md`; [`ATTR_CHECKSUM`]) |
 //! | `shorefix.level` | `double` | layered maps only: the part's water level (metres) in the convention the levels were given in |
@@ -126,10 +128,13 @@
 //! half an ulp, ≤ 0.49 mm per axis below 16 384 m from the origin, ≤ 0.98 mm
 //! below 32 768 m, ≤ 1.95 mm below 65 536 m. [`Lut::sample`] rebuilds f64
 //! latitude/longitude from them through the camera embedded in the header
-//! ([`shorefix_core::Camera::surface_point`]), so at a pixel centre the
+//! (built from `shorefix.resolved`;
+//! [`shorefix_core::Camera::surface_point`]), so at a pixel centre the
 //! sampled position is the stored east/north's exact surface point: within
 //! 1 mm of [`shorefix_core::Camera::locate`] out to 16 km, and within the f32
-//! quantisation above beyond.
+//! quantisation above beyond. Outside Rust: `docs/map.md`, "Positions in
+//! f64 outside Rust" (the same steps in Python, run by
+//! `tests/map_positions.py`).
 //!
 //! ## Example
 //!

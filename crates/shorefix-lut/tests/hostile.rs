@@ -35,6 +35,17 @@ fn attr(out: &mut Vec<u8>, name: &str, ty: &str, data: &[u8]) {
 /// OpenEXR compression code `compression` (0 none, 2 ZIPS, 3 ZIP), and no
 /// pixel data after it (the offset table is cut off).
 fn header(camera: &str, window: [i32; 4], channels: &[String], compression: u8) -> Vec<u8> {
+    header_with(camera, window, channels, compression, &[])
+}
+
+/// [`header`] with the attributes `extra` (name, type name, bytes) added.
+fn header_with(
+    camera: &str,
+    window: [i32; 4],
+    channels: &[String],
+    compression: u8,
+    extra: &[(&str, &str, &[u8])],
+) -> Vec<u8> {
     let mut ch = Vec::new();
     for c in channels {
         ch.extend_from_slice(c.as_bytes());
@@ -64,6 +75,9 @@ fn header(camera: &str, window: [i32; 4], channels: &[String], compression: u8) 
     attr(&mut h, "shorefix.version", "string", b"0.1.0");
     attr(&mut h, "shorefix.camera", "string", camera.as_bytes());
     attr(&mut h, "shorefix.origin", "v3d", &origin);
+    for (name, ty, data) in extra {
+        attr(&mut h, name, ty, data);
+    }
     h.push(0);
     let mut f = vec![0x76, 0x2f, 0x31, 0x01, 2, 0, 0, 0];
     f.extend_from_slice(&h);
@@ -214,6 +228,68 @@ fn hostile_maps_are_one_line_errors_within_a_memory_limit() {
         "table.exr",
         &header(&tall, [0, 0, 1, 65_535], &seven(), 2),
         "truncated",
+    );
+
+    // A hostile resolved camera (format 2): far over its size cap, not
+    // UTF-8, absurd numbers, a newer format.
+    let g = gdynia();
+    let window = [0, 0, 1919, 1079];
+    let format2: (&str, &str, &[u8]) = ("shorefix.format", "int", &[2, 0, 0, 0]);
+    let huge = vec![b'9'; 1 << 20];
+    put(
+        "resolved-huge.exr",
+        &header_with(
+            &g,
+            window,
+            &seven(),
+            3,
+            &[format2, ("shorefix.resolved", "string", &huge)],
+        ),
+        "at most 16384",
+    );
+    put(
+        "resolved-binary.exr",
+        &header_with(
+            &g,
+            window,
+            &seven(),
+            3,
+            &[
+                format2,
+                ("shorefix.resolved", "string", &[0xff, 0xfe, 0, 1]),
+            ],
+        ),
+        "not UTF-8",
+    );
+    let absurd = "shorefix.resolved 1\nellipsoid 6378137.0 298.257223563\nimage 4294967295 4294967295\n\
+        intrinsics 1e308 1e308 -1e308 1e308 0.0\ndistortion 1e300 0.0 0.0 0.0 0.0 0.0 0.0 0.0\n\
+        camera 54.533 18.563 73.0\nattitude explicit 0.0 -90.0 0.0\nsurface ellipsoid geodetic 0.0 none\n";
+    put(
+        "resolved-absurd.exr",
+        &header_with(
+            &g,
+            window,
+            &seven(),
+            3,
+            &[format2, ("shorefix.resolved", "string", absurd.as_bytes())],
+        ),
+        "shorefix.resolved: camera.width",
+    );
+    put(
+        "resolved-newer.exr",
+        &header_with(
+            &g,
+            window,
+            &seven(),
+            3,
+            &[("shorefix.format", "int", &[3, 0, 0, 0])],
+        ),
+        "shorefix.format is 3",
+    );
+    put(
+        "resolved-missing.exr",
+        &header_with(&g, window, &seven(), 3, &[format2]),
+        "shorefix.resolved is missing",
     );
 
     // A valid map, cut at every 64th of its length, in each compression.
