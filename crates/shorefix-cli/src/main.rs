@@ -12,6 +12,7 @@ use clap::{Parser, Subcommand};
 
 mod cmd;
 mod output;
+mod stream;
 
 /// The end of `shorefix --help`: the conventions in one line, the exit
 /// statuses, and where everything is said in full.

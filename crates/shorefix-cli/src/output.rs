@@ -1,5 +1,7 @@
 //! Result lines: one JSON object per point (README.md, "Command line"), or a
-//! human table.
+//! human table. Each result is written into a byte buffer by itself, so the
+//! points of the command line and those read from `--input` go through the
+//! same formatting, a chunk at a time (`crate::stream`).
 
 use std::io::Write;
 
@@ -149,67 +151,128 @@ pub fn warn(message: &str) {
     let _ = writeln!(err, "shorefix: {message}").and_then(|()| err.flush());
 }
 
-fn json_lines<T: Serialize>(lines: &[T]) -> Result<String, CliError> {
-    let mut s = String::new();
-    for l in lines {
-        s.push_str(&serde_json::to_string(l)?);
-        s.push('\n');
+/// Appends `line` as one JSON object and a newline to `out`, with `"id"`
+/// (a JSON string) first when an id is given. Numbers are serde_json's
+/// shortest round-trip digits, the same for every path.
+pub fn write_json<T: Serialize>(id: Option<&str>, line: &T, out: &mut Vec<u8>) {
+    let start = out.len();
+    // Serializing plain structs of numbers and static strings into a Vec
+    // cannot fail.
+    let _ = serde_json::to_writer(&mut *out, line);
+    if let Some(id) = id {
+        let mut head = Vec::with_capacity(id.len() + 8);
+        head.extend_from_slice(b"{\"id\":");
+        let _ = serde_json::to_writer(&mut head, id);
+        head.push(b',');
+        // Replace the object's opening brace by `{"id":"…",`.
+        out.splice(start..start + 1, head);
     }
-    Ok(s)
+    out.push(b'\n');
 }
 
-/// Prints `locate` results.
-pub fn print_locate(lines: &[LocateLine], json: bool) -> Result<(), CliError> {
-    if json {
-        return emit(&json_lines(lines)?);
+/// The id column of the table: left-aligned, at least 10 wide.
+fn write_id(id: Option<&str>, out: &mut Vec<u8>) {
+    if let Some(id) = id {
+        let _ = write!(out, "{id:<10} ");
     }
-    let mut s = format!(
-        "{:>10} {:>10}  {:<14} {:>13} {:>14} {:>8} {:>11} {:>11} {:>11} {:>9} {:>9}\n",
+}
+
+/// The header line of the `locate` table; with `sigmas` (the camera file has
+/// an `[uncertainty]` table) the `sig_along`, `sig_cross` columns, with `id`
+/// the id column first.
+pub fn locate_header(sigmas: bool, id: bool) -> String {
+    let mut s = String::new();
+    if id {
+        s.push_str(&format!("{:<10} ", "id"));
+    }
+    s.push_str(&format!(
+        "{:>10} {:>10}  {:<14} {:>13} {:>14} {:>8} {:>11} {:>11} {:>11} {:>9} {:>9}",
         "u", "v", "status", "lat", "lon", "h", "range", "east", "north", "along", "cross"
-    );
-    let sigmas = lines
-        .iter()
-        .any(|l| l.fix.as_ref().is_some_and(|f| f.sigma_along.is_some()));
+    ));
     if sigmas {
-        s.insert_str(
-            s.len() - 1,
-            &format!(" {:>9} {:>9}", "sig_along", "sig_cross"),
-        );
+        s.push_str(&format!(" {:>9} {:>9}", "sig_along", "sig_cross"));
     }
-    for l in lines {
-        s.push_str(&format!("{:>10.3} {:>10.3}  {:<14}", l.u, l.v, l.status));
-        if let Some(f) = &l.fix {
-            s.push_str(&format!(
+    s.push('\n');
+    s
+}
+
+impl LocateLine {
+    /// Appends this result as one table line to `out`.
+    pub fn write_text(&self, id: Option<&str>, out: &mut Vec<u8>) {
+        write_id(id, out);
+        let _ = write!(
+            out,
+            "{:>10.3} {:>10.3}  {:<14}",
+            self.u, self.v, self.status
+        );
+        if let Some(f) = &self.fix {
+            let _ = write!(
+                out,
                 " {:>13.8} {:>14.8} {:>8.3} {:>11.3} {:>11.3} {:>11.3} {:>9.3} {:>9.3}",
                 f.lat, f.lon, f.h, f.range, f.east, f.north, f.footprint_along, f.footprint_cross
-            ));
+            );
             if let (Some(a), Some(c)) = (f.sigma_along, f.sigma_cross) {
-                s.push_str(&format!(" {a:>9.3} {c:>9.3}"));
+                let _ = write!(out, " {a:>9.3} {c:>9.3}");
             }
         }
-        s.push('\n');
+        out.push(b'\n');
     }
-    emit(&s)
 }
 
-/// Prints `project` results.
-pub fn print_project(lines: &[ProjectLine], json: bool) -> Result<(), CliError> {
-    if json {
-        return emit(&json_lines(lines)?);
+/// The header line of the `project` table, with `id` the id column first.
+pub fn project_header(id: bool) -> String {
+    let mut s = String::new();
+    if id {
+        s.push_str(&format!("{:<10} ", "id"));
     }
-    let mut s = format!(
+    s.push_str(&format!(
         "{:>13} {:>14} {:>9}  {:<14} {:>12} {:>12}\n",
         "lat", "lon", "h", "status", "u", "v"
-    );
-    for l in lines {
-        s.push_str(&format!(
+    ));
+    s
+}
+
+impl ProjectLine {
+    /// Appends this result as one table line to `out`.
+    pub fn write_text(&self, id: Option<&str>, out: &mut Vec<u8>) {
+        write_id(id, out);
+        let _ = write!(
+            out,
             "{:>13.8} {:>14.8} {:>9.3}  {:<14}",
-            l.lat, l.lon, l.h, l.status
-        ));
-        if let (Some(u), Some(v)) = (l.u, l.v) {
-            s.push_str(&format!(" {u:>12.6} {v:>12.6}"));
+            self.lat, self.lon, self.h, self.status
+        );
+        if let (Some(u), Some(v)) = (self.u, self.v) {
+            let _ = write!(out, " {u:>12.6} {v:>12.6}");
         }
-        s.push('\n');
+        out.push(b'\n');
     }
-    emit(&s)
+}
+
+/// The result of an input line that could not be read (`--keep-going`).
+#[derive(Serialize, Debug)]
+pub struct BadLine<'a> {
+    /// The line's number in the input, from 1.
+    pub line: u64,
+    /// Always `bad_input`.
+    pub status: &'static str,
+    /// What is wrong with it.
+    pub error: &'a str,
+}
+
+impl BadLine<'_> {
+    /// Appends this line to the table: `-` in each of the `dashes` value
+    /// columns before the status (their widths), then the line number and
+    /// the error.
+    pub fn write_text(&self, id: Option<&str>, dashes: &[usize], out: &mut Vec<u8>) {
+        write_id(id, out);
+        for (i, w) in dashes.iter().enumerate() {
+            let sep = if i == 0 { "" } else { " " };
+            let _ = write!(out, "{sep}{:>w$}", "-");
+        }
+        let _ = writeln!(
+            out,
+            "  {:<14} line {}: {}",
+            self.status, self.line, self.error
+        );
+    }
 }

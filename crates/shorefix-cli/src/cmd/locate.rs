@@ -1,8 +1,11 @@
-//! `shorefix locate CAMERA.toml U V [U V …]`.
+//! `shorefix locate CAMERA.toml U V [U V …]`, or the pixels of `--input`.
 
 use std::path::PathBuf;
 
+use shorefix_core::{Camera, Sigmas};
+
 use crate::output::{self, LocateLine};
+use crate::stream::{self, Job, Values};
 use crate::CliError;
 
 /// Arguments of `locate`.
@@ -12,11 +15,63 @@ pub struct Args {
     /// Camera file (TOML).
     pub camera: PathBuf,
     /// Pixel coordinates: U V pairs (u right, v down, top-left pixel centre (0, 0)).
-    #[arg(required = true, num_args = 2.., value_name = "U V")]
+    #[arg(
+        required_unless_present = "input",
+        conflicts_with = "input",
+        num_args = 2..,
+        value_name = "U V"
+    )]
     pub pixels: Vec<f64>,
     /// One JSON object per line instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Points from a file or a pipe, and where results go.
+    #[command(flatten)]
+    pub stream: stream::StreamArgs,
+}
+
+/// `locate` of one pixel: the fix, and its 1σ ellipse when the camera file
+/// has an `[uncertainty]` table.
+struct Locate {
+    camera: Camera,
+    sigmas: Option<Sigmas>,
+}
+
+impl Job for Locate {
+    fn columns(&self) -> &'static [&'static str] {
+        &["u", "v"]
+    }
+
+    fn optional(&self) -> usize {
+        0
+    }
+
+    fn check(&self, _: &Values) -> Result<(), (usize, String)> {
+        Ok(())
+    }
+
+    fn write(&self, p: &Values, id: Option<&str>, json: bool, out: &mut Vec<u8>) {
+        let (u, v) = (p.v[0], p.v[1]);
+        let unc = self
+            .sigmas
+            .as_ref()
+            .and_then(|s| self.camera.locate_with_uncertainty(u, v, s).ok());
+        let line =
+            LocateLine::new(u, v, self.camera.locate(u, v)).with_uncertainty(unc.map(|x| x.1));
+        if json {
+            output::write_json(id, &line, out);
+        } else {
+            line.write_text(id, out);
+        }
+    }
+
+    fn header(&self, id: bool) -> String {
+        output::locate_header(self.sigmas.is_some(), id)
+    }
+
+    fn dashes(&self) -> &'static [usize] {
+        &[10, 10]
+    }
 }
 
 /// Runs `locate`.
@@ -35,14 +90,14 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let (camera, text) = super::load_camera(&args.camera)?;
     let sigmas = shorefix_config::uncertainty(&text)
         .map_err(|e| CliError(format!("{}: {e}", args.camera.display())))?;
-    let lines: Vec<LocateLine> = args
+    let points: Vec<Values> = args
         .pixels
         .chunks_exact(2)
-        .map(|p| {
-            let (u, v) = (p[0], p[1]);
-            let unc = sigmas.and_then(|s| camera.locate_with_uncertainty(u, v, &s).ok());
-            LocateLine::new(u, v, camera.locate(u, v)).with_uncertainty(unc.map(|x| x.1))
+        .map(|p| Values {
+            v: [p[0], p[1], 0.0],
+            n: 2,
         })
         .collect();
-    output::print_locate(&lines, args.json)
+    let job = Locate { camera, sigmas };
+    stream::run_job(&job, &args.camera, &points, args.json, &args.stream)
 }
