@@ -4,7 +4,9 @@
 # runs the exrheader test with exrheader required, then reads a map with the
 # Python OpenEXR package and compares 1000 pixels with `shorefix locate`, and
 # a layered map (`--water-levels`): exrheader must list every part
-# and OpenEXR read each part's channels (tests/lut_openexr.py).
+# and OpenEXR read each part's channels (tests/lut_openexr.py); then the
+# f64 position rebuild of docs/map.md, run from the document itself, against
+# `shorefix locate` (tests/map_positions.py).
 # Idempotent; exits non-zero on any failure.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -22,3 +24,4 @@ fi
 SHOREFIX_REQUIRE_EXRHEADER=1 cargo test --release -p shorefix-lut --test exrheader
 cargo build --release -p shorefix-cli
 python3 tests/lut_openexr.py target/release/shorefix examples/cameras/gdynia.toml
+python3 tests/map_positions.py target/release/shorefix
