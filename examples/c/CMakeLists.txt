@@ -26,7 +26,12 @@ set_target_properties(shorefix::static PROPERTIES
   INTERFACE_INCLUDE_DIRECTORIES "${SHOREFIX_INCLUDE_DIR}"
   INTERFACE_LINK_LIBRARIES "Threads::Threads;${CMAKE_DL_LIBS};m")
 
-# Shared: cargo's cdylib has no SONAME, so link it by name from its folder.
+# Shared: cargo's libshorefix_ffi.so carries the installed SONAME,
+# libshorefix.so.0, which the programs look for at run time: the build folder
+# holds that name as a link to it and is their rpath. (Link by name from its
+# folder, so that the link line does not depend on the SONAME.)
+file(CREATE_LINK "${SHOREFIX_LIB_DIR}/libshorefix_ffi.so"
+     "${CMAKE_CURRENT_BINARY_DIR}/libshorefix.so.0" SYMBOLIC)
 add_library(shorefix::shared SHARED IMPORTED)
 set_target_properties(shorefix::shared PROPERTIES
   IMPORTED_LOCATION "${SHOREFIX_LIB_DIR}/libshorefix_ffi.so"
@@ -41,7 +46,7 @@ foreach(prog example status_test bench lut_example)
     target_compile_options(${prog}-${kind} PRIVATE -Wall -Wextra -Werror -pedantic)
     target_link_libraries(${prog}-${kind} PRIVATE shorefix::${kind})
     if(kind STREQUAL "shared")
-      set_target_properties(${prog}-${kind} PROPERTIES BUILD_RPATH "${SHOREFIX_LIB_DIR}")
+      set_target_properties(${prog}-${kind} PROPERTIES BUILD_RPATH "${CMAKE_CURRENT_BINARY_DIR}")
       target_link_directories(${prog}-${kind} PRIVATE "${SHOREFIX_LIB_DIR}")
     endif()
   endforeach()

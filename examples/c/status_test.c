@@ -246,7 +246,7 @@ static const SfStatus ALL[] = {
     SF_STATUS_SURFACE_HEIGHT_MISSING, SF_STATUS_INVALID_CONFIG,
     SF_STATUS_LUT_IO, SF_STATUS_LUT_FORMAT, SF_STATUS_LUT_CHANNELS, SF_STATUS_LUT_SIZE,
     SF_STATUS_LUT_ATTRIBUTE, SF_STATUS_LUT_COMPRESSION, SF_STATUS_LUT_CAMERA,
-    SF_STATUS_LUT_PATH_NOT_UTF8, SF_STATUS_LEVEL_OUT_OF_RANGE,
+    SF_STATUS_LUT_PATH_NOT_UTF8, SF_STATUS_LEVEL_OUT_OF_RANGE, SF_STATUS_CAMERA_FILE,
 };
 
 static int untouched(const void *p, size_t n, unsigned char byte)
@@ -630,6 +630,111 @@ static void lut_tests(const char *dir)
     level_tests(dir);
 }
 
+/* The camera of base() as a camera file's text. */
+static const char BASE_TOML[] =
+    "[camera]\n"
+    "width = 1920\n"
+    "height = 1080\n"
+    "fx = 2201.5\n"
+    "fy = 2198.25\n"
+    "cx = 961.25\n"
+    "cy = 538.75\n"
+    "distortion = [-0.12, 0.03, 0.0, 0.0, 0.0]\n"
+    "[pose]\n"
+    "camera = { lat = 54.5330, lon = 18.5630, h = 73.0 }\n"
+    "target = { lat = 54.5420, lon = 18.5900, h = 31.4 }\n"
+    "[surface]\n"
+    "refraction = 0.13\n";
+
+/* base()'s text with the first `from` replaced by `to`. */
+static void edited(char *out, size_t n, const char *from, const char *to)
+{
+    const char *at = strstr(BASE_TOML, from);
+    if (!at) {
+        snprintf(out, n, "%s", BASE_TOML);
+        return;
+    }
+    snprintf(out, n, "%.*s%s%s", (int)(at - BASE_TOML), BASE_TOML, to, at + strlen(from));
+}
+
+/* sf_camera_from_toml: the same camera as sf_camera_init of the same
+ * description (every fix bit for bit), a bad text named by its key with the
+ * camera untouched, the call errors. */
+static void camera_file_tests(const SfCamera *cam)
+{
+    SfCamera out;
+    char msg[256], text[1024];
+    memset(msg, 0x55, sizeof msg);
+    expect(sf_camera_from_toml(BASE_TOML, strlen(BASE_TOML), msg, sizeof msg, &out),
+           SF_STATUS_OK, "camera from toml");
+    check(msg[0] == '\0', "camera from toml: empty message on success");
+    static const double PIXELS[][2] = {{960.0, 700.0}, {0.25, 1079.0}, {1919.0, 600.5}};
+    for (size_t i = 0; i < sizeof PIXELS / sizeof PIXELS[0]; i++) {
+        SfFix a, b;
+        memset(&a, 0, sizeof a);
+        memset(&b, 0, sizeof b);
+        SfStatus sa = sf_locate(cam, PIXELS[i][0], PIXELS[i][1], &a);
+        SfStatus sb = sf_locate(&out, PIXELS[i][0], PIXELS[i][1], &b);
+        check(sa == SF_STATUS_OK && sb == sa && memcmp(&a, &b, sizeof a) == 0,
+              "camera from toml locates as sf_camera_init's camera, bit for bit");
+    }
+
+    static const struct {
+        const char *from, *to;
+        SfStatus want;
+        const char *starts;
+    } BAD[] = {
+        {"fx = 2201.5", "fx = 0.0", SF_STATUS_CAMERA_FX_NOT_POSITIVE,
+         "camera.fx: must be greater than 0"},
+        {"cx = 961.25\n", "", SF_STATUS_CAMERA_FILE, "camera: missing field `cx`"},
+        {"fy = 2198.25", "fy = \"long\"", SF_STATUS_CAMERA_FILE, "camera.fy: invalid type"},
+        {"refraction = 0.13", "refraktion = 0.13", SF_STATUS_CAMERA_FILE,
+         "surface.refraktion: unknown field"},
+        {"[pose]", "[pose", SF_STATUS_CAMERA_FILE, ""},
+    };
+    for (size_t i = 0; i < sizeof BAD / sizeof BAD[0]; i++) {
+        char what[160];
+        edited(text, sizeof text, BAD[i].from, BAD[i].to);
+        memset(&out, 0xAB, sizeof out);
+        memset(msg, 0x55, sizeof msg);
+        SfStatus s = sf_camera_from_toml(text, strlen(text), msg, sizeof msg, &out);
+        snprintf(what, sizeof what, "camera from toml, %s -> %s", BAD[i].from, BAD[i].to);
+        expect(s, BAD[i].want, what);
+        check(memchr(msg, '\0', sizeof msg) != NULL && msg[0] != '\0' &&
+                  strchr(msg, '\n') == NULL &&
+                  strncmp(msg, BAD[i].starts, strlen(BAD[i].starts)) == 0,
+              what);
+        if (s != SF_STATUS_OK && strncmp(msg, BAD[i].starts, strlen(BAD[i].starts)) != 0)
+            printf("    message: %s\n", msg);
+        check(untouched(&out, sizeof out, 0xAB), "camera untouched after a bad camera file");
+    }
+    memset(msg, 0x55, sizeof msg);
+    expect(sf_camera_from_toml(NULL, 10, msg, sizeof msg, &out), SF_STATUS_NULL_POINTER,
+           "camera from toml, NULL text");
+    expect(sf_camera_from_toml(BASE_TOML, 0, msg, sizeof msg, &out), SF_STATUS_BAD_LENGTH,
+           "camera from toml, empty text");
+    expect(sf_camera_from_toml(BASE_TOML, strlen(BASE_TOML), msg, sizeof msg, NULL),
+           SF_STATUS_NULL_POINTER, "camera from toml, NULL camera");
+    check(untouched(msg, sizeof msg, 0x55), "message untouched on a call error");
+    expect(sf_camera_from_toml("\xff", 1, NULL, 0, &out), SF_STATUS_CAMERA_FILE,
+           "camera from toml, not UTF-8, no message buffer");
+}
+
+/* The header's version is the library's. */
+static void version_tests(void)
+{
+    char want[64];
+    snprintf(want, sizeof want, "%d.%d.%d", SF_VERSION_MAJOR, SF_VERSION_MINOR,
+             SF_VERSION_PATCH);
+    check(strcmp(sf_version(), want) == 0, "sf_version() is SF_VERSION_MAJOR.MINOR.PATCH");
+    check(sf_version_number() == SF_VERSION_NUMBER, "sf_version_number() == SF_VERSION_NUMBER");
+    check(SF_VERSION_NUMBER ==
+              SF_VERSION_MAJOR * 10000 + SF_VERSION_MINOR * 100 + SF_VERSION_PATCH,
+          "SF_VERSION_NUMBER packs major, minor, patch");
+    if (strcmp(sf_version(), want) != 0)
+        printf("    header %s, library %s\n", want, sf_version());
+}
+
 int main(int argc, char **argv)
 {
     SfCameraConfig c;
@@ -780,6 +885,10 @@ int main(int argc, char **argv)
     check(isfinite(fix.d_east_d_level) && isfinite(fix.d_north_d_level) &&
               fix.east_m * fix.d_east_d_level + fix.north_m * fix.d_north_d_level < 0,
           "a rising sea moves the fix toward the camera");
+
+    /* ---- a camera from a camera file's text, the version ---- */
+    camera_file_tests(&cam);
+    version_tests();
 
     /* ---- lookup maps ---- */
     int with_lut = argc > 1;
