@@ -41,3 +41,18 @@ fn the_two_gdynia_cameras_put_the_camera_and_the_sea_in_one_place() {
         "a fix 445 m out moves {moved} m between the files"
     );
 }
+
+/// The core's tests build the Gdynia camera as a Rust value (they cannot read
+/// TOML); it is the example file's camera, without its refraction, so the
+/// two stay one fixture.
+#[path = "../../shorefix-core/tests/support/mod.rs"]
+mod core_support;
+
+#[test]
+fn the_core_tests_gdynia_camera_is_the_example_file() {
+    let text = std::fs::read_to_string(example("gdynia.toml")).expect("gdynia.toml");
+    let mut parsed = shorefix_config::parse(&text).expect("gdynia.toml parses");
+    assert_eq!(parsed.surface.refraction, 0.13);
+    parsed.surface.refraction = 0.0;
+    assert_eq!(parsed, core_support::gdynia_config());
+}
