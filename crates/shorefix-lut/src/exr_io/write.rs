@@ -1,21 +1,20 @@
 //! The map writers: from channel buffers ([`write_exr`]), generated and
-//! written in one pass on the CPU ([`write_cpu_exr`]), layered
-//! ([`write_exr_levels`]); every one atomic ([`write_atomic`]).
+//! written in one pass on the CPU ([`write_cpu_exr`]); the layered one
+//! is [`crate::write_exr_levels`]. Every one is atomic ([`write_atomic`]).
 
-use std::fs::File;
-use std::io::{BufWriter, Seek, Write};
+use std::io::{Seek, Write};
 use std::path::Path;
 
 use exr::prelude::LayerAttributes;
 use shorefix_core::{Camera, Geodetic};
 
+use super::atomic::write_atomic;
 use super::blocks::{
     block_encoder, encoded, exr_message, lines_per_block, write_block_stream, write_blocks,
-    BlockEncoder, EncodedBlock,
+    EncodedBlock,
 };
 use super::schema::{
-    base_attributes, camera_at_height, level_headers, map_headers, MapLevel, ATTR_CAMERA,
-    ATTR_ORIGIN, ORIGIN_TOL_DEG, ORIGIN_TOL_M,
+    base_attributes, map_headers, ATTR_CAMERA, ATTR_ORIGIN, ORIGIN_TOL_DEG, ORIGIN_TOL_M,
 };
 use super::zip::ZipCodec;
 use crate::integrity::{patch_checksums, Marking};
@@ -144,7 +143,7 @@ pub fn write_exr_codec(
 
 /// `shorefix.resolved` of `camera`, checked to read back to its very
 /// configuration.
-fn resolved_text(camera: &Camera, camera_toml: &str) -> Result<String, LutError> {
+pub(crate) fn resolved_text(camera: &Camera, camera_toml: &str) -> Result<String, LutError> {
     let bad = |m: String| LutError::Attribute(format!("{ATTR_RESOLVED}: {m}"));
     let text = ResolvedCamera::from_camera(camera, camera_toml)
         .to_text()
@@ -154,123 +153,6 @@ fn resolved_text(camera: &Camera, camera_toml: &str) -> Result<String, LutError>
         return Err(bad("does not read back to the camera's numbers".into()));
     }
     Ok(text)
-}
-
-/// Writes a layered map: one part per water level in `levels` (strictly
-/// increasing, finite), each part the seven channels of `camera` with its
-/// surface at the level's `level_h` ([`camera_at_height`]), atomically like
-/// [`write_exr`]. Every part carries the usual `shorefix.version`,
-/// `shorefix.camera` (`camera_toml`, the same text in every part) and
-/// `shorefix.origin` (that part's camera's frame origin), plus
-/// `shorefix.level` and `shorefix.level_h`; parts are named `level <level>`.
-///
-/// `fill(k, camera_k, channels)` generates part `k` into `channels` (NaN
-/// filled beforehand) with whatever backend the caller uses. Parts are
-/// generated and written one at a time into the same buffers, so the peak
-/// memory is one part's seven planes (28 bytes per pixel) plus a few
-/// compressed blocks per thread, whatever the number of levels.
-/// `progress(k)` is called after part `k` is written.
-pub fn write_exr_levels(
-    path: &Path,
-    camera: &Camera,
-    camera_toml: &str,
-    levels: &[MapLevel],
-    compression: MapCompression,
-    fill: &mut dyn FnMut(usize, &Camera, &mut Channels) -> Result<(), LutError>,
-    progress: &mut dyn FnMut(usize),
-) -> Result<(), LutError> {
-    if levels.is_empty() {
-        return Err(LutError::Attribute(
-            "a layered map needs at least one level".into(),
-        ));
-    }
-    if levels.len() > crate::MAX_MAP_LEVELS {
-        return Err(LutError::Size(format!(
-            "{} levels, a layered map has at most {} (each level takes 20 bytes a pixel to open)",
-            levels.len(),
-            crate::MAX_MAP_LEVELS
-        )));
-    }
-    for (k, l) in levels.iter().enumerate() {
-        if !(l.level.is_finite() && l.level_h.is_finite()) {
-            return Err(LutError::Attribute(format!(
-                "level {k}: ({}, {} m ellipsoidal) is not finite",
-                l.level, l.level_h
-            )));
-        }
-        if k > 0 && !(l.level > levels[k - 1].level && l.level_h > levels[k - 1].level_h) {
-            return Err(LutError::Attribute(format!(
-                "levels must increase strictly: {} follows {}",
-                l.level,
-                levels[k - 1].level
-            )));
-        }
-    }
-    let cameras = levels
-        .iter()
-        .map(|l| camera_at_height(camera, l.level_h))
-        .collect::<Result<Vec<_>, _>>()?;
-    let (width, height) = (camera.lens().width, camera.lens().height);
-    let mut channels = Channels::new(width, height)?;
-    let resolved = resolved_text(camera, camera_toml)?;
-    let headers = level_headers(
-        camera_toml,
-        &resolved,
-        levels,
-        &cameras,
-        width,
-        height,
-        compression,
-    );
-    let encoders: Vec<Box<BlockEncoder>> = (0..levels.len())
-        .map(|k| block_encoder(compression, &headers, k, ZipCodec::Hand))
-        .collect();
-    let lines = lines_per_block(compression);
-    let mut failed: Option<LutError> = None;
-    let mut crcs = Vec::with_capacity(levels.len());
-    let r = write_atomic(path, |w| {
-        let mut marking = Marking::new(&mut *w, levels.len());
-        exr::block::write(&mut marking, headers, true, |_meta, chunks| {
-            for (k, (cam, encoder)) in cameras.iter().zip(&encoders).enumerate() {
-                for plane in &mut channels.data {
-                    plane.fill(f32::NAN);
-                }
-                channels.sigma = None;
-                if let Err(e) = fill(k, cam, &mut channels) {
-                    failed = Some(e);
-                    return Err(exr::error::Error::Aborted);
-                }
-                if channels.sigma.is_some() {
-                    failed = Some(LutError::Channels(
-                        "a layered map has no uncertainty channels (sigma_along, sigma_cross)"
-                            .into(),
-                    ));
-                    return Err(exr::error::Error::Aborted);
-                }
-                if let Err(e) = channels.check_sizes() {
-                    failed = Some(e);
-                    return Err(exr::error::Error::Aborted);
-                }
-                crcs.push(write_blocks(
-                    chunks,
-                    &channels,
-                    k,
-                    lines,
-                    &**encoder,
-                    &mut |_| {},
-                )?);
-                progress(k);
-            }
-            Ok(())
-        })
-        .and_then(|()| marking.positions())
-        .and_then(|at| Ok(patch_checksums(w, &at, &crcs)?))
-        .map_err(|e| LutError::Io(format!("{}: {}", path.display(), exr_message(&e))))
-    });
-    match failed {
-        Some(e) => Err(e),
-        None => r,
-    }
 }
 
 /// Computes the map of `camera` on the CPU and writes it to `path` in one
@@ -364,48 +246,6 @@ pub fn write_cpu_exr(
         range_min_m: if valid > 0 { lo } else { f32::NAN },
         range_max_m: if valid > 0 { hi } else { f32::NAN },
     })
-}
-
-/// How often a map being written is pushed to the disk ([`write_atomic`]).
-const WRITEBACK_EVERY: std::time::Duration = std::time::Duration::from_millis(100);
-
-/// Runs `body` on a buffered, seekable file and puts it in place at `path`
-/// ([`shorefix_io::Output`]: a random exclusive temporary beside the target
-/// — beside the file a symlink names — fsynced and renamed over it, the
-/// folder fsynced; a character device or FIFO written into from an unnamed
-/// spool). On any error the temporary is removed and `path` is not touched.
-pub(crate) fn write_atomic(
-    path: &Path,
-    body: impl FnOnce(&mut BufWriter<&mut File>) -> Result<(), LutError>,
-) -> Result<(), LutError> {
-    let io = |e: shorefix_io::Error| LutError::Io(e.0);
-    let mut out = shorefix_io::Output::create(path).map_err(io)?;
-    // While the body writes, a second handle pushes what is written so far
-    // to the disk every WRITEBACK_EVERY, so that the closing fsync finds
-    // little left to do (its errors are the closing fsync's to report).
-    let early = out.file().try_clone().ok();
-    let (stop, stopped) = std::sync::mpsc::channel::<()>();
-    let writeback = early.map(|f| {
-        std::thread::spawn(move || {
-            while let Err(std::sync::mpsc::RecvTimeoutError::Timeout) =
-                stopped.recv_timeout(WRITEBACK_EVERY)
-            {
-                let _ = f.sync_data();
-            }
-        })
-    });
-    let written = (|| {
-        let mut w = BufWriter::with_capacity(1 << 20, out.file_mut());
-        body(&mut w)?;
-        w.flush()
-            .map_err(|e| LutError::Io(format!("{}: writing: {e}", path.display())))
-    })();
-    drop(stop);
-    if let Some(t) = writeback {
-        let _ = t.join();
-    }
-    written?;
-    out.commit().map_err(io)
 }
 
 /// Encodes the map into `w` (any seekable writer): exr writes the header,
