@@ -1237,7 +1237,7 @@ fn check_equations(
 /// ([`CalibrateError::ScratchLength`] otherwise).
 ///
 /// O(n log n) for n points and no allocation: the points are sorted by their
-/// cell in a grid of [`CELL_PER_TOL`] tolerances a side; two points within
+/// cell in a grid of `CELL_PER_TOL` tolerances a side; two points within
 /// the tolerance lie in the same or neighbouring cells, so each point is
 /// compared only with those of the cells around it. Points at least the
 /// tolerance apart number at most ⌊162/π⌋ = 51 in a cell (their disjoint

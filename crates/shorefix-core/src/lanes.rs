@@ -9,7 +9,7 @@
 //! at run time where the CPU has it; the speed-ups are in BENCHMARKS.md.
 //!
 //! The stages are the one-pixel path's own, written once over [`Real`] in
-//! [`crate::pipeline`] (`docs/pipeline.md`); this module only keeps track
+//! `crate::pipeline` (`docs/pipeline.md`); this module only keeps track
 //! of which lanes are done. Every pixel is either finished here on the
 //! common path — warm distortion inverse, a clear verdict from the
 //! effective-radius quadratic, a height refinement that converges within

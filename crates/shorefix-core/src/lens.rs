@@ -430,7 +430,7 @@ impl Lens {
     ///
     /// Newton starts from one fixed-point step of the radial polynomial; when
     /// that does not converge (or steps off the branch) it starts again from
-    /// the radial solve ([`Lens::radial_start`]). `None` when neither
+    /// the radial solve (`Lens::radial_start`). `None` when neither
     /// converges in [`UNDISTORT_MAX_ITER`] steps on the branch, when an
     /// iterate meets the rational model's pole or a non-positive Jacobian
     /// determinant, and at once for a
