@@ -10,6 +10,7 @@
 #                   to refresh it: cbindgen --config crates/shorefix-ffi/cbindgen.toml
 #                   --crate shorefix-ffi --output include/shorefix.h crates/shorefix-ffi
 #   host-libs       libshorefix_ffi.{a,so} with panic = "abort", the examples
+#   soname          libshorefix_ffi.so carries the installed SONAME libshorefix.so.<major>
 #   c-build         examples/c with make, -Wall -Wextra -Werror, static and shared
 #   c-output-*      the C example's numbers equal the Rust core's (to 1e-9),
 #                   fixes with their water-level sensitivity and uncertainty
@@ -30,7 +31,8 @@
 #   cmake           examples/c with CMake, and its ctest
 #   thumb-lib       the no_std static library for thumbv7em-none-eabihf (default
 #                   features: the `lut` part must vanish there by itself)
-#   thumb-no-lut    no sf_lut_* symbol in that library
+#   thumb-no-lut    no sf_lut_* and no sf_camera_from_toml symbol in that library
+#                   (the host-only parts)
 #   firmware-*      examples/firmware built, run in QEMU mps2-an386, its numbers
 #                   equal the host's, flash (.text + .rodata) <= 64 KiB, peak
 #                   stack of one sf_locate and of one sf_locate_with_uncertainty
@@ -98,6 +100,7 @@ need_apt valgrind valgrind
 need_apt cmake cmake
 need_apt make make
 need_apt cc gcc
+need_apt readelf binutils
 need_apt llvm-size llvm
 need_apt llvm-nm llvm
 if ! rustup target list --installed | grep -qx "$THUMB"; then
@@ -121,6 +124,9 @@ check header header_fresh
 HOST_LIB="$CARGO_TARGET_DIR/release"
 check host-libs cargo build -p shorefix-ffi --release --lib --examples
 EX="$CARGO_TARGET_DIR/release/examples"
+MAJOR=$(sed -n 's/^version = "\([0-9]*\)\..*"$/\1/p' Cargo.toml | head -n 1)
+check soname sh -c "readelf -d '$HOST_LIB/libshorefix_ffi.so' |
+    grep 'Library soname: \[libshorefix.so.$MAJOR\]'"
 
 check c-build make -C examples/c LIBDIR="$HOST_LIB" BUILD=build
 "$EX/reference" >"$LOG/reference.txt"
@@ -194,7 +200,8 @@ thumb_lib() {
 }
 check thumb-lib thumb_lib
 thumb_no_lut() {
-    ! llvm-nm "$THUMB_LIB/libshorefix_ffi.a" 2>/dev/null | grep -q ' T sf_lut_'
+    llvm-nm "$THUMB_LIB/libshorefix_ffi.a" | grep ' T sf_version$'
+    ! llvm-nm "$THUMB_LIB/libshorefix_ffi.a" 2>/dev/null | grep -Eq ' T (sf_lut_|sf_camera_from_toml)'
 }
 check thumb-no-lut thumb_no_lut
 
