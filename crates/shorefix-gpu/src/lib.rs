@@ -55,8 +55,10 @@ use std::sync::mpsc;
 use shorefix_core::Camera;
 use uniform::{CameraUniform, TileUniform};
 
-/// The kernel's WGSL source (`shaders/lut.wgsl`).
-pub const SHADER_SOURCE: &str = include_str!("../../../shaders/lut.wgsl");
+/// The kernel's WGSL source (`shaders/lut.wgsl`: the file lives in this
+/// crate, `crates/shorefix-gpu/shaders/`, so that the published package
+/// carries it; `shaders/` at the repository root is a link to that folder).
+pub const SHADER_SOURCE: &str = include_str!("../shaders/lut.wgsl");
 
 /// The output channels in the map file's order.
 pub const CHANNELS: [&str; 7] = [
@@ -609,7 +611,7 @@ mod tests {
     use wgpu::naga;
 
     fn shader_dir() -> std::path::PathBuf {
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shaders")
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders")
     }
 
     fn validate(name: &str, source: &str) -> (naga::Module, naga::valid::ModuleInfo) {
