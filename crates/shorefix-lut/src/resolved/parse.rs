@@ -19,11 +19,13 @@ pub(super) fn read(text: &str) -> Result<ResolvedCamera, String> {
     let mut lines = text.lines().enumerate().map(|(k, l)| (k + 1, l));
     match lines.next() {
         Some((_, l)) if l == format!("{MAGIC} {RECORD_VERSION}") => {}
-        Some((_, l)) if l.starts_with(MAGIC) => return Err(format!(
+        Some((_, l)) if l.starts_with(MAGIC) => {
+            return Err(format!(
             "line 1: {:?}: record version {} is not {RECORD_VERSION}, the one this reader knows",
             clip(l),
             l.get(MAGIC.len()..).unwrap_or("").trim()
-        )),
+        ))
+        }
         _ => return Err(format!("line 1: not \"{MAGIC} {RECORD_VERSION}\"")),
     }
     let mut r = Reader::default();
