@@ -429,3 +429,41 @@ fn lut_uncertainty_errors_name_the_flag() {
         "no map after failed runs"
     );
 }
+
+/// A camera file whose geoid grid lies beside it (not in PROJ's folders nor
+/// the working directory) makes a map with σ channels, from another working
+/// directory, and the map opens without the grid: the writer records the
+/// camera the command resolved, it does not resolve the text again.
+#[test]
+fn a_map_of_a_camera_with_its_grid_beside_it_is_written_from_anywhere() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let grid =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/egm96_baltic.tif");
+    std::fs::copy(&grid, dir.path().join("site-grid.tif")).expect("grid");
+    let text =
+        uncertainty_toml().replace("[pose]", "[datum]\ngeoid_grid = \"site-grid.tif\"\n[pose]");
+    let cam = dir.path().join("cam.toml");
+    std::fs::write(&cam, text).expect("camera file");
+    let elsewhere = tempfile::tempdir().expect("tempdir");
+    let map = elsewhere.path().join("map.exr");
+    let out = shorefix()
+        .current_dir(elsewhere.path())
+        .env("PROJ_DATA", elsewhere.path())
+        .env("PROJ_LIB", elsewhere.path())
+        .args([
+            "lut",
+            &cam.to_string_lossy(),
+            "-o",
+            "map.exr",
+            "--backend",
+            "cpu",
+            "--uncertainty",
+        ])
+        .output()
+        .expect("runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    std::fs::remove_file(dir.path().join("site-grid.tif")).expect("grid removed");
+    let lut = shorefix_lut::Lut::open(&map).expect("the map opens without its grid");
+    assert_eq!(lut.width(), 64);
+}

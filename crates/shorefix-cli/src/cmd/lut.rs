@@ -45,8 +45,8 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use shorefix_core::{Camera, HeightRef};
 use shorefix_lut::{
-    generate_cpu, generate_uncertainty_cpu, write_cpu_exr, write_exr_levels,
-    write_exr_with_progress, Channels, MapCompression, MapLevel, MapStats,
+    generate_cpu, generate_uncertainty_cpu, write_cpu_exr, write_exr_camera, write_exr_levels,
+    Channels, MapCompression, MapLevel, MapStats,
 };
 
 use crate::CliError;
@@ -142,11 +142,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
     bar.reset();
     bar.set_length(1000);
     bar.set_message("writing");
-    write_exr_with_progress(
+    write_exr_camera(
         &args.output,
         &channels,
+        &camera,
         &toml_text,
-        camera.frame_origin(),
         args.compression,
         &mut |f| bar.set_position((f * 1000.0) as u64),
     )?;
