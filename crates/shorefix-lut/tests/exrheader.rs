@@ -9,9 +9,14 @@ use std::process::Command;
 
 use shorefix_lut::*;
 
-const TOML: &str = "# Gdynia — shrunk (the em dash checks UTF-8 camera text)\n\
-[camera]\nwidth = 64\nheight = 36\nfx = 73.4\nfy = 73.1\ncx = 31.7\ncy = 17.6\n\
-[pose]\ncamera = { lat = 54.5330, lon = 18.5630, h = 73.0 }\ntarget = { lat = 54.5420, lon = 18.5900, h = 31.4 }\n";
+/// The Gdynia test camera, 64 × 36 (tests/data/cameras/), after a comment
+/// with an em dash (the map embeds the camera text: UTF-8 is checked).
+fn toml() -> String {
+    format!(
+        "# Gdynia — shrunk\n{}",
+        include_str!("../../../tests/data/cameras/gdynia-64x36.toml")
+    )
+}
 
 #[test]
 fn exrheader_reads_channels_types_compression_and_attributes() {
@@ -25,7 +30,7 @@ fn exrheader_reads_channels_types_compression_and_attributes() {
         eprintln!("exrheader not installed: skipped (scripts/test-lut.sh installs it)");
         return;
     }
-    let camera = shorefix_config::load_str(TOML).expect("camera");
+    let camera = shorefix_config::load_str(&toml()).expect("camera");
     let mut ch = Channels::for_camera(&camera);
     generate_cpu(&camera, ch.as_mut_slices(), &mut |_| {}).expect("generates");
     let dir = tempfile::tempdir().expect("tempdir");
@@ -37,7 +42,7 @@ fn exrheader_reads_channels_types_compression_and_attributes() {
         (MapCompression::None, "none"),
     ] {
         let path = dir.path().join(format!("{c}.exr"));
-        write_exr(&path, &ch, TOML, camera.frame_origin(), c).expect("writes");
+        write_exr(&path, &ch, &toml(), camera.frame_origin(), c).expect("writes");
         let out = Command::new("exrheader").arg(&path).output().expect("runs");
         assert!(
             out.status.success(),
@@ -99,7 +104,7 @@ fn exrheader_lists_nine_float_channels_with_uncertainty() {
         eprintln!("exrheader not installed: skipped (scripts/test-lut.sh installs it)");
         return;
     }
-    let camera = shorefix_config::load_str(TOML).expect("camera");
+    let camera = shorefix_config::load_str(&toml()).expect("camera");
     let sigmas = shorefix_core::Sigmas {
         px: 0.5,
         yaw_deg: 0.02,
@@ -118,7 +123,7 @@ fn exrheader_lists_nine_float_channels_with_uncertainty() {
         MapCompression::None,
     ] {
         let path = dir.path().join(format!("{c}.exr"));
-        write_exr(&path, &ch, TOML, camera.frame_origin(), c).expect("writes");
+        write_exr(&path, &ch, &toml(), camera.frame_origin(), c).expect("writes");
         let out = Command::new("exrheader").arg(&path).output().expect("runs");
         assert!(
             out.status.success(),

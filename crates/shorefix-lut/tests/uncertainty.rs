@@ -5,14 +5,17 @@
 use shorefix_core::Sigmas;
 use shorefix_lut::*;
 
-const TOML: &str = "[camera]\nwidth = 64\nheight = 36\nfx = 73.4\nfy = 73.1\ncx = 31.7\ncy = 17.6\n\
-distortion = [-0.1, 0.02]\n\
-[pose]\ncamera = { lat = 54.5330, lon = 18.5630, h = 73.0 }\ntarget = { lat = 54.5420, lon = 18.5900, h = 31.4 }\n\
-[uncertainty]\nsigma_px = 0.5\nsigma_yaw = 0.02\nsigma_pitch = 0.01\nsigma_roll = 0.02\nsigma_camera_h = 0.3\nsigma_water = 0.1\n";
+/// The Gdynia test camera, 64 × 36 (tests/data/cameras/), with a σ table.
+fn toml() -> String {
+    format!(
+        "{}[uncertainty]\nsigma_px = 0.5\nsigma_yaw = 0.02\nsigma_pitch = 0.01\nsigma_roll = 0.02\nsigma_camera_h = 0.3\nsigma_water = 0.1\n",
+        include_str!("../../../tests/data/cameras/gdynia-64x36.toml")
+    )
+}
 
 fn map() -> (shorefix_core::Camera, Sigmas, Channels) {
-    let camera = shorefix_config::load_str(TOML).expect("camera");
-    let sigmas = shorefix_config::uncertainty(TOML)
+    let camera = shorefix_config::load_str(&toml()).expect("camera");
+    let sigmas = shorefix_config::uncertainty(&toml())
         .expect("table")
         .expect("present");
     let mut ch = Channels::for_camera(&camera);
@@ -65,7 +68,7 @@ fn nine_channel_maps_round_trip_bit_exact_in_every_compression() {
         MapCompression::None,
     ] {
         let path = dir.path().join(format!("{c}.exr"));
-        write_exr(&path, &ch, TOML, camera.frame_origin(), c).expect("writes");
+        write_exr(&path, &ch, &toml(), camera.frame_origin(), c).expect("writes");
         let (back, header) = read_exr(&path).expect("reads");
         assert_eq!(header.compression, c);
         for (a, b) in ch.data.iter().zip(&back.data) {
@@ -103,7 +106,14 @@ fn seven_channel_maps_still_read_without_sigma() {
     ch.sigma = None;
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("seven.exr");
-    write_exr(&path, &ch, TOML, camera.frame_origin(), MapCompression::Zip).expect("writes");
+    write_exr(
+        &path,
+        &ch,
+        &toml(),
+        camera.frame_origin(),
+        MapCompression::Zip,
+    )
+    .expect("writes");
     let (back, _) = read_exr(&path).expect("reads");
     assert_eq!(back.sigma, None);
     for (a, b) in ch.data.iter().zip(&back.data) {
@@ -125,7 +135,7 @@ fn a_map_with_only_one_sigma_channel_is_refused_by_name() {
     write_exr(
         &good,
         &ch,
-        TOML,
+        &toml(),
         camera.frame_origin(),
         MapCompression::None,
     )
@@ -178,7 +188,7 @@ fn sigma_needs_buffers_of_the_camera_size_and_layered_maps_refuse_it() {
     let e = write_exr_levels(
         &path,
         &camera,
-        TOML,
+        &toml(),
         &levels,
         MapCompression::Zip,
         &mut |_, cam, ch| {
