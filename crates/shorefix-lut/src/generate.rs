@@ -498,7 +498,7 @@ mod tests {
             );
         }
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if crate::avx2_fma_or_skip("the AVX2 walk against the baseline walk") {
             for (name, fill, want) in [
                 (
                     "exact",

@@ -196,6 +196,23 @@ pub use read::{read_exr, read_exr_layers, read_exr_layers_from_bytes};
 pub use resolved::{ResolvedCamera, ATTR_FORMAT, ATTR_RESOLVED, MAP_FORMAT, MAX_RESOLVED_BYTES};
 pub use sampler::{LevelSampleError, LocalSample, Lut, Sample, SampleError};
 
+/// Whether the unit tests comparing the AVX2 + FMA builds with the portable
+/// code can run here. Without those instructions it says "skipped" and
+/// returns false, except under `CI=true`, where it fails: the test machines
+/// have them, and a comparison silently not made would pass.
+#[cfg(all(test, target_arch = "x86_64"))]
+pub(crate) fn avx2_fma_or_skip(test: &str) -> bool {
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        return true;
+    }
+    assert!(
+        std::env::var("CI").as_deref() != Ok("true"),
+        "{test}: this CPU has no AVX2 + FMA under CI=true"
+    );
+    eprintln!("{test}: skipped (this CPU has no AVX2 + FMA)");
+    false
+}
+
 /// Uniform numbers in [0, 1) from a xorshift generator seeded with `seed`,
 /// for the unit tests.
 #[cfg(test)]

@@ -1186,8 +1186,7 @@ mod tests {
     /// point and map.
     #[test]
     fn the_avx2_build_is_the_fused_portable_build() {
-        if !has_fma() {
-            eprintln!("this CPU has no AVX2 + FMA: nothing to compare");
+        if !crate::avx2_fma_or_skip("the_avx2_build_is_the_fused_portable_build") {
             return;
         }
         let (mut tiled, mut refused) = (false, false);

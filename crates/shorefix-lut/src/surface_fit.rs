@@ -665,10 +665,7 @@ mod tests {
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn poly2_avx2_is_poly2_fused() {
-        if !(std::arch::is_x86_feature_detected!("avx2")
-            && std::arch::is_x86_feature_detected!("fma"))
-        {
-            eprintln!("this CPU has no AVX2 + FMA: nothing to compare");
+        if !crate::avx2_fma_or_skip("poly2_avx2_is_poly2_fused") {
             return;
         }
         let mut uniform = crate::uniform(0x2545_f491_4f6c_dd1d);
