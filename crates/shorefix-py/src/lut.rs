@@ -98,8 +98,8 @@ impl PyLut {
     fn height(&self) -> u32 {
         self.lut.height()
     }
-    /// The layers' water levels: a list of (level, ellipsoidal height)
-    /// metres pairs; empty for a single-layer map.
+    /// The layers' water levels: one (level, ellipsoidal height) pair of
+    /// metres per layer; a single-layer map's is its surface height twice.
     #[getter]
     fn levels(&self) -> Vec<(f64, f64)> {
         self.lut
@@ -251,7 +251,7 @@ pub fn write_lut<'py>(
             let mut channels = Channels::for_camera(cam);
             g.generate(cam, channels.as_mut_slices(), &mut |_| {})
                 .map_err(|e| PyRuntimeError::new_err(format!("backend {backend}: {e}")))?;
-            shorefix_lut::write_exr(&path, &channels, text, cam.frame_origin(), compression)
+            shorefix_lut::write_exr_camera(&path, &channels, cam, text, compression, &mut |_| {})
                 .map_err(lut_error)?;
             Ok((channels.stats(), format!("gpu ({})", g.adapter_name())))
         }

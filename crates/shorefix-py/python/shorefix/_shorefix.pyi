@@ -146,7 +146,7 @@ class Lut:
     def height(self) -> int: ...
     @property
     def levels(self) -> List[Tuple[float, float]]:
-        """(level, ellipsoidal height) of each layer; [] for a single layer."""
+        """(level, ellipsoidal height) of each layer, metres; one for a single layer."""
     def sample(self, u: ArrayLike, v: ArrayLike) -> Sampled:
         """Bilinear samples at sub-pixels (u, v), broadcast."""
     def sample_at_level(self, u: ArrayLike, v: ArrayLike, level: ArrayLike) -> Sampled:
