@@ -20,6 +20,7 @@ fn num(x: f64) -> String {
 
 /// The camera file for `config`, with a leading `# comment` block (each line
 /// of `comment` prefixed with `# `) and, when given, an `[uncertainty]` table.
+#[must_use]
 pub fn to_toml(config: &CameraConfig, uncertainty: Option<&Sigmas>, comment: &str) -> String {
     let mut s = String::new();
     for line in comment.lines() {

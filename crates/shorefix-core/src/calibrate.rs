@@ -413,6 +413,7 @@ pub struct ExplicitAngles {
 /// d₀ = f × r₀, x = cos ρ r₀ + sin ρ d₀ gives roll = atan2(x·d₀, x·r₀).
 /// [`crate::pose::explicit_enu`] of the result rebuilds R_enu (to rounding, away from
 /// pitch = ±90°, where yaw and roll merge).
+#[must_use]
 pub fn explicit_angles(camera: &Camera) -> ExplicitAngles {
     let c = camera.config().pose.camera;
     let e = enu_rotation(rad(c.lat_deg), rad(c.lon_deg));
@@ -457,6 +458,7 @@ fn radii(ell: &Ellipsoid, lat: f64) -> (f64, f64) {
 /// the small angle's digits. Checked against `locate`'s own horizon by
 /// `tests/calibrate.rs`: within 8e-5 px at Gdynia for k = 0, 0.13, 0.5. `None` if the ray cannot reach
 /// the sea (κ(ρ + H/2) ≥ 1).
+#[must_use]
 pub fn horizon_dip(camera: &Camera, cos_az: f64, sin_az: f64) -> Option<f64> {
     let c = camera.config().pose.camera;
     let hs = camera.surface_height();
@@ -479,6 +481,7 @@ pub fn horizon_dip(camera: &Camera, cos_az: f64, sin_az: f64) -> Option<f64> {
 /// [`Camera::ray`]'s derivatives (the dip's slow change with azimuth left
 /// out), and (du, dv) = −e ∇e/|∇e|². `None` where the lens cannot undistort
 /// the pixel or the ray cannot reach the sea.
+#[must_use]
 pub fn horizon_residual(camera: &Camera, u: f64, v: f64) -> Option<(f64, f64)> {
     horizon_terms(camera, u, v).map(|(_, du, dv)| (du, dv))
 }
@@ -567,6 +570,7 @@ impl Layout {
 /// angles 1e-5°, positions 1e-3 m, fx 1e-3 px, k1 1e-6 (each moves a pixel
 /// by ~1e-3 px: far above the ~1e-11 px rounding of `project`, far below
 /// where its curvature matters).
+#[must_use]
 pub fn step_of(name: &str) -> f64 {
     match name {
         "yaw" | "pitch" | "roll" => 1e-5,

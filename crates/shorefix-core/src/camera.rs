@@ -241,58 +241,71 @@ impl Camera {
     }
 
     /// The configuration this camera was built from.
+    #[must_use]
     pub fn config(&self) -> &CameraConfig {
         &self.config
     }
     /// The lens.
+    #[must_use]
     pub fn lens(&self) -> &Lens {
         &self.lens
     }
     /// The part of the undistorted plane the lens is inverted on, found once
     /// here ([`crate::lens::Distortion::branch`]).
+    #[must_use]
     pub fn branch(&self) -> &Branch {
         &self.branch
     }
     /// Pixel → undistorted normalised coordinates on [`Camera::branch`]
     /// ([`Lens::undistort_within`]).
+    #[must_use]
     pub fn undistort(&self, u: f64, v: f64) -> Option<Undistorted> {
         self.lens.undistort_within(u, v, &self.branch)
     }
     /// The ellipsoid.
+    #[must_use]
     pub fn ellipsoid(&self) -> &Ellipsoid {
         &self.ellipsoid
     }
     /// Camera → ECEF rotation: columns are the camera's x, y, z axes in ECEF.
+    #[must_use]
     pub fn rotation(&self) -> DMat3 {
         self.rotation
     }
     /// P_C, ECEF metres.
+    #[must_use]
     pub fn centre(&self) -> DVec3 {
         self.centre
     }
     /// The resolved surface.
+    #[must_use]
     pub fn surface(&self) -> &Surface {
         &self.surface
     }
     /// The water's ellipsoidal height, metres.
+    #[must_use]
     pub fn surface_height(&self) -> f64 {
         self.surface_height
     }
     /// The result frame: ENU at (camera lat, camera lon, surface height).
+    #[must_use]
     pub fn frame(&self) -> &Enu {
         &self.frame
     }
     /// Its origin as geodetic coordinates.
+    #[must_use]
     pub fn frame_origin(&self) -> Geodetic {
         let c = self.config.pose.camera;
         Geodetic::new(c.lat_deg, c.lon_deg, self.surface_height)
     }
     /// Refraction curvature κ = k/R, 1/metres (R: Gaussian radius at the camera).
+    #[must_use]
     pub fn kappa(&self) -> f64 {
         self.kappa
     }
     /// Geodetic up at the camera (unit, ECEF): the reference of the refraction
     /// plane span(d, up).
+    #[must_use]
     pub fn up(&self) -> DVec3 {
         self.up
     }
@@ -303,6 +316,7 @@ impl Camera {
     /// in metres. So 1e-6 px from Δh = 44 m up for f = 2200 px, 4.4e-6 px at
     /// 10 m, 4.4e-3 px at 1 cm: the floor is the f64 rounding of a point
     /// given in degrees, not the crossing (tested from 1 cm to 1000 m).
+    #[must_use]
     pub fn round_trip_tol_px(&self) -> f64 {
         let dh = self.config.pose.camera.h_m - self.surface_height;
         let f = self.lens.fx.max(self.lens.fy);
@@ -318,6 +332,7 @@ impl Camera {
     /// the sphere's −(e² + n²)/(2R); for `plane`, the line–plane intersection.
     /// `None` for non-finite input or when no crossing is found (|e|, |n| beyond
     /// a quarter of the earth).
+    #[must_use]
     pub fn surface_point(&self, east_m: f64, north_m: f64) -> Option<Geodetic> {
         if !(east_m.is_finite() && north_m.is_finite()) {
             return None;
@@ -393,6 +408,7 @@ impl Camera {
     /// v = −0.5 (the top edge) to v = height − 0.5 (the bottom edge), each
     /// halving the bracket. `None` when the whole column is sea or the whole
     /// column is sky.
+    #[must_use]
     pub fn horizon_row(&self, u: f64, steps: u32) -> Option<f64> {
         let (mut sky, mut sea) = (-0.5, f64::from(self.lens.height) - 0.5);
         if self.locate(u, sky).is_ok() || self.locate(u, sea).is_err() {

@@ -36,6 +36,7 @@ impl HeightRef {
     /// The ellipsoidal height (metres) of `value_m` given in this reference,
     /// with geoid undulation `undulation_m` (N, metres; unused for
     /// [`HeightRef::Ellipsoidal`]).
+    #[must_use]
     pub fn to_ellipsoidal(self, value_m: f64, undulation_m: f64) -> f64 {
         match self {
             HeightRef::Ellipsoidal => value_m,
@@ -46,6 +47,7 @@ impl HeightRef {
 
     /// The value in this reference of ellipsoidal height `h_m` (the inverse of
     /// [`HeightRef::to_ellipsoidal`]).
+    #[must_use]
     pub fn from_ellipsoidal(self, h_m: f64, undulation_m: f64) -> f64 {
         match self {
             HeightRef::Ellipsoidal => h_m,
@@ -55,6 +57,7 @@ impl HeightRef {
     }
 
     /// True when converting needs the geoid undulation N.
+    #[must_use]
     pub fn needs_undulation(self) -> bool {
         !matches!(self, HeightRef::Ellipsoidal)
     }

@@ -23,6 +23,7 @@ pub struct Geodetic {
 
 impl Geodetic {
     /// A position from degrees and metres.
+    #[must_use]
     pub const fn new(lat_deg: f64, lon_deg: f64, h_m: f64) -> Self {
         Self {
             lat_deg,
@@ -132,22 +133,27 @@ impl Ellipsoid {
     }
 
     /// Semi-major axis a, metres.
+    #[must_use]
     pub const fn a(&self) -> f64 {
         self.a
     }
     /// Semi-minor axis b = a(1 − f), metres.
+    #[must_use]
     pub const fn b(&self) -> f64 {
         self.b
     }
     /// Inverse flattening 1/f.
+    #[must_use]
     pub const fn inv_f(&self) -> f64 {
         self.inv_f
     }
     /// Flattening f.
+    #[must_use]
     pub const fn f(&self) -> f64 {
         self.f
     }
     /// First eccentricity squared e².
+    #[must_use]
     pub const fn e2(&self) -> f64 {
         self.e2
     }
@@ -155,6 +161,7 @@ impl Ellipsoid {
     /// Geodetic (φ, λ in radians, h in metres) → ECEF metres, paper eq. 6:
     /// x = (N + h) cos φ cos λ, y = (N + h) cos φ sin λ, z = (N(1 − e²) + h) sin φ,
     /// N = a / √(1 − e² sin² φ).
+    #[must_use]
     pub fn ecef_from_rad(&self, lat: f64, lon: f64, h: f64) -> DVec3 {
         let (sp, cp) = sin_cos(lat);
         let (sl, cl) = sin_cos(lon);
@@ -167,6 +174,7 @@ impl Ellipsoid {
     }
 
     /// Geodetic (degrees, metres) → ECEF metres (paper eq. 6).
+    #[must_use]
     pub fn to_ecef(&self, g: Geodetic) -> DVec3 {
         self.ecef_from_rad(rad(g.lat_deg), rad(g.lon_deg), g.h_m)
     }
@@ -188,6 +196,7 @@ impl Ellipsoid {
     /// At the earth's centre (every coordinate within 1e-100 m of it) it
     /// returns the north pole at h = −b. A coordinate beyond about 1e154 m or
     /// not finite gives NaN: [`Ellipsoid::try_to_geodetic`] checks the input.
+    #[must_use]
     pub fn to_geodetic(&self, p: DVec3) -> Geodetic {
         let r = self.reverse(p);
         Geodetic {
@@ -200,12 +209,14 @@ impl Ellipsoid {
     /// [`Ellipsoid::to_geodetic`] for a point given by untrusted numbers:
     /// `None` when a coordinate is NaN, infinite or beyond [`ECEF_MAX_M`]
     /// (1e12 m) in magnitude, else the geodetic position (always finite).
+    #[must_use]
     pub fn try_to_geodetic(&self, p: DVec3) -> Option<Geodetic> {
         ecef_in_range(p).then(|| self.to_geodetic(p))
     }
 
     /// [`Ellipsoid::bowring_1976`] for a point given by untrusted numbers,
     /// with [`Ellipsoid::try_to_geodetic`]'s bounds.
+    #[must_use]
     pub fn try_bowring_1976(&self, p: DVec3) -> Option<Geodetic> {
         if !ecef_in_range(p) {
             return None;
@@ -307,6 +318,7 @@ impl Ellipsoid {
     /// |h| ≤ 10 km (the worst at h = −10 km) and 5.2 mm at h = 1000 km — the
     /// budgets asserted there are 1 µm and 5 cm. Use [`Ellipsoid::to_geodetic`]
     /// unless the paper's exact arithmetic is wanted.
+    #[must_use]
     pub fn bowring_1976(&self, p: DVec3) -> Geodetic {
         let (a, b, e2, ep2) = (self.a, self.b, self.e2, self.ep2);
         let rho = hypot(p.x, p.y);
@@ -325,6 +337,7 @@ impl Ellipsoid {
     /// Gaussian mean radius of curvature R = √(M N) at latitude φ (radians),
     /// metres: M = a(1 − e²)/W³, N = a/W, W = √(1 − e² sin² φ). The
     /// refraction curvature is k/R with R taken at the camera.
+    #[must_use]
     pub fn gaussian_radius(&self, lat: f64) -> f64 {
         let (sp, _) = sin_cos(lat);
         let w2 = 1.0 - self.e2 * sp * sp;
@@ -333,6 +346,7 @@ impl Ellipsoid {
 
     /// Geocentric latitude ψ (radians) of an ECEF point, paper eq. 7:
     /// ψ = atan(z / √(x² + y²)).
+    #[must_use]
     pub fn geocentric_latitude(p: DVec3) -> f64 {
         let rho = hypot(p.x, p.y);
         if rho == 0.0 {

@@ -112,6 +112,7 @@ pub enum ProjectError {
 
 impl LocateError {
     /// The status word the command line and the C ABI report.
+    #[must_use]
     pub const fn status(&self) -> &'static str {
         match self {
             LocateError::NotFinite => "invalid_input",
@@ -123,6 +124,7 @@ impl LocateError {
 
 impl ProjectError {
     /// The status word the command line and the C ABI report.
+    #[must_use]
     pub const fn status(&self) -> &'static str {
         match self {
             ProjectError::NotFinite => "invalid_input",

@@ -33,6 +33,7 @@ impl Enu {
     /// With latitude θ (= φ for [`Normal::Geodetic`], ψ for [`Normal::Geocentric`]):
     /// e₁ = (−sin λ, cos λ, 0) (eq. 3), e₂ = (−sin θ cos λ, −sin θ sin λ, cos θ) (eq. 4),
     /// e₃ = (cos θ cos λ, cos θ sin λ, sin θ) (eq. 5).
+    #[must_use]
     pub fn new(ellipsoid: &Ellipsoid, at: Geodetic, normal: Normal) -> Self {
         let origin = ellipsoid.to_ecef(at);
         let theta = match normal {
@@ -46,24 +47,29 @@ impl Enu {
     }
 
     /// Unit east axis, ECEF.
+    #[must_use]
     pub fn east(&self) -> DVec3 {
         self.rotation.x_axis
     }
     /// Unit north axis, ECEF.
+    #[must_use]
     pub fn north(&self) -> DVec3 {
         self.rotation.y_axis
     }
     /// Unit up axis, ECEF.
+    #[must_use]
     pub fn up(&self) -> DVec3 {
         self.rotation.z_axis
     }
 
     /// ECEF point → (east, north, up) metres in this frame.
+    #[must_use]
     pub fn to_local(&self, p: DVec3) -> DVec3 {
         crate::pipeline::to_frame(self, p.into()).into()
     }
 
     /// (east, north, up) metres in this frame → ECEF point.
+    #[must_use]
     pub fn to_ecef(&self, enu: DVec3) -> DVec3 {
         self.origin + self.rotation * enu
     }
@@ -71,6 +77,7 @@ impl Enu {
 
 /// The ENU → ECEF rotation at latitude `theta`, longitude `lon` (radians),
 /// paper eqs. 3–5 as columns.
+#[must_use]
 pub fn enu_rotation(theta: f64, lon: f64) -> DMat3 {
     let (st, ct) = sin_cos(theta);
     let (sl, cl) = sin_cos(lon);

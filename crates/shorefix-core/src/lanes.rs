@@ -90,6 +90,7 @@ pub struct Lanes(pub [f64; LANES]);
 impl Lanes {
     /// Lane `k` of `self` where `take[k]`, else of `other`.
     #[inline(always)]
+    #[must_use]
     pub fn select(take: [bool; LANES], a: Lanes, b: Lanes) -> Lanes {
         let mut out = b.0;
         for ((o, t), x) in out.iter_mut().zip(take).zip(a.0) {

@@ -66,6 +66,7 @@ impl Branch {
 
     /// True when undistorted (x, y) is on the branch (false for NaN).
     #[inline(always)]
+    #[must_use]
     pub fn contains(&self, x: f64, y: f64) -> bool {
         x * x + y * y < self.r2_max
     }
@@ -175,6 +176,7 @@ impl Distortion {
     pub const NONE: Distortion = Distortion([0.0; 8]);
 
     /// From 0–8 coefficients in OpenCV order, zero-padded; `None` for more than 8.
+    #[must_use]
     pub fn from_slice(k: &[f64]) -> Option<Self> {
         let mut out = [0.0; 8];
         out.get_mut(..k.len())?.copy_from_slice(k);
@@ -182,12 +184,14 @@ impl Distortion {
     }
 
     /// True when every coefficient is zero (the identity lens).
+    #[must_use]
     pub fn is_none(&self) -> bool {
         self.0.iter().all(|&k| k == 0.0)
     }
 
     /// True when the tangential coefficients p1, p2 are zero: the lens maps
     /// each radius to a radius.
+    #[must_use]
     pub fn is_radial(&self) -> bool {
         self.0[2] == 0.0 && self.0[3] == 0.0
     }
@@ -199,6 +203,7 @@ impl Distortion {
     /// r_d(r_f)² there (unbounded when the pole comes first). Computed once
     /// per camera ([`crate::Camera::new`]); a few thousand polynomial
     /// evaluations.
+    #[must_use]
     pub fn branch(&self) -> Branch {
         let [k1, k2, _, _, k3, k4, k5, k6] = self.0;
         let n = [1.0, k1, k2, k3];
@@ -237,6 +242,7 @@ impl Distortion {
 
     /// The radial part r_d(r) = r N(r²)/D(r²) (see [`Distortion::branch`]).
     #[inline(never)]
+    #[must_use]
     pub fn radial(&self, r: f64) -> f64 {
         let [k1, k2, _, _, k3, k4, k5, k6] = self.0;
         let s = r * r;
@@ -249,6 +255,7 @@ impl Distortion {
     /// Also returns ∂(x_d, y_d)/∂(x, y), and the rational denominator (≤ 0 is
     /// past the model's pole).
     #[inline(always)]
+    #[must_use]
     pub fn apply(&self, x: f64, y: f64) -> ((f64, f64), Jacobian2, f64) {
         crate::pipeline::distort(self, x, y)
     }
@@ -381,6 +388,7 @@ impl Lens {
 
     /// Distorted normalised → pixel: u = fx x_d + skew y_d + cx, v = fy y_d + cy.
     #[inline]
+    #[must_use]
     pub fn to_pixel(&self, xd: f64, yd: f64) -> (f64, f64) {
         (
             self.fx * xd + self.skew * yd + self.cx,
@@ -390,6 +398,7 @@ impl Lens {
 
     /// Pixel → distorted normalised (the inverse of [`Lens::to_pixel`]).
     #[inline]
+    #[must_use]
     pub fn from_pixel(&self, u: f64, v: f64) -> (f64, f64) {
         crate::pipeline::pixel_to_distorted(self, u, v)
     }
@@ -408,6 +417,7 @@ impl Lens {
     /// `None` past the rational model's pole (denominator ≤ 0). This is the
     /// model alone: [`crate::Camera::project`] also refuses a point off the
     /// lens's [`Branch`].
+    #[must_use]
     pub fn project(&self, x: f64, y: f64) -> Option<(f64, f64)> {
         let ((xd, yd), _, den) = self.distortion.apply(x, y);
         if den <= 0.0 {
@@ -419,6 +429,7 @@ impl Lens {
     /// Pixel → undistorted normalised coordinates on the lens's branch
     /// ([`Distortion::branch`], found here on every call: a
     /// [`crate::Camera`] finds it once and calls [`Lens::undistort_within`]).
+    #[must_use]
     pub fn undistort(&self, u: f64, v: f64) -> Option<Undistorted> {
         self.undistort_within(u, v, &self.distortion.branch())
     }
@@ -436,6 +447,7 @@ impl Lens {
     /// determinant, and at once for a
     /// lens without tangential terms when x_d² + y_d² ≥ `branch.rd2_max`
     /// (the pixel has no point on the branch).
+    #[must_use]
     pub fn undistort_within(&self, u: f64, v: f64, branch: &Branch) -> Option<Undistorted> {
         self.solve_cold(u, v, branch)
     }
@@ -582,6 +594,7 @@ impl Lens {
 
     /// True when pixel (u, v) is inside the image, [−0.5, width − 0.5] ×
     /// [−0.5, height − 0.5]; outside it a pixel is `outside_image`.
+    #[must_use]
     pub fn contains(&self, u: f64, v: f64) -> bool {
         u >= -0.5
             && u <= f64::from(self.width) - 0.5

@@ -6,41 +6,49 @@
 
 /// sin(x), x in radians.
 #[inline]
+#[must_use]
 pub fn sin(x: f64) -> f64 {
     libm::sin(x)
 }
 /// cos(x), x in radians.
 #[inline]
+#[must_use]
 pub fn cos(x: f64) -> f64 {
     libm::cos(x)
 }
 /// (sin x, cos x), x in radians.
 #[inline]
+#[must_use]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     libm::sincos(x)
 }
 /// atan2(y, x) in radians, in [−π, π].
 #[inline]
+#[must_use]
 pub fn atan2(y: f64, x: f64) -> f64 {
     libm::atan2(y, x)
 }
 /// atan(x) in radians.
 #[inline]
+#[must_use]
 pub fn atan(x: f64) -> f64 {
     libm::atan(x)
 }
 /// asin(x) in radians.
 #[inline]
+#[must_use]
 pub fn asin(x: f64) -> f64 {
     libm::asin(x)
 }
 /// Square root (IEEE 754, correctly rounded).
 #[inline]
+#[must_use]
 pub fn sqrt(x: f64) -> f64 {
     libm::sqrt(x)
 }
 /// |x|.
 #[inline]
+#[must_use]
 pub fn abs(x: f64) -> f64 {
     libm::fabs(x)
 }
@@ -48,22 +56,26 @@ pub fn abs(x: f64) -> f64 {
 /// squares stay finite below 1e154), so libm's overflow-safe `hypot`, four
 /// times slower, buys nothing here.
 #[inline]
+#[must_use]
 pub fn hypot(x: f64, y: f64) -> f64 {
     libm::sqrt(x * x + y * y)
 }
 
 /// Degrees → radians.
 #[inline]
+#[must_use]
 pub fn rad(deg: f64) -> f64 {
     deg * (core::f64::consts::PI / 180.0)
 }
 /// Radians → degrees.
 #[inline]
+#[must_use]
 pub fn deg(rad: f64) -> f64 {
     rad * (180.0 / core::f64::consts::PI)
 }
 
 /// Longitude in degrees wrapped into (−180, 180].
+#[must_use]
 pub fn wrap_lon_deg(lon: f64) -> f64 {
     if lon > -180.0 && lon <= 180.0 {
         return lon;
@@ -99,10 +111,13 @@ pub trait Real:
     + core::ops::Div<f64, Output = Self>
 {
     /// Every lane `x`.
+    #[must_use]
     fn splat(x: f64) -> Self;
     /// Square root, correctly rounded.
+    #[must_use]
     fn sqrt(self) -> Self;
     /// |x| (exact).
+    #[must_use]
     fn abs(self) -> Self;
 }
 

@@ -73,6 +73,7 @@ fn roll(x: DVec3, y: DVec3, z: DVec3, roll_deg: f64) -> DMat3 {
 /// Explicit attitude in ENU components (yaw clockwise from north, pitch up):
 /// f = (sin y cos p, cos y cos p, sin p),
 /// r₀ = (cos y, −sin y, 0), d₀ = f × r₀, then roll.
+#[must_use]
 pub fn explicit_enu(yaw_deg: f64, pitch_deg: f64, roll_deg: f64) -> DMat3 {
     let (sy, cy) = sin_cos(rad(yaw_deg));
     let (sp, cp) = sin_cos(rad(pitch_deg));
@@ -186,6 +187,7 @@ impl Pose {
 
 /// The up normal at a geodetic point: the ellipsoid normal, or the paper's
 /// radial normal from ψ of the point's ECEF position (eqs. 5, 7).
+#[must_use]
 pub fn up_at(ellipsoid: &Ellipsoid, at: Geodetic, normal: Normal) -> DVec3 {
     let theta = match normal {
         Normal::Geodetic => rad(at.lat_deg),

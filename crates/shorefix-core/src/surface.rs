@@ -65,6 +65,7 @@ pub(crate) const VERTICAL_TOL: f64 = 1e-12;
 
 impl Path {
     /// A straight ray from `origin` along unit `dir`.
+    #[must_use]
     pub fn straight(origin: DVec3, dir: DVec3) -> Self {
         Self {
             origin,
@@ -79,6 +80,7 @@ impl Path {
     /// A ray bent with curvature `kappa` (1/m) in the vertical plane of the
     /// camera's geodetic `up`. A vertical ray (d ∥ up) has no bending plane and
     /// stays straight.
+    #[must_use]
     pub fn refracted(origin: DVec3, dir: DVec3, up: DVec3, kappa: f64) -> Self {
         let (q, len) = bend_direction(V3::from(dir), up);
         if kappa == 0.0 || len < VERTICAL_TOL {
@@ -129,6 +131,7 @@ impl Path {
 
     /// P(s) and P′(s) from one evaluation of the arc's coefficients.
     #[inline]
+    #[must_use]
     pub fn at_and_tangent(&self, s: f64) -> (DVec3, DVec3) {
         let (p, t) = arc_point(&self.ray(), &self.coeffs(s));
         (p.into(), t.into())
@@ -136,12 +139,14 @@ impl Path {
 
     /// P(s), ECEF metres.
     #[inline]
+    #[must_use]
     pub fn at(&self, s: f64) -> DVec3 {
         self.at_and_tangent(s).0
     }
 
     /// Unit tangent P′(s).
     #[inline]
+    #[must_use]
     pub fn tangent(&self, s: f64) -> DVec3 {
         self.at_and_tangent(s).1
     }
@@ -156,6 +161,7 @@ impl Path {
     /// ∂P(s)/∂d · δd for a change δd ⊥ d of the unit start direction, at fixed s.
     /// Straight: s δd. Arc: α δd + β δn with δn from n = q/|q|,
     /// q = (up·d) d − up, δq = (up·δd) d + (up·d) δd, δn = (δq − n (n·δq))/|q|.
+    #[must_use]
     pub fn d_at_d_dir(&self, s: f64, dd: DVec3) -> DVec3 {
         arc_dir_derivative(&self.ray(), &self.coeffs(s), dd.into()).into()
     }

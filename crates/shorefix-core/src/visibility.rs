@@ -36,6 +36,7 @@ impl Camera {
     /// latitude/longitude meets the plane, by Newton on (P(h) − P_H)·n = 0
     /// (dP/dh the normal), [`PLANE_HEIGHT_STEPS`] steps from the surface
     /// height.
+    #[must_use]
     pub fn surface_height_at(&self, lat_deg: f64, lon_deg: f64) -> f64 {
         match *self.surface() {
             Surface::Ellipsoid { height_m } => height_m,
@@ -56,6 +57,7 @@ impl Camera {
     /// (at [`Camera::surface_height_at`]), or `None` when the camera does not
     /// see it: behind the camera, outside the image, or hidden — `locate` of
     /// the pixel finds nearer water (the point is beyond the horizon).
+    #[must_use]
     pub fn visible_pixel(&self, lat_deg: f64, lon_deg: f64) -> Option<Pixel> {
         self.visible_pixel_at(lat_deg, lon_deg).map(|(px, _)| px)
     }
@@ -69,6 +71,7 @@ impl Camera {
     /// ([`VISIBLE_TOL_M`], [`VISIBLE_PER_RANGE`]; the distance measured on a
     /// sphere of the earth's mean radius). A longitude is compared as given:
     /// pass it in (−180, 180].
+    #[must_use]
     pub fn visible_pixel_at(&self, lat_deg: f64, lon_deg: f64) -> Option<(Pixel, f64)> {
         let h = self.surface_height_at(lat_deg, lon_deg);
         let px = self.project(lat_deg, lon_deg, h).ok()?;
@@ -85,6 +88,7 @@ impl Camera {
     /// when both have a horizon; the sample itself at a sampled column;
     /// otherwise (no sample on one side, or one side without a horizon)
     /// [`Camera::horizon_row`] of `u` with `steps` bisections.
+    #[must_use]
     pub fn horizon_row_between(
         &self,
         samples: &[(u32, Option<f64>)],

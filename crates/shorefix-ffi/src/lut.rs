@@ -68,6 +68,7 @@ impl From<Sample> for SfLutSample {
 }
 
 /// The status of a map that does not open: one per kind of fault.
+#[must_use]
 pub fn lut_open_status(e: &LutError) -> SfStatus {
     match e {
         LutError::Io(_) => SfStatus::LutIo,
@@ -81,6 +82,7 @@ pub fn lut_open_status(e: &LutError) -> SfStatus {
 }
 
 /// The status of a sub-pixel with no sample.
+#[must_use]
 pub const fn sample_status(e: SampleError) -> SfStatus {
     match e {
         SampleError::NotFinite => SfStatus::InvalidInput,
@@ -93,6 +95,7 @@ pub const fn sample_status(e: SampleError) -> SfStatus {
 /// The status of a sub-pixel and level with no sample: a NaN or infinite
 /// level is `SF_STATUS_INVALID_INPUT` (as a NaN pixel is), a level outside
 /// the layers `SF_STATUS_LEVEL_OUT_OF_RANGE`, else as [`sample_status`].
+#[must_use]
 pub const fn level_sample_status(e: LevelSampleError) -> SfStatus {
     match e {
         LevelSampleError::LevelNotFinite => SfStatus::InvalidInput,

@@ -313,11 +313,13 @@ static ALL_STATUSES: [SfStatus; 84] = [
 
 impl SfStatus {
     /// Every status, in code order (for tests and tables).
+    #[must_use]
     pub fn all() -> &'static [SfStatus] {
         &ALL_STATUSES
     }
 
     /// The status with this code, `None` for a code that is none.
+    #[must_use]
     pub fn from_code(code: u32) -> Option<SfStatus> {
         ALL_STATUSES.iter().copied().find(|s| *s as u32 == code)
     }
@@ -328,6 +330,7 @@ impl SfStatus {
     /// `above_horizon`, …, as `shorefix_core`'s `LocateError::status`); for a
     /// configuration error it is exactly the core's `ConfigError` message
     /// (`camera.fx: must be greater than 0`).
+    #[must_use]
     pub const fn text(self) -> &'static CStr {
         use SfStatus as S;
         match self {
@@ -420,6 +423,7 @@ impl SfStatus {
 
     /// The dotted camera-file key of the field an invalid-description status
     /// names (`camera.fx`), `None` for every other status.
+    #[must_use]
     pub const fn field(self) -> Option<&'static CStr> {
         use SfStatus as S;
         Some(match self {
@@ -505,6 +509,7 @@ impl SfStatus {
 }
 
 /// The code of a core configuration error: one per (field, fault).
+#[must_use]
 pub fn config_status(e: &ConfigError) -> SfStatus {
     use ConfigErrorKind as K;
     use SfStatus as S;
@@ -574,6 +579,7 @@ pub fn config_status(e: &ConfigError) -> SfStatus {
 }
 
 /// The status of a failed `locate`.
+#[must_use]
 pub const fn locate_status(e: LocateError) -> SfStatus {
     match e {
         LocateError::NotFinite => SfStatus::InvalidInput,
@@ -584,6 +590,7 @@ pub const fn locate_status(e: LocateError) -> SfStatus {
 
 /// The status of a failed `project` (the pixel of `OutsideImage` is handled
 /// by the caller).
+#[must_use]
 pub const fn project_status(e: ProjectError) -> SfStatus {
     match e {
         ProjectError::NotFinite => SfStatus::InvalidInput,

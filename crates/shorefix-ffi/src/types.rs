@@ -381,6 +381,7 @@ impl SfEllipsoid {
 
 impl SfGeodetic {
     /// As the core's [`Geodetic`].
+    #[must_use]
     pub const fn to_core(self) -> Geodetic {
         Geodetic::new(self.lat_deg, self.lon_deg, self.h_m)
     }
@@ -415,6 +416,7 @@ impl From<Fix> for SfFix {
 
 impl SfSigmas {
     /// As the core's [`Sigmas`] (not yet validated: [`Sigmas::validate`]).
+    #[must_use]
     pub const fn to_core(self) -> Sigmas {
         Sigmas {
             px: self.px,

@@ -387,8 +387,8 @@ fn every_description_fault_has_its_own_code_and_the_core_text() {
 #[test]
 fn defaults_are_documented_values_and_name_what_is_missing() {
     let mut c = MaybeUninit::<SfCameraConfig>::uninit();
-    // SAFETY: valid out-pointer.
     assert_eq!(
+        // SAFETY: valid out-pointer.
         unsafe { sf_camera_config_default(c.as_mut_ptr()) },
         SfStatus::Ok
     );
@@ -414,8 +414,8 @@ fn defaults_are_documented_values_and_name_what_is_missing() {
     d.lens.cx = 4.5;
     d.lens.cy = 4.5;
     assert_eq!(init(&d).0, SfStatus::PoseCameraLatNotFinite);
-    // SAFETY: NULL is allowed and rejected.
     assert_eq!(
+        // SAFETY: NULL is allowed and rejected.
         unsafe { sf_camera_config_default(std::ptr::null_mut()) },
         SfStatus::NullPointer
     );
@@ -802,8 +802,8 @@ fn fix_carries_the_water_level_sensitivity() {
     let (_, cam) = init(&base());
     let core = core_camera();
     let mut fix = MaybeUninit::<SfFix>::uninit();
-    // SAFETY: valid camera and out-pointer.
     assert_eq!(
+        // SAFETY: valid camera and out-pointer.
         unsafe { sf_locate(&*cam, 960.0, 700.0, fix.as_mut_ptr()) },
         SfStatus::Ok
     );

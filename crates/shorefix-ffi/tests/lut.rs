@@ -51,8 +51,8 @@ fn samples_are_the_rust_samplers_to_the_bit() {
     assert_eq!(msg, "");
     let rust = Lut::open(&good).unwrap();
     let (mut w, mut h) = (0u32, 0u32);
-    // SAFETY: live handle, valid out-pointers.
     assert_eq!(
+        // SAFETY: live handle, valid out-pointers.
         unsafe { sf_lut_dimensions(lut, &mut w, &mut h) },
         SfStatus::Ok
     );
@@ -170,8 +170,8 @@ fn each_open_fault_has_its_status_and_message() {
     let s = unsafe { sf_lut_open(c.as_ptr(), small.as_mut_ptr(), small.len(), &mut lut) };
     assert_eq!(s, SfStatus::LutIo);
     assert_eq!(small[7], 0);
-    // SAFETY: NUL-terminated.
     assert_eq!(
+        // SAFETY: NUL-terminated.
         unsafe { CStr::from_ptr(small.as_ptr()) }.to_bytes().len(),
         7
     );

@@ -253,6 +253,7 @@ impl Grid {
     }
 
     /// The file this grid was read from.
+    #[must_use]
     pub fn path(&self) -> &Path {
         &self.path
     }

@@ -144,6 +144,7 @@ impl TilePlan {
     /// most [`TILE_BYTES_MAX`] (and the device's buffer limits) of output,
     /// with ⌈cols/8⌉ and ⌈rows/8⌉ workgroups within
     /// `max_compute_workgroups_per_dimension`.
+    #[must_use]
     pub fn new(width: u32, height: u32, limits: &wgpu::Limits) -> Self {
         let max_groups = limits.max_compute_workgroups_per_dimension.max(1);
         let max_extent = max_groups.saturating_mul(WORKGROUP);
@@ -158,6 +159,7 @@ impl TilePlan {
     }
 
     /// Bytes of one tile's output.
+    #[must_use]
     pub fn tile_bytes(&self) -> u64 {
         u64::from(self.cols) * u64::from(self.rows) * BYTES_PER_PIXEL
     }
@@ -224,6 +226,7 @@ pub fn probe() -> Result<wgpu::AdapterInfo, GpuError> {
 /// True for an adapter that is a software rasterizer on the host's CPU
 /// (`wgpu::DeviceType::Cpu`: Mesa's lavapipe/llvmpipe, SwiftShader), which
 /// makes maps slower than the CPU backend on the same cores.
+#[must_use]
 pub fn is_software(info: &wgpu::AdapterInfo) -> bool {
     info.device_type == wgpu::DeviceType::Cpu
 }
@@ -308,21 +311,25 @@ impl GpuGenerator {
     }
 
     /// The adapter (name, backend, driver).
+    #[must_use]
     pub fn adapter_info(&self) -> &wgpu::AdapterInfo {
         &self.info
     }
 
     /// The adapter's name, e.g. `llvmpipe (LLVM 15.0.6, 256 bits)`.
+    #[must_use]
     pub fn adapter_name(&self) -> &str {
         &self.info.name
     }
 
     /// The backend in use (Vulkan, Metal, Dx12).
+    #[must_use]
     pub fn backend(&self) -> wgpu::Backend {
         self.info.backend
     }
 
     /// One line for logs and the CLI: name, backend, driver.
+    #[must_use]
     pub fn describe(&self) -> String {
         let i = &self.info;
         let mut s = format!("{} ({:?}", i.name, i.backend);
@@ -336,16 +343,19 @@ impl GpuGenerator {
 
     /// Whether the adapter offers `SHADER_F64`. Informational: the kernel is
     /// f32-only and meets the precision requirement without it.
+    #[must_use]
     pub fn has_shader_f64(&self) -> bool {
         self.shader_f64
     }
 
     /// The device limits the generator asked for (wgpu's downlevel limits).
+    #[must_use]
     pub fn limits(&self) -> &wgpu::Limits {
         &self.limits
     }
 
     /// The tiling [`GpuGenerator::generate`] uses for a `width` × `height` frame.
+    #[must_use]
     pub fn plan(&self, width: u32, height: u32) -> TilePlan {
         TilePlan::new(width, height, &self.limits)
     }

@@ -142,6 +142,7 @@ fn v4(v: DVec3, w: f64) -> [f32; 4] {
 impl CameraUniform {
     /// The uniform for `camera`, from its accessors only (one source of
     /// truth: nothing the core computed is recomputed here or in the kernel).
+    #[must_use]
     pub fn new(camera: &Camera) -> Self {
         let lens = camera.lens();
         let ell = camera.ellipsoid();

@@ -75,6 +75,7 @@ pub const FRAME_CAP: u64 = 1024 * MIB;
 pub const GEOID_GRID_CAP: u64 = 2048 * MIB;
 
 /// A cap as people write it ("1 MiB", "2 GiB").
+#[must_use]
 pub fn cap_text(cap: u64) -> String {
     if cap >= 1024 * MIB && cap % (1024 * MIB) == 0 {
         format!("{} GiB", cap / (1024 * MIB))
@@ -163,6 +164,7 @@ pub struct FileId(#[cfg(unix)] (u64, u64), #[cfg(not(unix))] PathBuf);
 impl FileId {
     /// The identity of the file `path` names, following symlinks; `None` when
     /// there is none.
+    #[must_use]
     pub fn of(path: &Path) -> Option<Self> {
         #[cfg(unix)]
         {
@@ -178,6 +180,7 @@ impl FileId {
 }
 
 /// Whether `a` and `b` are one existing file (device + inode).
+#[must_use]
 pub fn same_file(a: &Path, b: &Path) -> bool {
     matches!((FileId::of(a), FileId::of(b)), (Some(x), Some(y)) if x == y)
 }
@@ -329,6 +332,7 @@ impl Output {
     }
 
     /// The file to write into (seekable).
+    #[must_use]
     pub fn file(&self) -> &File {
         match &self.kind {
             OutputKind::Replace { tmp, .. } => tmp.file(),
@@ -420,6 +424,7 @@ pub struct Temporary {
 }
 
 /// Whether `name` is one of our temporaries' names.
+#[must_use]
 pub fn is_temporary_name(name: &OsStr) -> bool {
     let Some(s) = name.to_str() else {
         return false;
@@ -481,6 +486,8 @@ fn same_inode(f: &File, path: &Path) -> bool {
 /// exclusive lock can be taken, still at that name. Returns how many were
 /// removed. Errors are ignored (another writer's folder may not be ours to
 /// clean).
+// The count is for tests and reports; the removal is the point of a call.
+#[allow(clippy::must_use_candidate)]
 pub fn remove_stale_temporaries(dir: &Path) -> usize {
     #[cfg(unix)]
     {
@@ -578,6 +585,7 @@ impl Temporary {
     }
 
     /// The open temporary file.
+    #[must_use]
     pub fn file(&self) -> &File {
         &self.file
     }
@@ -588,6 +596,7 @@ impl Temporary {
     }
 
     /// The temporary's path.
+    #[must_use]
     pub fn path(&self) -> &Path {
         &self.path
     }

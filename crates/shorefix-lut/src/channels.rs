@@ -37,6 +37,7 @@ impl Channel {
     ];
 
     /// The channel's name in the EXR file.
+    #[must_use]
     pub const fn name(self) -> &'static str {
         match self {
             Channel::Lat => "lat",
@@ -50,11 +51,13 @@ impl Channel {
     }
 
     /// The channel of an EXR channel name, if it is one of ours.
+    #[must_use]
     pub fn from_name(name: &str) -> Option<Channel> {
         Channel::ALL.into_iter().find(|c| c.name() == name)
     }
 
     /// Index into [`Channels::data`].
+    #[must_use]
     pub const fn index(self) -> usize {
         self as usize
     }
@@ -77,6 +80,7 @@ impl SigmaChannel {
     pub const ALL: [SigmaChannel; 2] = [SigmaChannel::Along, SigmaChannel::Cross];
 
     /// The channel's name in the EXR file.
+    #[must_use]
     pub const fn name(self) -> &'static str {
         match self {
             SigmaChannel::Along => "sigma_along",
@@ -85,11 +89,13 @@ impl SigmaChannel {
     }
 
     /// The channel of an EXR channel name, if it is one of these two.
+    #[must_use]
     pub fn from_name(name: &str) -> Option<SigmaChannel> {
         SigmaChannel::ALL.into_iter().find(|c| c.name() == name)
     }
 
     /// Index into [`Channels::sigma`].
+    #[must_use]
     pub const fn index(self) -> usize {
         self as usize
     }
@@ -129,6 +135,7 @@ pub struct MapStats {
 
 impl MapStats {
     /// valid / pixels, in [0, 1].
+    #[must_use]
     pub fn valid_fraction(&self) -> f64 {
         if self.pixels == 0 {
             0.0
@@ -152,6 +159,7 @@ impl Channels {
     }
 
     /// NaN-filled buffers of the camera's image size.
+    #[must_use]
     pub fn for_camera(camera: &Camera) -> Self {
         let lens = camera.lens();
         // A validated camera has width, height ≥ 1 and u32 × u32 fits in
@@ -167,21 +175,25 @@ impl Channels {
     }
 
     /// width · height.
+    #[must_use]
     pub fn len(&self) -> usize {
         self.width as usize * self.height as usize
     }
 
     /// True for a map with no pixels.
+    #[must_use]
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
 
     /// One channel's plane.
+    #[must_use]
     pub fn channel(&self, c: Channel) -> &[f32] {
         &self.data[c.index()]
     }
 
     /// One uncertainty plane, when the map has them.
+    #[must_use]
     pub fn sigma(&self, c: SigmaChannel) -> Option<&[f32]> {
         self.sigma.as_ref().map(|s| s[c.index()].as_slice())
     }
@@ -194,6 +206,7 @@ impl Channels {
     }
 
     /// The seven values at LUT pixel (i, j), in [`Channel::ALL`] order; `None` outside the map.
+    #[must_use]
     pub fn pixel(&self, i: u32, j: u32) -> Option<[f32; 7]> {
         if i >= self.width || j >= self.height {
             return None;
@@ -225,6 +238,7 @@ impl Channels {
     }
 
     /// Pixel count, valid count and the range extremes (all cores).
+    #[must_use]
     pub fn stats(&self) -> MapStats {
         let range = self.channel(Channel::Range);
         let (valid, lo, hi) = range

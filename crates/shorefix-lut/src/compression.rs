@@ -36,6 +36,7 @@ impl MapCompression {
     ];
 
     /// Lower-case name, as the CLI takes it.
+    #[must_use]
     pub const fn name(self) -> &'static str {
         match self {
             MapCompression::None => "none",
@@ -47,6 +48,7 @@ impl MapCompression {
     }
 
     /// The exr crate's value.
+    #[must_use]
     pub fn to_exr(self) -> Compression {
         match self {
             MapCompression::None => Compression::Uncompressed,

@@ -20,6 +20,7 @@ const BAND_ROWS: usize = 32;
 /// The seven map values of pixel centre (u, v) = (i, j), in
 /// [`crate::Channel::ALL`] order; NaN in all seven when the ray reaches no
 /// water or the distortion inverse does not converge.
+#[must_use]
 pub fn locate_pixel(camera: &Camera, i: u32, j: u32) -> [f32; 7] {
     locate_pixel_near(camera, i, j, &mut ScanHint::default())
 }
@@ -502,11 +503,14 @@ mod tests {
             for (name, fill, want) in [
                 (
                     "exact",
+                    // SAFETY: this loop runs only where the CPU has AVX2
+                    // (checked by the `if` above).
                     (|w, j, r| unsafe { fill_rows_avx2::<false>(w, j, r) }) as Fill,
                     &exact,
                 ),
                 (
                     "local",
+                    // SAFETY: as above.
                     |w, j, r| unsafe { fill_rows_avx2::<true>(w, j, r) },
                     &local,
                 ),

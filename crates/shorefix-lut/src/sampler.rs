@@ -237,6 +237,7 @@ impl LevelSampleError {
     /// A short status word, in the style of the command line's statuses:
     /// `not_finite` (the level), `level_out_of_range`, else the sample's
     /// status ([`SampleError::status`]).
+    #[must_use]
     pub const fn status(self) -> &'static str {
         match self {
             LevelSampleError::LevelNotFinite => "not_finite",
@@ -347,6 +348,7 @@ pub enum SampleError {
 
 impl SampleError {
     /// A short status word, in the style of the command line's statuses.
+    #[must_use]
     pub const fn status(self) -> &'static str {
         match self {
             SampleError::NotFinite => "not_finite",
@@ -451,31 +453,37 @@ impl Lut {
     }
 
     /// Columns, pixels.
+    #[must_use]
     pub fn width(&self) -> u32 {
         self.width
     }
     /// Rows, pixels.
+    #[must_use]
     pub fn height(&self) -> u32 {
         self.height
     }
     /// The validated header of the first (lowest) layer: version, camera
     /// text, origin, compression.
+    #[must_use]
     pub fn header(&self) -> &MapHeader {
         &self.layers[0].header
     }
     /// The camera of the first layer (built from `shorefix.resolved`, or
     /// from `shorefix.camera` in a map of format 1; with the surface at the
     /// layer's level for a layered map).
+    #[must_use]
     pub fn camera(&self) -> &Camera {
         &self.layers[0].header.camera
     }
     /// The layers' levels, increasing. A single-part map without level
     /// attributes has one: its camera's ellipsoidal surface height (as both
     /// `level` and `level_h`).
+    #[must_use]
     pub fn levels(&self) -> Vec<MapLevel> {
         self.layers.iter().map(|l| l.level).collect()
     }
     /// The header of layer `k` (levels increasing), if there is one.
+    #[must_use]
     pub fn layer_header(&self, k: usize) -> Option<&MapHeader> {
         self.layers.get(k).map(|l| &l.header)
     }
@@ -483,6 +491,7 @@ impl Lut {
     /// The stored value of one channel at LUT pixel (i, j) (pixel centre
     /// (u, v) = (i, j)), for the five channels the sampler keeps; `None`
     /// outside the map or for `lat`/`lon` (rebuild those with [`Lut::sample`]).
+    #[must_use]
     pub fn stored(&self, c: Channel, i: u32, j: u32) -> Option<f32> {
         if i >= self.width || j >= self.height {
             return None;
@@ -498,6 +507,7 @@ impl Lut {
 
     /// True when the map carries the uncertainty channels (`sigma_along`,
     /// `sigma_cross`; `shorefix lut --uncertainty`).
+    #[must_use]
     pub fn has_uncertainty(&self) -> bool {
         self.layers[0].sigma.is_some()
     }
@@ -505,6 +515,7 @@ impl Lut {
     /// The stored uncertainty value (1σ, metres; NaN where the map has no
     /// water) at LUT pixel (i, j); `None` outside the map or when the map
     /// has no uncertainty channels.
+    #[must_use]
     pub fn stored_sigma(&self, c: SigmaChannel, i: u32, j: u32) -> Option<f32> {
         if i >= self.width || j >= self.height {
             return None;

@@ -69,6 +69,7 @@ impl ResolvedCamera {
     /// `datum.geoid_grid` is recorded only when parsing the text again (the
     /// grid looked for from the working directory, as [`shorefix_config::parse`]
     /// does) gives this very configuration.
+    #[must_use]
     pub fn from_camera(camera: &Camera, camera_toml: &str) -> Self {
         let config = *camera.config();
         let table: Option<toml::Table> = camera_toml.parse().ok();
