@@ -200,23 +200,185 @@ impl LocateLine {
     /// Appends this result as one table line to `out`.
     pub fn write_text(&self, id: Option<&str>, out: &mut Vec<u8>) {
         write_id(id, out);
-        let _ = write!(
-            out,
-            "{:>10.3} {:>10.3}  {:<14}",
-            self.u, self.v, self.status
-        );
+        fixed(out, self.u, 3, 10);
+        out.push(b' ');
+        fixed(out, self.v, 3, 10);
+        status_column(out, self.status);
         if let Some(f) = &self.fix {
-            let _ = write!(
-                out,
-                " {:>13.8} {:>14.8} {:>8.3} {:>11.3} {:>11.3} {:>11.3} {:>9.3} {:>9.3}",
-                f.lat, f.lon, f.h, f.range, f.east, f.north, f.footprint_along, f.footprint_cross
-            );
+            for (x, prec, width) in [
+                (f.lat, 8, 13),
+                (f.lon, 8, 14),
+                (f.h, 3, 8),
+                (f.range, 3, 11),
+                (f.east, 3, 11),
+                (f.north, 3, 11),
+                (f.footprint_along, 3, 9),
+                (f.footprint_cross, 3, 9),
+            ] {
+                out.push(b' ');
+                fixed(out, x, prec, width);
+            }
             if let (Some(a), Some(c)) = (f.sigma_along, f.sigma_cross) {
-                let _ = write!(out, " {a:>9.3} {c:>9.3}");
+                out.push(b' ');
+                fixed(out, a, 3, 9);
+                out.push(b' ');
+                fixed(out, c, 3, 9);
             }
         }
         out.push(b'\n');
     }
+
+    /// Appends this result as one JSON line to `out`: the bytes
+    /// `serde_json` writes for [`LocateLine`] (checked by a test), without
+    /// its map machinery.
+    pub fn write_json(&self, id: Option<&str>, out: &mut Vec<u8>) {
+        json_open(out, id);
+        json_number(out, b"\"u\":", self.u);
+        json_number(out, b",\"v\":", self.v);
+        json_status(out, self.status);
+        if let Some(f) = &self.fix {
+            json_number(out, b",\"lat\":", f.lat);
+            json_number(out, b",\"lon\":", f.lon);
+            json_number(out, b",\"h\":", f.h);
+            json_number(out, b",\"range\":", f.range);
+            json_number(out, b",\"east\":", f.east);
+            json_number(out, b",\"north\":", f.north);
+            json_number(out, b",\"footprint_along\":", f.footprint_along);
+            json_number(out, b",\"footprint_cross\":", f.footprint_cross);
+            json_number(out, b",\"d_east_d_level\":", f.d_east_d_level);
+            json_number(out, b",\"d_north_d_level\":", f.d_north_d_level);
+            if let Some(a) = f.sigma_along {
+                json_number(out, b",\"sigma_along\":", a);
+            }
+            if let Some(c) = f.sigma_cross {
+                json_number(out, b",\"sigma_cross\":", c);
+            }
+        }
+        out.extend_from_slice(b"}\n");
+    }
+}
+
+/// `{`, and `"id":"…",` when an id is given.
+fn json_open(out: &mut Vec<u8>, id: Option<&str>) {
+    out.push(b'{');
+    if let Some(id) = id {
+        out.extend_from_slice(b"\"id\":");
+        // A string into a Vec cannot fail.
+        let _ = serde_json::to_writer(&mut *out, id);
+        out.push(b',');
+    }
+}
+
+/// `key` (with its quotes and colon) and `x` as serde_json writes an f64:
+/// its shortest round-trip digits, `null` when not finite.
+fn json_number(out: &mut Vec<u8>, key: &[u8], x: f64) {
+    out.extend_from_slice(key);
+    let _ = serde_json::to_writer(&mut *out, &x);
+}
+
+/// `,"status":"…"` (the status words need no escaping).
+fn json_status(out: &mut Vec<u8>, status: &str) {
+    out.extend_from_slice(b",\"status\":\"");
+    out.extend_from_slice(status.as_bytes());
+    out.push(b'"');
+}
+
+/// Two spaces and the status, left-aligned in 14 columns (`  {:<14}`).
+fn status_column(out: &mut Vec<u8>, status: &str) {
+    out.extend_from_slice(b"  ");
+    out.extend_from_slice(status.as_bytes());
+    for _ in status.len()..14 {
+        out.push(b' ');
+    }
+}
+
+/// Appends `x` exactly as `format!("{:>width$.prec$}", x)` writes it, fast
+/// for the numbers of a result line (checked by a test on many f64).
+///
+/// Rust writes the exact binary value rounded to `prec` decimals, a tie to
+/// the even digit, and keeps the sign of a negative value that rounds to
+/// zero (`-0.000`). For a finite |x| < 2^49 and `prec` <= 9 the same is done
+/// here in integers: x = m·2^e with m < 2^53 and e < 0, so x·10^prec =
+/// m·10^prec / 2^-e: its integer part by a shift, its decimals from the
+/// fraction bits times 10^prec in a u128, rounded on the remainder against
+/// half the divisor. Anything else goes to
+/// `format!` itself.
+pub fn fixed(out: &mut Vec<u8>, x: f64, prec: usize, width: usize) {
+    const LIMIT: f64 = (1u64 << 49) as f64;
+    if !x.is_finite() || x.abs() >= LIMIT || prec > 9 {
+        let _ = write!(out, "{x:>width$.prec$}");
+        return;
+    }
+    let bits = x.to_bits();
+    let negative = bits >> 63 == 1;
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    let fraction = bits & ((1u64 << 52) - 1);
+    let (m, e) = if biased == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | (1u64 << 52), biased - 1075)
+    };
+    // |x| < 2^49 with m >= 2^52 for a normal number: e <= -4, and x is
+    // m / 2^shift with shift >= 4. Its integer part is m >> shift; its
+    // fraction bits times 10^prec, shifted back, give the decimals, and the
+    // bits shifted out decide the rounding.
+    let shift = (-e) as u32;
+    let pow = 10u64.pow(prec as u32);
+    let (mut int, mut frac) = if shift >= 128 {
+        // x·10^prec < 2^53·10^9·2^-128, far below one half: 0.
+        (0, 0)
+    } else {
+        let int = if shift < 64 { m >> shift } else { 0 };
+        let bits = if shift < 64 {
+            m & ((1u64 << shift) - 1)
+        } else {
+            m
+        };
+        let scaled = u128::from(bits) * u128::from(pow);
+        let q = (scaled >> shift) as u64;
+        let r = scaled & ((1u128 << shift) - 1);
+        let half = 1u128 << (shift - 1);
+        // Ties go to the even last digit: the parity of int·10^prec + q.
+        let odd = if prec == 0 { int & 1 == 1 } else { q & 1 == 1 };
+        if r > half || (r == half && odd) {
+            if q + 1 == pow {
+                (int + 1, 0)
+            } else {
+                (int, q + 1)
+            }
+        } else {
+            (int, q)
+        }
+    };
+    // Digits into a small buffer, right to left (int < 2^49 + 1).
+    let mut buf = [0u8; 40];
+    let mut at = buf.len();
+    if prec > 0 {
+        for _ in 0..prec {
+            at -= 1;
+            buf[at] = b'0' + (frac % 10) as u8;
+            frac /= 10;
+        }
+        at -= 1;
+        buf[at] = b'.';
+    }
+    loop {
+        at -= 1;
+        buf[at] = b'0' + (int % 10) as u8;
+        int /= 10;
+        if int == 0 {
+            break;
+        }
+    }
+    if negative {
+        at -= 1;
+        buf[at] = b'-';
+    }
+    let digits = &buf[at..];
+    for _ in digits.len()..width {
+        out.push(b' ');
+    }
+    out.extend_from_slice(digits);
 }
 
 /// The header line of the `project` table, with `id` the id column first.
@@ -236,15 +398,34 @@ impl ProjectLine {
     /// Appends this result as one table line to `out`.
     pub fn write_text(&self, id: Option<&str>, out: &mut Vec<u8>) {
         write_id(id, out);
-        let _ = write!(
-            out,
-            "{:>13.8} {:>14.8} {:>9.3}  {:<14}",
-            self.lat, self.lon, self.h, self.status
-        );
+        fixed(out, self.lat, 8, 13);
+        out.push(b' ');
+        fixed(out, self.lon, 8, 14);
+        out.push(b' ');
+        fixed(out, self.h, 3, 9);
+        status_column(out, self.status);
         if let (Some(u), Some(v)) = (self.u, self.v) {
-            let _ = write!(out, " {u:>12.6} {v:>12.6}");
+            out.push(b' ');
+            fixed(out, u, 6, 12);
+            out.push(b' ');
+            fixed(out, v, 6, 12);
         }
         out.push(b'\n');
+    }
+
+    /// Appends this result as one JSON line to `out` (the bytes serde_json
+    /// writes for [`ProjectLine`]).
+    pub fn write_json(&self, id: Option<&str>, out: &mut Vec<u8>) {
+        json_open(out, id);
+        json_number(out, b"\"lat\":", self.lat);
+        json_number(out, b",\"lon\":", self.lon);
+        json_number(out, b",\"h\":", self.h);
+        json_status(out, self.status);
+        if let (Some(u), Some(v)) = (self.u, self.v) {
+            json_number(out, b",\"u\":", u);
+            json_number(out, b",\"v\":", v);
+        }
+        out.extend_from_slice(b"}\n");
     }
 }
 
@@ -274,5 +455,237 @@ impl BadLine<'_> {
             "  {:<14} line {}: {}",
             self.status, self.line, self.error
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A deterministic stream of f64: random bit patterns (every exponent,
+    /// NaN and infinities among them), values in the ranges results take,
+    /// exact ties at each precision, and their neighbours.
+    struct Numbers(u64);
+
+    impl Numbers {
+        fn bits(&mut self) -> u64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^ (z >> 31)
+        }
+
+        fn unit(&mut self) -> f64 {
+            (self.bits() >> 11) as f64 / (1u64 << 53) as f64
+        }
+
+        fn next(&mut self) -> f64 {
+            let sign = if self.bits() & 1 == 0 { 1.0 } else { -1.0 };
+            match self.bits() % 8 {
+                0 => f64::from_bits(self.bits()),
+                1 => sign * 2e5 * self.unit(),
+                2 => sign * 200.0 * self.unit(),
+                3 => sign * 10f64.powf(self.unit() * 34.0 - 17.0),
+                4 => {
+                    // k / 2^j: exact ties of 3, 6 and 8 decimals among them.
+                    let j = self.bits() % 30;
+                    sign * (self.bits() % (1 << 40)) as f64 / (1u64 << j) as f64
+                }
+                5 => {
+                    // Next to a decimal tie: (n + 0.5)·10^-p and its neighbours.
+                    let p = [3, 6, 8][(self.bits() % 3) as usize];
+                    let x = ((self.bits() % 100_000_000) as f64 + 0.5) / 10f64.powi(p);
+                    let step = (self.bits() % 3) as i64 - 1;
+                    sign * f64::from_bits((x.to_bits() as i64 + step) as u64)
+                }
+                6 => sign * (1u64 << 49) as f64 * (0.999_999 + 2e-6 * self.unit()),
+                _ => sign * f64::from_bits(self.bits() % (1 << 52)),
+            }
+        }
+    }
+
+    #[test]
+    fn fixed_writes_what_format_writes() {
+        let mut n = Numbers(7);
+        let mut fast = Vec::new();
+        let mut specials = vec![
+            0.0,
+            -0.0,
+            0.25,
+            0.125,
+            0.375,
+            2.5,
+            -2.5,
+            0.0005,
+            f64::from_bits(0.0005f64.to_bits() - 1),
+            999.9995,
+            -999.9995,
+            f64::MIN_POSITIVE,
+            5e-324,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            (1u64 << 49) as f64,
+            (1u64 << 49) as f64 - 0.5,
+            f64::MAX,
+        ];
+        specials.extend((0..400_000).map(|_| n.next()));
+        for x in specials {
+            for (prec, width) in [
+                (3, 10),
+                (3, 8),
+                (3, 9),
+                (3, 11),
+                (6, 12),
+                (8, 13),
+                (8, 14),
+                (0, 0),
+                (9, 1),
+            ] {
+                fast.clear();
+                fixed(&mut fast, x, prec, width);
+                let want = format!("{x:>width$.prec$}");
+                assert_eq!(
+                    std::str::from_utf8(&fast).unwrap(),
+                    want,
+                    "{x:e} ({:#x}) at .{prec}, width {width}",
+                    x.to_bits()
+                );
+            }
+        }
+    }
+
+    fn fix(n: &mut Numbers) -> Fix {
+        Fix {
+            lat_deg: n.next(),
+            lon_deg: n.next(),
+            h_m: n.next(),
+            range_m: n.next(),
+            east_m: n.next(),
+            north_m: n.next(),
+            footprint_along_m: n.next(),
+            footprint_cross_m: n.next(),
+            d_east_d_level: n.next(),
+            d_north_d_level: n.next(),
+        }
+    }
+
+    #[test]
+    fn json_lines_are_the_bytes_serde_json_writes() {
+        let mut n = Numbers(11);
+        let mut fast = Vec::new();
+        for k in 0..200_000 {
+            let (u, v) = (n.next(), n.next());
+            let r = match k % 4 {
+                0 => Err(LocateError::AboveHorizon),
+                1 => Err(LocateError::NoConvergence),
+                _ => Ok(fix(&mut n)),
+            };
+            let unc = (k % 3 == 0).then(|| Uncertainty {
+                sigma_along_m: n.next(),
+                sigma_cross_m: n.next(),
+                covariance_en: [[0.0; 2]; 2],
+            });
+            let line = LocateLine::new(u, v, r).with_uncertainty(unc);
+            let id = (k % 5 == 0).then_some("a \"b\"\\ c");
+            let mut want = Vec::new();
+            write_json(id, &line, &mut want);
+            fast.clear();
+            line.write_json(id, &mut fast);
+            assert_eq!(
+                String::from_utf8_lossy(&fast),
+                String::from_utf8_lossy(&want)
+            );
+
+            let (lat, lon, h) = (n.next(), n.next(), n.next());
+            let r = match k % 4 {
+                0 => Err(ProjectError::BehindCamera),
+                1 => Err(ProjectError::OutsideImage {
+                    u: n.next(),
+                    v: n.next(),
+                }),
+                2 => Err(ProjectError::NoConvergence),
+                _ => Ok(Pixel {
+                    u: n.next(),
+                    v: n.next(),
+                }),
+            };
+            let line = ProjectLine::new(lat, lon, h, r);
+            let mut want = Vec::new();
+            write_json(id, &line, &mut want);
+            fast.clear();
+            line.write_json(id, &mut fast);
+            assert_eq!(
+                String::from_utf8_lossy(&fast),
+                String::from_utf8_lossy(&want)
+            );
+        }
+    }
+
+    #[test]
+    fn table_lines_are_the_bytes_of_the_format_strings() {
+        let mut n = Numbers(13);
+        for k in 0..100_000 {
+            let (u, v) = (n.next(), n.next());
+            let r = if k % 4 == 0 {
+                Err(LocateError::AboveHorizon)
+            } else {
+                Ok(fix(&mut n))
+            };
+            let unc = (k % 3 == 0).then(|| Uncertainty {
+                sigma_along_m: n.next(),
+                sigma_cross_m: n.next(),
+                covariance_en: [[0.0; 2]; 2],
+            });
+            let l = LocateLine::new(u, v, r).with_uncertainty(unc);
+            // The format strings the table was written with.
+            let mut want = format!("{:>10.3} {:>10.3}  {:<14}", l.u, l.v, l.status);
+            if let Some(f) = &l.fix {
+                want.push_str(&format!(
+                    " {:>13.8} {:>14.8} {:>8.3} {:>11.3} {:>11.3} {:>11.3} {:>9.3} {:>9.3}",
+                    f.lat,
+                    f.lon,
+                    f.h,
+                    f.range,
+                    f.east,
+                    f.north,
+                    f.footprint_along,
+                    f.footprint_cross
+                ));
+                if let (Some(a), Some(c)) = (f.sigma_along, f.sigma_cross) {
+                    want.push_str(&format!(" {a:>9.3} {c:>9.3}"));
+                }
+            }
+            want.push('\n');
+            let mut got = Vec::new();
+            l.write_text(None, &mut got);
+            assert_eq!(String::from_utf8(got).unwrap(), want);
+
+            let p = ProjectLine::new(
+                n.next(),
+                n.next(),
+                n.next(),
+                Ok(Pixel {
+                    u: n.next(),
+                    v: n.next(),
+                }),
+            );
+            let want = format!(
+                "{:>13.8} {:>14.8} {:>9.3}  {:<14} {:>12.6} {:>12.6}\n",
+                p.lat,
+                p.lon,
+                p.h,
+                p.status,
+                p.u.unwrap(),
+                p.v.unwrap()
+            );
+            let mut got = Vec::new();
+            p.write_text(None, &mut got);
+            assert_eq!(String::from_utf8(got).unwrap(), want);
+        }
     }
 }

@@ -299,20 +299,28 @@ pub fn run_input<J: Job>(
     }
     let mut reader = Chunks::new(input);
     let (mut bad, mut first_bad) = (0u64, None);
+    // One output buffer a piece, kept from chunk to chunk (no page faults
+    // for fresh memory on every chunk).
+    let mut pieces: Vec<Piece> = Vec::new();
     while let Some(chunk) = reader
         .next_chunk()
         .map_err(|e| CliError(format!("{name}: {e}")))?
     {
-        let pieces = split_pieces(&chunk.bytes, chunk.first_line);
-        let results: Vec<Piece> = pieces
-            .par_iter()
-            .map(|&(range, line)| process(job, &chunk.bytes[range.0..range.1], line, &chunk, opts))
-            .collect();
-        for piece in results {
+        let ranges = split_pieces(chunk.bytes, chunk.first_line);
+        if pieces.len() < ranges.len() {
+            pieces.resize_with(ranges.len(), Piece::default);
+        }
+        pieces[..ranges.len()]
+            .par_iter_mut()
+            .zip(&ranges)
+            .for_each(|(piece, &((a, b), line))| {
+                process(job, &chunk.bytes[a..b], line, chunk.overlong, opts, piece)
+            });
+        for piece in &mut pieces[..ranges.len()] {
             if !sink.write(&piece.out)? {
                 return Ok(());
             }
-            if let Some((line, msg)) = piece.fatal {
+            if let Some((line, msg)) = piece.fatal.take() {
                 return Err(CliError(format!("{name}: line {line}: {msg}")));
             }
             bad += piece.bad;
@@ -355,16 +363,23 @@ fn count_lines(bytes: &[u8]) -> u64 {
     bytes.iter().filter(|&&b| b == b'\n').count() as u64
 }
 
-/// Parses, computes and formats the lines of one piece, `line` the number
-/// of its first line.
-fn process<J: Job>(job: &J, bytes: &[u8], mut line: u64, chunk: &Chunk, opts: Options) -> Piece {
-    let mut piece = Piece {
-        out: Vec::with_capacity(bytes.len() * 16),
-        ..Piece::default()
-    };
+/// Parses, computes and formats the lines of one piece into `piece`
+/// (emptied first), `line` the number of its first line.
+fn process<J: Job>(
+    job: &J,
+    bytes: &[u8],
+    mut line: u64,
+    overlong: &[u64],
+    opts: Options,
+    piece: &mut Piece,
+) {
+    piece.out.clear();
+    piece.fatal = None;
+    piece.bad = 0;
+    piece.first_bad = None;
     let body = bytes.strip_suffix(b"\n").unwrap_or(bytes);
     for raw in body.split(|&b| b == b'\n') {
-        let parsed = if chunk.overlong.binary_search(&line).is_ok() || raw.len() > LINE_CAP {
+        let parsed = if overlong.binary_search(&line).is_ok() || raw.len() > LINE_CAP {
             Some(Err((
                 format!("longer than {} (the line cap)", cap_text()),
                 None,
@@ -392,12 +407,11 @@ fn process<J: Job>(job: &J, bytes: &[u8], mut line: u64, chunk: &Chunk, opts: Op
             }
             Some(Err((msg, _))) => {
                 piece.fatal = Some((line, msg));
-                return piece;
+                return;
             }
         }
         line += 1;
     }
-    piece
 }
 
 /// [`LINE_CAP`] as people write it.
@@ -569,12 +583,6 @@ impl JsonPoint {
 /// A JSON line: an object with the command's keys (`null` for an optional
 /// one is as if it were left out) and, with `--id`, `"id"`.
 fn json_line<J: Job>(job: &J, text: &str, with_id: bool) -> Result<Point, String> {
-    let p: JsonPoint = serde_json::from_str(text).map_err(|e| {
-        let msg = e.to_string();
-        // serde_json says "at line 1 column C": the line is ours to name.
-        let msg = msg.rsplit_once(" at line ").map_or(msg.as_str(), |m| m.0);
-        format!("{msg} (at character {})", e.column())
-    })?;
     let names = job.columns();
     let expected = || {
         let mut keys: Vec<String> = names.iter().map(|k| format!("`{k}`")).collect();
@@ -583,6 +591,19 @@ fn json_line<J: Job>(job: &J, text: &str, with_id: bool) -> Result<Point, String
         }
         keys.join(", ")
     };
+    let p: JsonPoint = serde_json::from_str(text).map_err(|e| {
+        let msg = e.to_string();
+        // serde_json says "at line 1 column C": the line is ours to name.
+        let msg = msg.rsplit_once(" at line ").map_or(msg.as_str(), |m| m.0);
+        // The keys of this command, not every key the parser knows.
+        if let Some(key) = msg
+            .strip_prefix("unknown field `")
+            .and_then(|m| m.split_once('`'))
+        {
+            return format!("unknown key `{}`, expected {}", key.0, expected());
+        }
+        format!("{msg} (at character {})", e.column())
+    })?;
     for key in ["u", "v", "lat", "lon", "h"] {
         if !names.contains(&key) && p.get(key).is_some() {
             return Err(format!("unknown key `{key}`, expected {}", expected()));
@@ -621,55 +642,62 @@ fn json_line<J: Job>(job: &J, text: &str, with_id: bool) -> Result<Point, String
 // ---------------------------------------------------------------------------
 
 /// Whole lines of input and the number of the first one.
-struct Chunk {
-    bytes: Vec<u8>,
+struct Chunk<'a> {
+    bytes: &'a [u8],
     first_line: u64,
     /// Lines longer than [`LINE_CAP`] cut off while reading (sorted): each is
     /// an empty line in `bytes`.
-    overlong: Vec<u64>,
+    overlong: &'a [u64],
 }
 
 /// Reads input a chunk of whole lines at a time, never holding more than a
 /// chunk and one line of [`LINE_CAP`].
 struct Chunks<R> {
     src: R,
-    /// The unfinished last line of the previous read.
-    carry: Vec<u8>,
+    /// The chunk, then the unfinished last line of its last read (moved to
+    /// the front for the next chunk).
+    buf: Vec<u8>,
+    /// Where the unfinished line starts in `buf`.
+    carry: usize,
+    overlong: Vec<u64>,
     /// The number of the next chunk's first line.
     next_line: u64,
     /// Inside an overlong line: bytes are dropped up to the next line end.
     skipping: bool,
     eof: bool,
+    scratch: Vec<u8>,
 }
 
 impl<R: Read> Chunks<R> {
     fn new(src: R) -> Self {
         Self {
             src,
-            carry: Vec::new(),
+            buf: Vec::with_capacity(CHUNK_BYTES + 2 * LINE_CAP),
+            carry: 0,
+            overlong: Vec::new(),
             next_line: 1,
             skipping: false,
             eof: false,
+            scratch: vec![0u8; LINE_CAP],
         }
     }
 
-    fn next_chunk(&mut self) -> io::Result<Option<Chunk>> {
+    fn next_chunk(&mut self) -> io::Result<Option<Chunk<'_>>> {
         if self.eof {
             return Ok(None);
         }
         let first_line = self.next_line;
-        let mut bytes = std::mem::take(&mut self.carry);
-        bytes.reserve(CHUNK_BYTES + LINE_CAP);
-        let mut overlong = Vec::new();
+        self.buf.drain(..self.carry);
+        self.overlong.clear();
+        let bytes = &mut self.buf;
         // Lines ended in `bytes` so far, and where the unfinished one starts.
         let mut lines = 0u64;
         let mut tail = 0;
-        let mut scratch = vec![0u8; CHUNK_BYTES.min(LINE_CAP)];
         loop {
             if bytes.len() >= CHUNK_BYTES && tail > 0 {
                 break;
             }
-            let n = match self.src.read(&mut scratch) {
+            let n = match self.src.read(&mut self.scratch) {
                 Ok(0) => {
                     self.eof = true;
                     break;
@@ -678,7 +706,7 @@ impl<R: Read> Chunks<R> {
                 Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
                 Err(e) => return Err(e),
             };
-            let mut new = &scratch[..n];
+            let mut new = &self.scratch[..n];
             if self.skipping {
                 match new.iter().position(|&b| b == b'\n') {
                     Some(i) => {
@@ -697,7 +725,7 @@ impl<R: Read> Chunks<R> {
             if bytes.len() - tail > LINE_CAP {
                 // The unfinished line is already too long: kept as an empty
                 // line, the rest of it dropped as it comes.
-                overlong.push(first_line + lines);
+                self.overlong.push(first_line + lines);
                 bytes.truncate(tail);
                 bytes.push(b'\n');
                 lines += 1;
@@ -708,20 +736,23 @@ impl<R: Read> Chunks<R> {
                 break;
             }
         }
-        if !self.eof {
-            self.carry = bytes[tail..].to_vec();
-            bytes.truncate(tail);
-        } else if bytes.len() > tail {
-            lines += 1;
-        }
+        let end = if self.eof {
+            if bytes.len() > tail {
+                lines += 1;
+            }
+            bytes.len()
+        } else {
+            tail
+        };
+        self.carry = end;
         self.next_line = first_line + lines;
-        if bytes.is_empty() && self.eof {
+        if end == 0 && self.eof {
             return Ok(None);
         }
         Ok(Some(Chunk {
-            bytes,
+            bytes: &self.buf[..end],
             first_line,
-            overlong,
+            overlong: &self.overlong,
         }))
     }
 }
@@ -745,7 +776,7 @@ mod tests {
         let mut c = Chunks::new(Slow(input, step));
         let mut out = Vec::new();
         while let Some(chunk) = c.next_chunk().expect("reads") {
-            let body = chunk.bytes.strip_suffix(b"\n").unwrap_or(&chunk.bytes);
+            let body = chunk.bytes.strip_suffix(b"\n").unwrap_or(chunk.bytes);
             for (k, l) in body.split(|&b| b == b'\n').enumerate() {
                 let n = chunk.first_line + k as u64;
                 let over = chunk.overlong.contains(&n) || l.len() > LINE_CAP;

@@ -288,9 +288,17 @@ fn a_bad_line_is_one_error_naming_its_line_and_leaves_no_output_file() {
         (b"{\"u\":960,\"v\":1e999}\n", &["line 1", "out of range"]),
         (
             b"{\"u\":960,\"v\":700,\"w\":1}\n",
-            &["line 1", "unknown field `w`"],
+            &["line 1", "unknown key `w`, expected `u`, `v`"],
         ),
         (b"{\"u\":960,\"v\":700,\"id\":\"a\"}\n", &["line 1", "--id"]),
+        (
+            b"{\"u\":960,\"v\":700,\"lat\":1}\n",
+            &["line 1", "unknown key `lat`"],
+        ),
+        (
+            b"{\"u\":960,\"v\":700,\"u\":1}\n",
+            &["line 1", "duplicate field `u`"],
+        ),
         (b"[960, 700]\n", &["line 1"]),
     ];
     for (input, needles) in json_cases {

@@ -59,7 +59,7 @@ impl Job for Locate {
         let line =
             LocateLine::new(u, v, self.camera.locate(u, v)).with_uncertainty(unc.map(|x| x.1));
         if json {
-            output::write_json(id, &line, out);
+            line.write_json(id, out);
         } else {
             line.write_text(id, out);
         }

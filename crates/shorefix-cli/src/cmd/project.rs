@@ -60,7 +60,7 @@ impl Job for Project {
         };
         let line = ProjectLine::new(lat, lon, h, self.camera.project(lat, lon, h));
         if json {
-            output::write_json(id, &line, out);
+            line.write_json(id, out);
         } else {
             line.write_text(id, out);
         }
