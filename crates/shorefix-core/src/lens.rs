@@ -131,11 +131,13 @@ fn first_positive_root(c: &[f64; POLY_LEN]) -> f64 {
         // The m-th derivative.
         let mut d = *c;
         for _ in 0..m {
-            for i in 0..POLY_LEN {
-                let next = d.get(i + 1).copied().unwrap_or(0.0);
-                if let Some(di) = d.get_mut(i) {
-                    *di = (i + 1) as f64 * next;
-                }
+            // d_i ← (i + 1) d_{i+1}, from the top (the coefficient above
+            // the highest is 0).
+            let mut above = 0.0;
+            for (i, di) in d.iter_mut().enumerate().rev() {
+                let here = *di;
+                *di = (i + 1) as f64 * above;
+                above = here;
             }
         }
         let positive = |s: f64| horner(&d, s) > 0.0;
