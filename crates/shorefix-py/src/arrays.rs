@@ -108,7 +108,9 @@ pub fn fill<const N: usize, F>(n: usize, f: F) -> Columns<N>
 where
     F: Fn(usize, &mut [f64; N]) -> i8 + Sync,
 {
-    let mut values: [Vec<f64>; N] = std::array::from_fn(|_| vec![f64::NAN; n]);
+    // Every element is written below; zeroed memory comes from the
+    // allocator without a pass over it.
+    let mut values: [Vec<f64>; N] = std::array::from_fn(|_| vec![0.0; n]);
     let mut status = vec![0i8; n];
     let run = |start: usize, st: &mut [i8], cols: &mut [&mut [f64]; N]| {
         let mut row = [f64::NAN; N];

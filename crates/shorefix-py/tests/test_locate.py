@@ -3,6 +3,7 @@
 inputs, NaN."""
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -215,3 +216,37 @@ def test_camera_properties():
     again = shorefix.Camera.from_toml(cam.toml)
     a, b = cam.locate(960.0, 700.0), again.locate(960.0, 700.0)
     assert float(a.lat).hex() == float(b.lat).hex()
+
+
+def test_locate_releases_the_gil():
+    """Another Python thread runs while a batch is computed. With a switch
+    interval of 1000 s the interpreter never takes the GIL from a thread:
+    the main thread (which gives it up at each sleep(0)) can only tick while
+    locate runs if locate released it."""
+    import sys
+    import threading
+
+    cam = shorefix.Camera.from_file(GDYNIA)
+    u = np.linspace(0, 1919, 400_000)
+    v = np.full_like(u, 700.0)
+    span = {}
+    ticks = []
+
+    def work():
+        span["start"] = time.perf_counter()
+        cam.locate(u, v)
+        span["end"] = time.perf_counter()
+
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(1000.0)
+    try:
+        t = threading.Thread(target=work)
+        t.start()
+        while t.is_alive():
+            ticks.append(time.perf_counter())
+            time.sleep(0)
+        t.join()
+    finally:
+        sys.setswitchinterval(old)
+    during = [x for x in ticks if span["start"] < x < span["end"]]
+    assert during, "no tick of the main thread while locate ran: the GIL was held"
