@@ -5,7 +5,7 @@
 //!
 //! Every batch call takes numpy arrays of any shape (broadcast together as
 //! numpy does), iterates over them here in Rust, with the GIL released and
-//! on the rayon pool's threads from [`arrays::PARALLEL_MIN`] points up, and
+//! on the rayon pool's threads from 8192 points up (`arrays::PARALLEL_MIN`), and
 //! returns new arrays of the broadcast shape. Conventions are the core's
 //! (`docs/conventions.md`): degrees and metres, ellipsoidal heights, pixel
 //! (u right, v down, top-left pixel centre (0, 0)).
