@@ -99,3 +99,30 @@ def test_sample_at_level(cli, tmp_path):
     f = cam.locate(31.0, 30.0)
     err = math.hypot(float(s.east[0] - f.east), float(s.north[0] - f.north))
     assert err < 0.01 * float(f.footprint_along), err
+
+
+def test_gpu_backend(tmp_path):
+    """backend="gpu" (Mesa's lavapipe where there is no hardware GPU):
+    within docs/accuracy.md's GPU bound of locate, max(1 cm, 1 % of the
+    footprint), away from the horizon."""
+    import os
+
+    cam = shorefix.Camera.from_file(SMALL)
+    path = tmp_path / "gpu.exr"
+    try:
+        s = shorefix.write_lut(cam, path, backend="gpu")
+    except RuntimeError as e:
+        if os.environ.get("CI") == "true":
+            raise
+        pytest.skip(f"skipped: no GPU adapter ({e})")
+    assert s["backend"].startswith("gpu (")
+    lut = shorefix.Lut.open(path)
+    u, v = np.meshgrid(np.arange(64.0), np.arange(36.0))
+    got, f = lut.sample(u, v), cam.locate(u, v)
+    # Two rows clear of the horizon on the water side.
+    water = f.status == shorefix.STATUS_OK
+    clear = water & np.roll(water, 2, axis=0) & np.roll(water, 1, axis=0)
+    clear[:2] = False
+    assert clear.sum() > 500 and (got.status[clear] == 0).all()
+    err = np.hypot(got.east - f.east, got.north - f.north)[clear]
+    assert (err <= np.maximum(0.01, 0.01 * f.footprint_along[clear])).all(), err.max()
