@@ -38,7 +38,7 @@ def test_stubs_name_every_public_item():
         if cls in ("Located", "Sampled"):
             # Their arrays are looked up by __getattr__, the rest are real.
             assert runtime == {n for n in members if n in ("shape", "keys")}
-            fields = members - {"shape", "keys"}
+            fields = {m for m in members if not m.startswith("_")} - {"shape", "keys"}
             if cls == "Located":
                 cam = shorefix.Camera.from_toml(GDYNIA.read_text() + SIGMA_TABLE)
                 assert set(cam.locate(960.0, 700.0).keys()) == fields
