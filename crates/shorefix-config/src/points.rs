@@ -133,3 +133,33 @@ pub fn parse_points(text: &str) -> Result<Points, FileError> {
     }
     Ok(pts)
 }
+
+/// The `[uncertainty]` table of a calibrated camera file: `sigma_px` = s₀ ×
+/// the RMS of the points' σ (`default_sigma_px` for a point without one),
+/// the attitude's σ (and the camera height's, if freed) from the
+/// calibration, `sigma_water` and an unfreed `sigma_camera_h` from the
+/// input's table (`kept`). What `shorefix calibrate` and the Python
+/// package write.
+#[must_use]
+pub fn calibrated_sigmas(
+    cal: &shorefix_core::calibrate::Calibration,
+    pts: &Points,
+    default_sigma_px: f64,
+    kept: shorefix_core::Sigmas,
+) -> shorefix_core::Sigmas {
+    let (sum, n) = pts
+        .control
+        .iter()
+        .map(|p| p.sigma_px)
+        .chain(pts.horizon.iter().map(|p| p.sigma_px))
+        .map(|s| s.unwrap_or(default_sigma_px))
+        .fold((0.0, 0usize), |(sum, n), s| (sum + s * s, n + 1));
+    shorefix_core::Sigmas {
+        px: cal.sigma0 * (sum / n as f64).sqrt(),
+        yaw_deg: cal.sigma.yaw_deg,
+        pitch_deg: cal.sigma.pitch_deg,
+        roll_deg: cal.sigma.roll_deg,
+        camera_h_m: cal.sigma.camera_h_m.unwrap_or(kept.camera_h_m),
+        water_m: kept.water_m,
+    }
+}

@@ -11,7 +11,7 @@ use shorefix_core::calibrate::{
     calibrate, CalibrateError, Calibration, ControlPoint, Free, HorizonPoint, Options, PointKey,
     Residual,
 };
-use shorefix_core::{Geodetic, Sigmas};
+use shorefix_core::Geodetic;
 
 use crate::arrays::{broadcast, In};
 use crate::camera::PyCamera;
@@ -77,7 +77,12 @@ pub fn run<'py>(
         Source::Arrays => (0..pts.control.len()).chain(0..pts.horizon.len()).collect(),
     };
     let cal = result.map_err(|e| error(&e, &source, &rows, pts.control.len()))?;
-    let sigmas = written_sigmas(&cal, &pts, &options, cam.sigmas.unwrap_or_default());
+    let sigmas = shorefix_config::points::calibrated_sigmas(
+        &cal,
+        &pts,
+        options.default_sigma_px,
+        cam.sigmas.unwrap_or_default(),
+    );
     let comment = format!(
         "Calibrated by shorefix (Python) from {} control points and {} horizon points.\nRMS {:.3} px, s0 {:.3}, {} iterations.",
         pts.control.len(),
@@ -219,29 +224,6 @@ fn error(e: &CalibrateError, source: &Source, rows: &[usize], control: usize) ->
         Source::File(p) => format!("{}: {msg}", Path::display(p)),
         Source::Arrays => msg,
     })
-}
-
-/// The calibrated file's `[uncertainty]` table, as `shorefix calibrate`
-/// writes it: `sigma_px` = s₀ × the RMS of the points' σ, the attitude's
-/// σ (and the camera height's, if freed) from the calibration,
-/// `sigma_water` and an unfreed `sigma_camera_h` kept from the input.
-fn written_sigmas(cal: &Calibration, pts: &Points, options: &Options, kept: Sigmas) -> Sigmas {
-    let all: Vec<f64> = pts
-        .control
-        .iter()
-        .map(|p| p.sigma_px)
-        .chain(pts.horizon.iter().map(|p| p.sigma_px))
-        .map(|s| s.unwrap_or(options.default_sigma_px))
-        .collect();
-    let sig_rms = (all.iter().map(|s| s * s).sum::<f64>() / all.len() as f64).sqrt();
-    Sigmas {
-        px: cal.sigma0 * sig_rms,
-        yaw_deg: cal.sigma.yaw_deg,
-        pitch_deg: cal.sigma.pitch_deg,
-        roll_deg: cal.sigma.roll_deg,
-        camera_h_m: cal.sigma.camera_h_m.unwrap_or(kept.camera_h_m),
-        water_m: kept.water_m,
-    }
 }
 
 /// The report dict (see `Camera.calibrate`).

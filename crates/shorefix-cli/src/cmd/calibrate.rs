@@ -150,7 +150,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
         &mut scratch,
     )
     .map_err(|e| in_points_file(&args.points, &e, &rows, pts.control.len()))?;
-    let sigmas = written_sigmas(&cal, &pts, &options, input_sigmas.unwrap_or_default());
+    let sigmas = shorefix_config::points::calibrated_sigmas(
+        &cal,
+        &pts,
+        options.default_sigma_px,
+        input_sigmas.unwrap_or_default(),
+    );
     let comment = file_comment(&args.points, &pts, free, &cal);
     write_calibrated(&args.output, &cal, &sigmas, &comment)?;
     let report = if args.json {
@@ -209,31 +214,6 @@ fn in_points_file(
         _ => e.to_string(),
     };
     CliError(format!("{}: {msg}", points.display()))
-}
-
-/// The written file's `[uncertainty]` table: `sigma_px` = s₀ × the RMS of
-/// the points' σ (the default for a point without one), the attitude's σ
-/// (and the camera height's, if freed) from the calibration, `sigma_water`
-/// and an unfreed `sigma_camera_h` from the input's table (`kept`).
-fn written_sigmas(cal: &Calibration, pts: &Points, options: &Options, kept: Sigmas) -> Sigmas {
-    let sig_rms = {
-        let all: Vec<f64> = pts
-            .control
-            .iter()
-            .map(|p| p.sigma_px)
-            .chain(pts.horizon.iter().map(|p| p.sigma_px))
-            .map(|s| s.unwrap_or(options.default_sigma_px))
-            .collect();
-        (all.iter().map(|s| s * s).sum::<f64>() / all.len() as f64).sqrt()
-    };
-    Sigmas {
-        px: cal.sigma0 * sig_rms,
-        yaw_deg: cal.sigma.yaw_deg,
-        pitch_deg: cal.sigma.pitch_deg,
-        roll_deg: cal.sigma.roll_deg,
-        camera_h_m: cal.sigma.camera_h_m.unwrap_or(kept.camera_h_m),
-        water_m: kept.water_m,
-    }
 }
 
 /// The comment at the top of the written file: the points file's name, the
