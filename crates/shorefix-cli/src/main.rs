@@ -37,9 +37,11 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Pixel(s) → position on the water: `shorefix locate CAMERA.toml U V [U V …]`.
+    /// Pixel(s) → position on the water: `shorefix locate CAMERA.toml U V [U V …]`,
+    /// or many from a file or a pipe: `--input FILE|-`.
     Locate(cmd::locate::Args),
-    /// Position → pixel: `shorefix project CAMERA.toml LAT LON [H]`.
+    /// Position → pixel: `shorefix project CAMERA.toml LAT LON [H]`, or many
+    /// from a file or a pipe: `--input FILE|-`.
     Project(cmd::project::Args),
     /// Full-frame lookup map (OpenEXR): `shorefix lut CAMERA.toml -o MAP.exr`.
     Lut(cmd::lut::Args),

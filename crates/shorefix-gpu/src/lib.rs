@@ -223,6 +223,24 @@ pub fn probe() -> Result<wgpu::AdapterInfo, GpuError> {
     Ok(request_adapter()?.get_info())
 }
 
+/// The `auto` backend's rule, shared by every front end: a hardware GPU
+/// when there is one (`Ok(Ok(generator))`); the CPU when there is no adapter
+/// or only a software one (`Ok(Err(reason))`, e.g. "no GPU adapter" or
+/// "only a software GPU (llvmpipe …)", to be said in one line); an error when
+/// a GPU exists but fails — never a silent switch to the CPU.
+pub fn auto() -> Result<Result<GpuGenerator, String>, GpuError> {
+    match probe() {
+        Ok(info) if is_software(&info) => Ok(Err(format!("only a software GPU ({})", info.name))),
+        Ok(_) => match GpuGenerator::new() {
+            Ok(g) => Ok(Ok(g)),
+            Err(GpuError::NoAdapter(_)) => Ok(Err("no GPU adapter".to_owned())),
+            Err(e) => Err(e),
+        },
+        Err(GpuError::NoAdapter(_)) => Ok(Err("no GPU adapter".to_owned())),
+        Err(e) => Err(e),
+    }
+}
+
 /// True for an adapter that is a software rasterizer on the host's CPU
 /// (`wgpu::DeviceType::Cpu`: Mesa's lavapipe/llvmpipe, SwiftShader), which
 /// makes maps slower than the CPU backend on the same cores.

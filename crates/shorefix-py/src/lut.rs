@@ -196,22 +196,10 @@ fn choose(backend: &str) -> PyResult<(Generator, Option<String>)> {
     match backend {
         "cpu" => Ok((Generator::Cpu, None)),
         "gpu" => shorefix_gpu::GpuGenerator::new().map(gpu).map_err(failed),
-        "auto" => {
-            let fallback =
-                |why: String| Ok((Generator::Cpu, Some(format!("{why} — using the CPU"))));
-            match shorefix_gpu::probe() {
-                Ok(info) if shorefix_gpu::is_software(&info) => {
-                    fallback(format!("only a software GPU ({})", info.name))
-                }
-                Ok(_) => match shorefix_gpu::GpuGenerator::new() {
-                    Ok(g) => Ok(gpu(g)),
-                    Err(shorefix_gpu::GpuError::NoAdapter(_)) => fallback("no GPU adapter".into()),
-                    Err(e) => Err(failed(e)),
-                },
-                Err(shorefix_gpu::GpuError::NoAdapter(_)) => fallback("no GPU adapter".into()),
-                Err(e) => Err(failed(e)),
-            }
-        }
+        "auto" => match shorefix_gpu::auto().map_err(failed)? {
+            Ok(g) => Ok(gpu(g)),
+            Err(why) => Ok((Generator::Cpu, Some(format!("{why} — using the CPU")))),
+        },
         _ => Err(PyValueError::new_err(format!(
             "backend: {backend:?} is none of auto, gpu, cpu"
         ))),

@@ -267,23 +267,13 @@ impl Generator {
             Backend::Auto => {
                 // Only "there is no GPU" falls back; a GPU that exists but
                 // fails is an error, never a silent switch.
-                let fallback = |why: &str| {
-                    crate::output::warn(&format!("{why} — using the CPU"));
-                    Ok(Generator::Cpu)
-                };
-                let no_adapter = || fallback("no GPU adapter");
-                let failed = |e| Err(CliError(format!("--backend auto: {e} (use --backend cpu)")));
-                match shorefix_gpu::probe() {
-                    Ok(info) if shorefix_gpu::is_software(&info) => {
-                        fallback(&format!("only a software GPU ({})", info.name))
+                match shorefix_gpu::auto() {
+                    Ok(Ok(g)) => Ok(gpu(g)),
+                    Ok(Err(why)) => {
+                        crate::output::warn(&format!("{why} — using the CPU"));
+                        Ok(Generator::Cpu)
                     }
-                    Ok(_) => match shorefix_gpu::GpuGenerator::new() {
-                        Ok(g) => Ok(gpu(g)),
-                        Err(shorefix_gpu::GpuError::NoAdapter(_)) => no_adapter(),
-                        Err(e) => failed(e),
-                    },
-                    Err(shorefix_gpu::GpuError::NoAdapter(_)) => no_adapter(),
-                    Err(e) => failed(e),
+                    Err(e) => Err(CliError(format!("--backend auto: {e} (use --backend cpu)"))),
                 }
             }
         }
