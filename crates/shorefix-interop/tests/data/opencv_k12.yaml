@@ -1,0 +1,18 @@
+%YAML:1.0
+---
+calibration_time: "Thu Dec 17 09:00:00 2026"
+image_width: 1920
+image_height: 1080
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 2200., 0., 959.5, 0., 2201.25, 539.5, 0., 0., 1. ]
+distortion_coefficients: !!opencv-matrix
+   rows: 12
+   cols: 1
+   dt: d
+   data: [ -0.20000000000000001, 0.050000000000000003, 0.0001,
+       0.00020000000000000001, -0.01, 0.10000000000000001, 0.02,
+       -0.0030000000000000001, 0., 0., 0., 0. ]
+avg_reprojection_error: 0.28739999999999999
