@@ -28,6 +28,16 @@
 //! in the shortest form that reads back to the same f64, so a file imported,
 //! exported and imported again gives the same numbers bit for bit.
 //!
+//! ## Parsers
+//!
+//! Maintained parsers where one fits: `yaml-rust2` for OpenCV's YAML once
+//! its first line is set aside (OpenCV 4 writes `%YAML:1.0`, which is no
+//! YAML directive; `yaml-rust2` and `serde_yaml` both refuse it there, see
+//! `opencv/yaml.rs`), `roxmltree` for the XML, `matfile` for `.mat` files.
+//! The writers are hand-written: a fixed layout of a few lines, which no
+//! YAML or XML crate would write in OpenCV's dialect (`%YAML:1.0`,
+//! `!!opencv-matrix`, `type_id`), and `matfile` cannot write at all.
+//!
 //! ## Errors
 //!
 //! Every error ([`Error`]) is one line naming what is wrong: the key or

@@ -233,3 +233,29 @@ fn format_from_the_file_name() {
     );
     assert_eq!(OpenCvFormat::from_path(Path::new("cam.json")), None);
 }
+
+#[test]
+fn garbage_files_are_refused_in_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let not_filestorage =
+        "not an OpenCV FileStorage file: it starts with neither %YAML nor an XML tag";
+    for (name, bytes, want) in [
+        (
+            "binary.yml",
+            &[0x89, b'P', b'N', b'G', 0xff, 0xfe, 0, 1][..],
+            "the calibration is not UTF-8 text (byte 0)",
+        ),
+        (
+            "text.xml",
+            &b"camera_matrix = [1 0 0; 0 1 0; 0 0 1]\n"[..],
+            not_filestorage,
+        ),
+        ("empty.yml", &b""[..], not_filestorage),
+    ] {
+        let path = dir.path().join(name);
+        std::fs::write(&path, bytes).unwrap();
+        let e = opencv::read(&path).unwrap_err().to_string();
+        assert!(!e.contains('\n'), "{e}");
+        assert_eq!(e, format!("{}: {want}", path.display()));
+    }
+}
