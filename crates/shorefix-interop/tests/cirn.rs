@@ -59,6 +59,11 @@ fn mat_file_written_by_scipy() {
         l.distortion.0,
         [-0.21, 0.11, 3e-4, -5e-4, -0.02, 0.0, 0.0, 0.0]
     );
+    // Compressed (miCOMPRESSED elements), as MATLAB's default save writes.
+    assert_eq!(
+        cirn::read(&data("cirn_calibration_compressed.mat")).unwrap(),
+        c
+    );
     // 11 x 1, no extrinsics.
     let col = cirn::read(&data("cirn_intrinsics_column.mat")).unwrap();
     assert_eq!(col.intrinsics, c.intrinsics);

@@ -24,7 +24,8 @@ Writes, next to this script:
   the distorted 1-based pixel (Ud, Vd);
 - cirn_calibration.mat (scipy.io.savemat, MATLAB level 5): `intrinsics`
   1 x 11, `extrinsics` 1 x 6 and variables a reader must skip (a string, a
-  struct, another matrix); cirn_intrinsics_column.mat: `intrinsics` as
+  struct, another matrix); cirn_calibration_compressed.mat: the same,
+  compressed as MATLAB's default `save` writes; cirn_intrinsics_column.mat: `intrinsics` as
   11 x 1 and no extrinsics;
 - bad_cirn_nointrinsics.mat (extrinsics only), bad_cirn_intrinsics10.mat
   (10 numbers);
@@ -91,6 +92,12 @@ def main():
             "initialCamSolutionMeta": {"solutionType": "GCP", "worldCoordSys": "local"},
             "other": np.eye(3),
         },
+    )
+    # Compressed, as MATLAB's default save (v7) writes.
+    scipy.io.savemat(
+        os.path.join(HERE, "cirn_calibration_compressed.mat"),
+        {"intrinsics": argus, "extrinsics": ext, "note": "compressed"},
+        do_compression=True,
     )
     scipy.io.savemat(os.path.join(HERE, "cirn_intrinsics_column.mat"), {"intrinsics": argus.T})
     scipy.io.savemat(os.path.join(HERE, "bad_cirn_nointrinsics.mat"), {"extrinsics": ext})
