@@ -21,8 +21,8 @@
 //! calibration converts number for number. CIRN's pixels are MATLAB's
 //! (1-based: U = 1 at the centre of the first column), so cx = c0U − 1 and
 //! cy = c0V − 1; that shift is exact in f64 for every c0U in [0.5, 2⁵³], and
-//! cx + 1 is exact unless it carries into the next power of two with cx's
-//! last bit set, or cx < 0.5 (`docs/interop.md`, "Round trips").
+//! cx + 1 is exact when cx is a multiple of the spacing of doubles at
+//! cx + 1, which ordinary values are (`docs/interop.md`, "Round trips").
 //!
 //! Numbers are read with Rust's correctly rounded decimal parser and written
 //! in the shortest form that reads back to the same f64, so a file imported,
