@@ -90,6 +90,24 @@ impl From<shorefix_io::Error> for Error {
     }
 }
 
+/// Text from a file as an error shows it: on one line (control characters
+/// escaped, `\n` for a newline) and at most 40 characters (then `…`).
+pub(crate) fn shown(text: &str) -> String {
+    let mut s = String::new();
+    for (i, c) in text.chars().enumerate() {
+        if i == 40 {
+            s.push('…');
+            break;
+        }
+        if c.is_control() {
+            s.extend(c.escape_default());
+        } else {
+            s.push(c);
+        }
+    }
+    s
+}
+
 /// A lens checked by [`shorefix_core::Lens::validate`], its error naming
 /// the format's source of the field (`names` maps a camera-file key such as
 /// `camera.fx` to the format's name for it) beside the key.

@@ -89,7 +89,7 @@ fn refusal(name: &str) -> String {
 fn bad_mat_files_are_refused_by_name() {
     let e = refusal("bad_cirn_nointrinsics.mat");
     assert!(
-        e.starts_with("no variable `intrinsics` (the 1 x 11 vector NU NV c0U c0V fx fy d1 d2 d3 t1 t2); numeric variables: extrinsics"),
+        e.starts_with("no variable `intrinsics` (the 1 x 11 vector NU NV c0U c0V fx fy d1 d2 d3 t1 t2); variables: extrinsics"),
         "{e}"
     );
     let e = refusal("bad_cirn_intrinsics10.mat");

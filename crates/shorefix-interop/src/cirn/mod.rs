@@ -24,6 +24,7 @@
 //! form ([`text`]). The `matfile` crate reads `.mat` files but cannot write
 //! them, so calibrations are written as text only.
 
+mod level5;
 mod mat;
 pub mod text;
 

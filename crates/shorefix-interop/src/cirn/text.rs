@@ -38,8 +38,12 @@ pub fn parse(text: &str) -> Result<CirnCalibration, Error> {
         }
         let mut v = Vec::with_capacity(tokens.len());
         for t in tokens {
-            let x = number::parse(t)
-                .ok_or_else(|| Error(format!("line {line_no}: `{t}` is not a number")))?;
+            let x = number::parse(t).ok_or_else(|| {
+                Error(format!(
+                    "line {line_no}: `{}` is not a number",
+                    crate::shown(t)
+                ))
+            })?;
             v.push(x);
         }
         vectors.push((line_no, v));

@@ -4,7 +4,7 @@
 use shorefix_core::{Distortion, Lens};
 
 use super::{Node, Nodes, OpenCvCalibration, OpenCvPose};
-use crate::{number, Error};
+use crate::{number, shown, Error};
 
 /// A matrix's numbers, row-major.
 pub(crate) struct Mat {
@@ -40,7 +40,7 @@ fn matrix(nodes: &Nodes, key: &str) -> Result<Option<Mat>, Error> {
             .ok_or_else(|| Error::new(key, format!("the matrix has no `{name}`")))?;
         t.trim()
             .parse::<usize>()
-            .map_err(|_| Error::new(key, format!("{name}: `{t}` is not a whole number")))
+            .map_err(|_| Error::new(key, format!("{name}: `{}` is not a whole number", shown(t))))
     };
     let (r, c) = (part("rows", rows)?, part("cols", cols)?);
     let dt = dt
@@ -55,7 +55,10 @@ fn matrix(nodes: &Nodes, key: &str) -> Result<Option<Mat>, Error> {
         _ => {
             return Err(Error::new(
                 key,
-                format!("dt `{dt}`: expected one channel of d, f, i, u, c, s or w"),
+                format!(
+                    "dt `{}`: expected one channel of d, f, i, u, c, s or w",
+                    shown(dt)
+                ),
             ))
         }
     };
@@ -75,7 +78,7 @@ fn matrix(nodes: &Nodes, key: &str) -> Result<Option<Mat>, Error> {
     let mut values = Vec::with_capacity(data.len());
     for (i, t) in data.iter().enumerate() {
         let x = number::parse(t)
-            .ok_or_else(|| Error::new(key, format!("data[{i}]: `{t}` is not a number")))?;
+            .ok_or_else(|| Error::new(key, format!("data[{i}]: `{}` is not a number", shown(t))))?;
         values.push(if single { f64::from(x as f32) } else { x });
     }
     Ok(Some(Mat {
@@ -95,7 +98,12 @@ fn side(nodes: &Nodes, key: &str) -> Result<u32, Error> {
     };
     let x = number::parse(t)
         .filter(|x| *x >= 0.0 && x.fract() == 0.0)
-        .ok_or_else(|| Error::new(key, format!("`{t}` is not a whole number of pixels")))?;
+        .ok_or_else(|| {
+            Error::new(
+                key,
+                format!("`{}` is not a whole number of pixels", shown(t)),
+            )
+        })?;
     // Past u32 the lens check's "at most 65536" says what is wrong.
     Ok(if x > f64::from(u32::MAX) {
         u32::MAX
