@@ -89,3 +89,21 @@ fn mutated_cirn_files_give_a_calibration_or_one_line() {
         ))));
     }
 }
+
+#[test]
+fn deep_nesting_is_an_error_not_a_stack_overflow() {
+    let deep = 200_000;
+    let yaml = format!("%YAML:1.0\n---\na: {}\n", "[".repeat(deep));
+    one_line(opencv::parse(&yaml));
+    let yaml = format!(
+        "%YAML:1.0\n---\na: {}1{}\n",
+        "[".repeat(deep),
+        "]".repeat(deep)
+    );
+    one_line(opencv::parse(&yaml));
+    let xml = format!(
+        "<?xml version=\"1.0\"?>\n<opencv_storage>{}</opencv_storage>",
+        "<a>".repeat(deep)
+    );
+    one_line(opencv::parse(&xml));
+}
