@@ -74,13 +74,13 @@ pub struct CirnIntrinsics {
 /// them into a shorefix pose needs the world frame's CRS.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CirnExtrinsics {
-    /// Camera x (easting in the world frame).
+    /// Camera x in the world frame.
     pub x: f64,
-    /// Camera y (northing).
+    /// Camera y in the world frame.
     pub y: f64,
-    /// Camera z (height).
+    /// Camera z in the world frame (up).
     pub z: f64,
-    /// Azimuth, radians.
+    /// Azimuth, radians (`CIRNangles2R.m`).
     pub azimuth: f64,
     /// Tilt, radians.
     pub tilt: f64,
