@@ -42,6 +42,11 @@ import os
 
 import numpy as np
 import scipy.io
+import scipy.io.matlab._mio5 as mio5
+
+# savemat stamps the header with time.asctime(): a fixed stamp keeps the
+# files the same from run to run.
+mio5.time.asctime = lambda *a: "Thu Dec 17 09:00:00 2026"
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
