@@ -45,6 +45,11 @@ fn kind_name(kind: sys::PJ_TYPE) -> &'static str {
         sys::PJ_TYPE_PJ_TYPE_VERTICAL_CRS => "a vertical CRS",
         sys::PJ_TYPE_PJ_TYPE_ENGINEERING_CRS => "an engineering CRS",
         sys::PJ_TYPE_PJ_TYPE_TEMPORAL_CRS => "a temporal CRS",
+        sys::PJ_TYPE_PJ_TYPE_GEOGRAPHIC_2D_CRS | sys::PJ_TYPE_PJ_TYPE_GEOGRAPHIC_3D_CRS => {
+            "a geographic CRS"
+        }
+        sys::PJ_TYPE_PJ_TYPE_PROJECTED_CRS => "a projected CRS",
+        sys::PJ_TYPE_PJ_TYPE_COMPOUND_CRS => "a compound CRS",
         sys::PJ_TYPE_PJ_TYPE_CONVERSION
         | sys::PJ_TYPE_PJ_TYPE_TRANSFORMATION
         | sys::PJ_TYPE_PJ_TYPE_CONCATENATED_OPERATION

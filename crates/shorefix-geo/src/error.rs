@@ -86,7 +86,7 @@ impl fmt::Display for GeoError {
                 match grids.as_slice() {
                     [one] => format!("the geoid grid {one}"),
                     more => format!(
-                        "one of the geoid grids {} (PROJ's choice first)",
+                        "one of the geoid grids {} (in PROJ's order of preference)",
                         more.join(", ")
                     ),
                 },
@@ -115,7 +115,7 @@ impl fmt::Display for GeoError {
             } => write!(
                 f,
                 "CRS {definition:?} is on the ellipsoid {crs_ellipsoid} (a = {crs_a_m} m, \
-                 1/f = {crs_inv_f}), not the camera file's (a = {expected_a_m} m, \
+                 1/f = {crs_inv_f}), not the one expected (a = {expected_a_m} m, \
                  1/f = {expected_inv_f})"
             ),
             GeoError::Angle { name, reason } => write!(f, "{name}: {reason}"),
