@@ -110,11 +110,13 @@ fn north_carolina_on_nad83() {
     assert_eq!(crs.base_name(), "NAD83");
     assert_eq!(crs.ellipsoid().name, "GRS 1980");
     check(&crs, "crs_nc_nad83.csv", TOL_M);
-    // The same CRS as WKT.
-    let wkt = std::fs::read_to_string(data("nc_nad83.wkt")).unwrap();
-    let w = Crs::new(wkt.trim()).unwrap();
-    assert_eq!(w.base_name(), "NAD83");
-    check(&w, "crs_nc_nad83.csv", TOL_M);
+    // The same CRS as WKT 2, WKT 1 and PROJJSON.
+    for file in ["nc_nad83.wkt", "nc_nad83.wkt1", "nc_nad83.json"] {
+        let text = std::fs::read_to_string(data(file)).unwrap();
+        let w = Crs::new(text.trim()).unwrap();
+        assert_eq!(w.base_name(), "NAD83", "{file}");
+        check(&w, "crs_nc_nad83.csv", TOL_M);
+    }
 }
 
 #[test]
@@ -150,4 +152,20 @@ fn heights_change_only_with_a_vertical_crs() {
     assert_eq!((plain.lat_deg, plain.lon_deg), (egm.lat_deg, egm.lon_deg));
     let n = egm.h_m - 10.0;
     assert!((25.0..45.0).contains(&n), "N = {n}");
+}
+
+#[test]
+fn a_towgs84_clause_shifts_nothing() {
+    // A bound CRS is taken as its base: the +towgs84 Helmert shift to WGS 84
+    // is not applied, and the base is the CRS's own (GRS 1980 here).
+    let plain = Crs::new("+proj=utm +zone=34 +ellps=GRS80 +units=m +type=crs").unwrap();
+    let bound =
+        Crs::new("+proj=utm +zone=34 +ellps=GRS80 +towgs84=100,-50,30 +units=m +type=crs").unwrap();
+    assert_eq!(bound.ellipsoid().name, "GRS 1980");
+    let p = CrsPoint {
+        x: 480_000.0,
+        y: 6_050_000.0,
+        z: 20.0,
+    };
+    assert_eq!(plain.to_geodetic(p).unwrap(), bound.to_geodetic(p).unwrap());
 }

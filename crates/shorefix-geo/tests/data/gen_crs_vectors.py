@@ -10,7 +10,8 @@ Writes, next to this file:
   EPSG:32634+5773 and EPSG:4326+5773 (EGM96 heights, grid egm96_15). Half
   the rows start from random geodetic points (pyproj forward), half from
   random grid points (pyproj inverse).
-- nc_nad83.wkt: EPSG:32119 as WKT2 (2019), for the WKT form of a CRS.
+- nc_nad83.wkt, nc_nad83.wkt1, nc_nad83.json: EPSG:32119 as WKT2 (2019),
+  WKT 1 (GDAL) and PROJJSON, for those forms of a CRS.
 - convergence.csv: the meridian convergence gamma (degrees, the true azimuth
   of grid north) at points on both sides of each CRS's central meridian, as
   the mean of the geodesic azimuth from P to the grid point d units north of
@@ -138,9 +139,15 @@ def main():
     vectors("utm34n_egm96", "EPSG:32634+5773", (18.0, 24.0), (50.0, 60.0), (-20.0, 300.0), 5773)
     vectors("wgs84_egm96", "EPSG:4326+5773", (-180.0, 180.0), (-80.0, 80.0), (-20.0, 300.0), 4326)
 
-    # The same CRS as WKT (ISO 19162:2019), for the test of the WKT form.
+    # The same CRS as WKT (ISO 19162:2019, and WKT 1 as GDAL writes it) and
+    # as PROJJSON, for the tests of those forms.
+    nc = CRS.from_user_input("EPSG:32119")
     with open(os.path.join(HERE, "nc_nad83.wkt"), "w") as out:
-        out.write(CRS.from_user_input("EPSG:32119").to_wkt("WKT2_2019") + "\n")
+        out.write(nc.to_wkt("WKT2_2019") + "\n")
+    with open(os.path.join(HERE, "nc_nad83.wkt1"), "w") as out:
+        out.write(nc.to_wkt("WKT1_GDAL") + "\n")
+    with open(os.path.join(HERE, "nc_nad83.json"), "w") as out:
+        out.write(nc.to_json() + "\n")
 
     path = os.path.join(HERE, "convergence.csv")
     with open(path, "w") as out:
