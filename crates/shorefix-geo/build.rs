@@ -15,7 +15,7 @@ fn main() {
         .atleast_version(MIN_PROJ)
         .probe("proj")
     {
-        Ok(lib) => println!("cargo:rustc-env=SHOREFIX_PROJ_BUILT_WITH={}", lib.version),
+        Ok(_) => {}
         Err(e) => {
             eprintln!(
                 "shorefix-geo needs the PROJ library, version {MIN_PROJ} or later, found by \
