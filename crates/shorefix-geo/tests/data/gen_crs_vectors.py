@@ -12,6 +12,8 @@ Writes, next to this file:
   random grid points (pyproj inverse).
 - nc_nad83.wkt, nc_nad83.wkt1, nc_nad83.json: EPSG:32119 as WKT2 (2019),
   WKT 1 (GDAL) and PROJJSON, for those forms of a CRS.
+- gdynia_utm34n_egm96.csv: the Gdynia example's camera and target in
+  EPSG:32634+5773, for the camera file's [crs] (shorefix-config's tests).
 - convergence.csv: the meridian convergence gamma (degrees, the true azimuth
   of grid north) at points on both sides of each CRS's central meridian, as
   the mean of the geodesic azimuth from P to the grid point d units north of
@@ -148,6 +150,20 @@ def main():
         out.write(nc.to_wkt("WKT1_GDAL") + "\n")
     with open(os.path.join(HERE, "nc_nad83.json"), "w") as out:
         out.write(nc.to_json() + "\n")
+
+    # The Gdynia example camera (examples/cameras/gdynia.toml: camera and
+    # target, ellipsoidal heights on WGS 84) in UTM 34N + EGM96 heights, for
+    # the camera file's [crs] (shorefix-config's tests).
+    crs = CRS.from_user_input("EPSG:32634+5773")
+    t = transformer(crs, base_3d(crs))
+    path = os.path.join(HERE, "gdynia_utm34n_egm96.csv")
+    with open(path, "w") as out:
+        header(out, f"examples/cameras/gdynia.toml's points in EPSG:32634+5773: {t.description}")
+        out.write("point,x,y,z,lat,lon,h\n")
+        for name, lat, lon, h in (("camera", 54.5330, 18.5630, 73.0), ("target", 54.5420, 18.5900, 31.4)):
+            x, y, z = t.transform(lon, lat, h, direction="INVERSE", errcheck=True)
+            out.write(",".join([name] + [repr(float(v)) for v in (x, y, z, lat, lon, h)]) + "\n")
+    print(path)
 
     path = os.path.join(HERE, "convergence.csv")
     with open(path, "w") as out:
