@@ -7,7 +7,14 @@
 //! `a`/`inv_f` is an error. Every error is one line naming the key
 //! (`camera.fx: …`), and validation by [`shorefix_core::Camera::new`] follows
 //! parsing, so a loaded camera is a valid camera.
+//!
+//! Feature `crs` (off by default; links the system PROJ through
+//! `shorefix-geo`): the `[crs]` table, points as `{ x, y, z }` in a CRS and
+//! CIRN `azimuth`/`tilt`/`swing` poses, converted when the file is read.
+//! Without it the keys are still known and a `[crs]` table is an error
+//! naming the feature.
 
+mod crs;
 pub mod points;
 mod uncertainty;
 mod write;
@@ -46,6 +53,7 @@ struct FileT {
     surface: Option<SurfaceT>,
     #[allow(dead_code)] // read by `uncertainty()`; here so the table is a known key
     uncertainty: Option<uncertainty::UncertaintyT>,
+    crs: Option<crs::CrsT>,
 }
 
 #[derive(Deserialize)]
@@ -81,10 +89,75 @@ struct DatumT {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PointT {
-    lat: f64,
-    lon: f64,
+    lat: Option<f64>,
+    lon: Option<f64>,
     h: Option<f64>,
     orthometric: Option<f64>,
+    x: Option<f64>,
+    y: Option<f64>,
+    z: Option<f64>,
+}
+
+/// Where a point is: latitude and longitude (its height still to come from
+/// `h` or `orthometric`), or the whole geodetic point from (x, y, z) in
+/// `[crs]`.
+enum Place {
+    LatLon(f64, f64),
+    Grid(Geodetic),
+}
+
+impl Place {
+    fn of(p: &PointT, field: &str, site: Option<&crs::Site>) -> Result<Place, FileError> {
+        match (p.x, p.y, p.z) {
+            (None, None, None) => {
+                let lat = p.lat.ok_or_else(|| {
+                    err(
+                        &format!("{field}.lat"),
+                        "missing (give lat, lon and h, or x, y and z in [crs])",
+                    )
+                })?;
+                let lon = p
+                    .lon
+                    .ok_or_else(|| err(&format!("{field}.lon"), "missing"))?;
+                Ok(Place::LatLon(lat, lon))
+            }
+            (Some(x), Some(y), Some(z)) => {
+                if p.lat.is_some() || p.lon.is_some() || p.h.is_some() || p.orthometric.is_some() {
+                    return Err(err(
+                        &format!("{field}.x"),
+                        "give x, y, z (in [crs]) or lat, lon and a height, not both",
+                    ));
+                }
+                let site = site.ok_or_else(|| {
+                    err(
+                        &format!("{field}.x"),
+                        "x, y, z need [crs] (the CRS they are in)",
+                    )
+                })?;
+                Ok(Place::Grid(site.geodetic(x, y, z, field)?))
+            }
+            (x, y, _) => {
+                let missing = if x.is_none() {
+                    "x"
+                } else if y.is_none() {
+                    "y"
+                } else {
+                    "z"
+                };
+                Err(err(
+                    &format!("{field}.{missing}"),
+                    "missing: a point in [crs] needs x, y and z",
+                ))
+            }
+        }
+    }
+
+    fn lat_lon(&self) -> (f64, f64) {
+        match *self {
+            Place::LatLon(lat, lon) => (lat, lon),
+            Place::Grid(g) => (g.lat_deg, g.lon_deg),
+        }
+    }
 }
 
 #[derive(Deserialize)]
@@ -95,6 +168,9 @@ struct PoseT {
     yaw: Option<f64>,
     pitch: Option<f64>,
     roll: Option<f64>,
+    azimuth: Option<f64>,
+    tilt: Option<f64>,
+    swing: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -199,7 +275,11 @@ struct Datums {
 }
 
 impl Datums {
-    fn resolve(d: Option<DatumT>, cam: &PointT, base: Option<&Path>) -> Result<Self, FileError> {
+    fn resolve(
+        d: Option<DatumT>,
+        (cam_lat, cam_lon): (f64, f64),
+        base: Option<&Path>,
+    ) -> Result<Self, FileError> {
         let Some(d) = d else {
             return Ok(Self {
                 n: None,
@@ -223,7 +303,7 @@ impl Datums {
                 let grid = shorefix_geoid::Grid::find(&name, base)
                     .map_err(|e| err("datum.geoid_grid", e))?;
                 let n = grid
-                    .undulation(cam.lat, cam.lon)
+                    .undulation(cam_lat, cam_lon)
                     .map_err(|e| err("datum.geoid_grid", e))?;
                 Some(Undulation {
                     n_m: n,
@@ -253,8 +333,18 @@ impl Datums {
         })
     }
 
-    /// A point's ellipsoidal height from `h` or `orthometric` (exactly one).
-    fn point(&self, p: &PointT, field: &str) -> Result<Geodetic, FileError> {
+    /// A point: from (x, y, z) in `[crs]`, or from lat, lon and its
+    /// ellipsoidal height from `h` or `orthometric` (exactly one).
+    fn point(
+        &self,
+        p: &PointT,
+        field: &str,
+        site: Option<&crs::Site>,
+    ) -> Result<Geodetic, FileError> {
+        let (lat, lon) = match Place::of(p, field, site)? {
+            Place::Grid(g) => return Ok(g),
+            Place::LatLon(lat, lon) => (lat, lon),
+        };
         let h = match (p.h, p.orthometric) {
             (Some(h), None) => h,
             (None, Some(big_h)) => HeightRef::Orthometric
@@ -272,7 +362,7 @@ impl Datums {
                 ))
             }
         };
-        Ok(Geodetic::new(p.lat, p.lon, h))
+        Ok(Geodetic::new(lat, lon, h))
     }
 
     /// The reference of a named vertical datum: "ellipsoid", "geoid", or a
@@ -299,7 +389,6 @@ impl Datums {
 }
 
 fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
-    let datums = Datums::resolve(f.datum, &f.pose.camera, base)?;
     let ellipsoid = match f.ellipsoid {
         None => Ellipsoid::WGS84,
         Some(EllipsoidT {
@@ -340,6 +429,14 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
             ));
         }
     };
+    let site = f
+        .crs
+        .as_ref()
+        .map(|t| crs::Site::new(t, &ellipsoid))
+        .transpose()?;
+    let site = site.as_ref();
+    let camera_place = Place::of(&f.pose.camera, "pose.camera", site)?;
+    let datums = Datums::resolve(f.datum, camera_place.lat_lon(), base)?;
     let c = f.camera;
     let distortion = match c.distortion {
         None => Distortion::NONE,
@@ -364,11 +461,13 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
         distortion,
     };
     let p = f.pose;
-    let camera = datums.point(&p.camera, "pose.camera")?;
+    let camera = datums.point(&p.camera, "pose.camera", site)?;
     let roll_deg = p.roll.unwrap_or(0.0);
-    let attitude = match (p.target, p.yaw, p.pitch) {
+    let cirn = p.azimuth.is_some() || p.tilt.is_some() || p.swing.is_some();
+    let attitude = match (&p.target, p.yaw, p.pitch) {
+        _ if cirn => cirn_attitude(&p, camera, site)?,
         (Some(t), None, None) => Attitude::TwoPoint {
-            target: datums.point(&t, "pose.target")?,
+            target: datums.point(t, "pose.target", site)?,
             roll_deg,
         },
         (None, Some(yaw_deg), Some(pitch_deg)) => Attitude::Explicit {
@@ -470,6 +569,44 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
         undulation: datums.n,
         surface_reference,
         surface_note,
+    })
+}
+
+/// A CIRN pose (`azimuth`, `tilt`, `swing` against the grid north of
+/// `[crs]`) as the explicit pose yaw = azimuth + γ, pitch = tilt − 90°,
+/// roll = −swing, γ the meridian convergence at the camera.
+fn cirn_attitude(
+    p: &PoseT,
+    camera: Geodetic,
+    site: Option<&crs::Site>,
+) -> Result<Attitude, FileError> {
+    if p.target.is_some() || p.yaw.is_some() || p.pitch.is_some() || p.roll.is_some() {
+        return Err(err(
+            "pose.azimuth",
+            "give azimuth, tilt, swing (CIRN) or yaw, pitch, roll or a target, not both",
+        ));
+    }
+    let site = site.ok_or_else(|| {
+        err(
+            "pose.azimuth",
+            "azimuth, tilt and swing are against a CRS's grid north: they need [crs]",
+        )
+    })?;
+    let azimuth = p.azimuth.ok_or_else(|| {
+        err(
+            "pose.azimuth",
+            "missing: a CIRN pose needs azimuth and tilt",
+        )
+    })?;
+    let tilt = p
+        .tilt
+        .ok_or_else(|| err("pose.tilt", "missing: a CIRN pose needs azimuth and tilt"))?;
+    let [yaw_deg, pitch_deg, roll_deg] =
+        site.yaw_pitch_roll(camera, azimuth, tilt, p.swing.unwrap_or(0.0))?;
+    Ok(Attitude::Explicit {
+        yaw_deg,
+        pitch_deg,
+        roll_deg,
     })
 }
 
