@@ -118,7 +118,7 @@ pub struct ShipState {
     /// The motion model's time product, s²: τ₀τ₁ between reports (τ₀ = t −
     /// tᵢ, τ₁ = tᵢ₊₁ − t), (t − tᵢ)² when dead-reckoned. An unmodelled
     /// acceleration a moves the ship up to ½ a τ₀τ₁ off the chord, ½ a τ²
-    /// off the dead-reckoned line.
+    /// off the dead-reckoned line ([`crate::predict`]).
     pub growth_s2: f64,
 }
 

@@ -4,6 +4,7 @@
 //! `nmea-parser`'s, an independent implementation.
 #![allow(dead_code)]
 
+use shorefix_ais::scenario::{Scenario, Transmission};
 use shorefix_ais::{Dimensions, Report};
 use shorefix_core::{
     Attitude, Camera, CameraConfig, Distortion, Ellipsoid, Geodetic, Lens, Pose, SurfaceConfig,
@@ -205,4 +206,43 @@ pub fn sentences(bits: &Bits, seq: u8) -> Vec<String> {
         with_checksum(&format!("!AIVDM,2,1,{seq},A,{a},0")),
         with_checksum(&format!("!AIVDM,2,2,{seq},A,{b},{fill}")),
     ]
+}
+
+/// A transmission's lines, receive time first.
+pub fn lines_of(t: &Transmission) -> Vec<String> {
+    let bits = if t.class_b {
+        type18(&t.report, t.utc_second)
+    } else {
+        type1(&t.report, t.utc_second)
+    };
+    sentences(&bits, 0)
+        .into_iter()
+        .map(|s| format!("{:.2},{s}", t.receive_s))
+        .collect()
+}
+
+/// The scenario's AIS as an NMEA log: the static messages (type 5 for
+/// class A, 24 A and B for class B) first, then every transmission.
+pub fn nmea_log(s: &Scenario) -> String {
+    let mut out = String::new();
+    let t0 = s.transmissions.first().map_or(0.0, |t| t.receive_s - 1.0);
+    for (k, ship) in s.ships.iter().filter(|x| x.has_ais).enumerate() {
+        let msgs = if ship.class_b {
+            vec![type24a(ship.mmsi), type24b(ship.mmsi, &ship.dimensions)]
+        } else {
+            vec![type5(ship.mmsi, &ship.dimensions)]
+        };
+        for m in msgs {
+            for line in sentences(&m, (k % 10) as u8) {
+                out.push_str(&format!("{t0:.2},{line}\n"));
+            }
+        }
+    }
+    for t in &s.transmissions {
+        for l in lines_of(t) {
+            out.push_str(&l);
+            out.push('\n');
+        }
+    }
+    out
 }
