@@ -6,8 +6,8 @@
 //! - Ships in the camera's view: each starts at a random water pixel of
 //!   the image's lower part (located with [`Camera::locate`]), steams at a
 //!   constant 2–15 kn, half of them on a straight course and half turning at
-//!   ±0.1–0.5°/s; a ship that leaves the region seen turns back toward its
-//!   middle at 1°/s. Hulls 20–200 m long with an antenna somewhere on them
+//!   ±0.1–0.5°/s; a ship that leaves the middle of the image's lower part
+//!   turns back toward the middle of the water seen at 1°/s. Hulls 20–200 m long with an antenna somewhere on them
 //!   (AIS dimensions A/B/C/D).
 //! - AIS: class A ships report every 10 s below 14 kn and every 6 s above
 //!   (every 3.3 s while turning), class B every 30 s, each with a random
@@ -291,7 +291,7 @@ pub fn generate(camera: &Camera, cfg: &ScenarioConfig) -> Scenario {
             frame(camera, cfg, &mut rng, &sims, t, &mut out);
         }
         for s in &mut sims {
-            advance(s, &view, dt);
+            advance(camera, s, &view, dt);
         }
     }
     pending.sort_by(|a, b| a.receive_s.total_cmp(&b.receive_s));
@@ -355,19 +355,32 @@ fn antenna(camera: &Camera, s: &Sim) -> Geodetic {
     move_en(camera.ellipsoid(), centre.lat_deg, centre.lon_deg, -e, -n)
 }
 
-/// Moves a ship by `dt` seconds (headings in the camera's frame).
-fn advance(s: &mut Sim, view: &View, dt: f64) {
-    let inside =
-        s.east > view.lo.0 && s.east < view.hi.0 && s.north > view.lo.1 && s.north < view.hi.1;
-    let turn = if inside {
+/// Whether the ship's point is in the middle of the image's lower part (v
+/// below 55 % of the height, u within 15 % to 85 % of the width): a ship
+/// turns back from there, still in the image while it turns.
+fn in_view(camera: &Camera, s: &Sim) -> bool {
+    let l = camera.lens();
+    camera
+        .surface_point(s.east, s.north)
+        .and_then(|g| camera.project(g.lat_deg, g.lon_deg, g.h_m).ok())
+        .is_some_and(|p| {
+            p.v > 0.45 * f64::from(l.height)
+                && p.u > 0.05 * f64::from(l.width)
+                && p.u < 0.95 * f64::from(l.width)
+        })
+}
+
+/// Moves a ship by `dt` seconds (headings in the camera's frame): its own
+/// turn rate while in view, else toward the view's middle at 1°/s.
+fn advance(camera: &Camera, s: &mut Sim, view: &View, dt: f64) {
+    let turn = if in_view(camera, s) {
         s.turn_deg_s
     } else {
-        // Toward the middle at 1°/s.
         let (me, mn) = (0.5 * (view.lo.0 + view.hi.0), 0.5 * (view.lo.1 + view.hi.1));
         let want = (me - s.east).atan2(mn - s.north).to_degrees();
         let diff = (want - s.course_deg + 540.0).rem_euclid(360.0) - 180.0;
-        if diff.abs() < 1.0 {
-            0.0
+        if diff.abs() < dt {
+            diff / dt
         } else {
             diff.signum()
         }

@@ -51,6 +51,9 @@ enum Command {
     /// PNG with the graticule, range rings, horizon and control points:
     /// `shorefix preview CAMERA.toml -o OUT.png`.
     Preview(cmd::preview::Args),
+    /// Detections named by AIS ships: `shorefix ais CAMERA.toml --ais FILE
+    /// --detections FILE -o MATCHES.csv`.
+    Ais(cmd::ais::Args),
 }
 
 /// A usage or input error: printed as one line, exit status 1.
@@ -121,6 +124,7 @@ fn main() -> ExitCode {
         Command::Lut(a) => cmd::lut::run(a),
         Command::Calibrate(a) => cmd::calibrate::run(a),
         Command::Preview(a) => cmd::preview::run(a),
+        Command::Ais(a) => cmd::ais::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -66,7 +66,7 @@ fn every_command_and_long_option_is_in_cli_md() {
     let doc = read("docs/cli.md");
     let top = help(&[]);
     let names = commands(&top);
-    for expected in ["locate", "project", "lut", "calibrate", "preview"] {
+    for expected in ["locate", "project", "lut", "calibrate", "preview", "ais"] {
         assert!(
             names.iter().any(|n| n == expected),
             "`shorefix --help` lists no {expected}: {names:?}"

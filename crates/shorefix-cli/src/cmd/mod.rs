@@ -1,5 +1,6 @@
 //! One module a subcommand.
 
+pub mod ais;
 pub mod calibrate;
 pub mod locate;
 pub mod lut;
