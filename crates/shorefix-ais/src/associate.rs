@@ -201,18 +201,24 @@ impl Work {
         if edges == 0 {
             return out;
         }
-        // Group the nodes by root; solve each group with an edge.
-        let mut groups: std::collections::HashMap<usize, (Vec<usize>, Vec<usize>)> =
-            std::collections::HashMap::new();
-        for i in 0..nd {
-            let r = self.root(i);
-            groups.entry(r).or_default().0.push(i);
-        }
-        for k in 0..ns {
-            let r = self.root(nd + k);
-            groups.entry(r).or_default().1.push(k);
-        }
-        for (di, sk) in groups.into_values() {
+        // Group the nodes by root (sorted, no hashing); solve each group
+        // that has a detection and a ship.
+        let mut nodes: Vec<(usize, usize)> = (0..nd + ns).map(|i| (self.root(i), i)).collect();
+        nodes.sort_unstable();
+        let mut start = 0;
+        while start < nodes.len() {
+            let r = nodes.get(start).map_or(0, |n| n.0);
+            let len = nodes
+                .get(start..)
+                .map_or(0, |g| g.iter().take_while(|n| n.0 == r).count());
+            let group = nodes.get(start..start + len).unwrap_or(&[]);
+            start += len;
+            let di: Vec<usize> = group.iter().filter(|n| n.1 < nd).map(|n| n.1).collect();
+            let sk: Vec<usize> = group
+                .iter()
+                .filter(|n| n.1 >= nd)
+                .map(|n| n.1 - nd)
+                .collect();
             if di.is_empty() || sk.is_empty() {
                 continue;
             }

@@ -1,5 +1,7 @@
 //! # shorefix-ais
 //!
+//! Documentation: `docs/ais.md`.
+//!
 //! Ships as moving control points: AIS reports (NMEA 0183 with a
 //! receive-time prefix, [`nmea`], or CSV, [`csv`]) make per-ship tracks
 //! ([`track`]), each ship's waterline point is projected into the image

@@ -2,20 +2,23 @@
 //!
 //! ## Model
 //!
-//! At time t the track of one MMSI with reports r₀ … rₙ (report times
-//! t₀ ≤ … ≤ tₙ, seconds):
+//! Each report's antenna point is first moved to the waterline below the
+//! hull's centre, c₀ … cₙ (report times t₀ ≤ … ≤ tₙ, seconds). At time t:
 //!
 //! - t < t₀: no position (never extrapolated backwards).
-//! - tᵢ ≤ t ≤ tᵢ₊₁ with tᵢ₊₁ − tᵢ ≤ [`MAX_GAP_S`] (60 s): latitude and
-//!   longitude interpolated linearly, s = (t − tᵢ)/(tᵢ₊₁ − tᵢ) (the chord
-//!   of a few hundred metres differs from the geodesic by micrometres);
-//!   orientation from the nearer report.
+//! - tᵢ ≤ t ≤ tᵢ₊₁ with tᵢ₊₁ − tᵢ ≤ [`MAX_GAP_S`] (60 s): cᵢ and cᵢ₊₁
+//!   interpolated linearly in latitude and longitude, s = (t − tᵢ)/(tᵢ₊₁ −
+//!   tᵢ) (a straight line in degrees over a few hundred metres is off the
+//!   geodesic by millimetres: 1.3 mm at 150 m of 225 m at 54.5° N,
+//!   `tests/track.rs`).
 //! - otherwise, 0 ≤ t − tᵢ ≤ [`MAX_EXTRAPOLATION_S`] (30 s) after the
-//!   latest report tᵢ ≤ t: dead reckoning, moved SOG · (t − tᵢ) metres
-//!   (SOG in knots × 1852/3600) along the azimuth COG; a report without SOG,
-//!   or moving without COG, is not extrapolated.
+//!   latest report tᵢ ≤ t: dead reckoning, cᵢ moved SOG · (t − tᵢ) metres
+//!   (SOG in knots × 1852/3600) along the azimuth COG, as the linear
+//!   interpolation in latitude and longitude between cᵢ and cᵢ moved for the
+//!   whole 30 s (at most 232 m at 15 kn: millimetres again); a
+//!   report without SOG, or moving without COG, is not extrapolated.
 //!
-//! The antenna is then moved to the waterline below the hull's centre: with
+//! The centre: with
 //! AIS dimensions A (antenna to bow), B (to stern), C (to port), D (to
 //! starboard), metres, and the orientation θ (true heading, or COG when the
 //! heading is 511 "not available"), the centre is
@@ -125,8 +128,19 @@ pub struct ShipState {
 /// The tracks of all ships.
 #[derive(Clone, Debug)]
 pub struct Tracks {
-    ellipsoid: Ellipsoid,
-    ships: Vec<(u32, Vec<Report>, Option<Dimensions>)>,
+    ships: Vec<(u32, Vec<Node>)>,
+}
+
+/// One report, moved to the hull centre, with its dead-reckoning end.
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    time_s: f64,
+    /// The hull centre at the report, degrees.
+    lat: f64,
+    lon: f64,
+    /// That point dead-reckoned [`MAX_EXTRAPOLATION_S`] along COG; `None`
+    /// without SOG, or moving without COG.
+    end: Option<(f64, f64)>,
 }
 
 impl Tracks {
@@ -141,11 +155,13 @@ impl Tracks {
             .into_iter()
             .map(|(mmsi, mut rs)| {
                 rs.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
-                (mmsi, rs, data.dimensions.get(&mmsi).copied())
+                let dims = data.dimensions.get(&mmsi);
+                let nodes = rs.iter().map(|r| node(&ellipsoid, r, dims)).collect();
+                (mmsi, nodes)
             })
             .collect();
         ships.sort_by_key(|s| s.0);
-        Self { ellipsoid, ships }
+        Self { ships }
     }
 
     /// Number of ships (MMSIs with at least one report).
@@ -164,89 +180,87 @@ impl Tracks {
     /// (cleared first).
     pub fn states_at(&self, t_s: f64, out: &mut Vec<ShipState>) {
         out.clear();
-        for (mmsi, reports, dims) in &self.ships {
-            if let Some(s) = state_at(&self.ellipsoid, *mmsi, reports, dims.as_ref(), t_s) {
+        for (mmsi, nodes) in &self.ships {
+            if let Some(s) = state_at(*mmsi, nodes, t_s) {
                 out.push(s);
             }
         }
     }
 }
 
+/// A report's hull centre and dead-reckoning end (see the module's model).
+fn node(ell: &Ellipsoid, r: &Report, dims: Option<&Dimensions>) -> Node {
+    let (mut lat, mut lon) = (r.lat_deg, r.lon_deg);
+    if let (Some((fwd, stbd)), Some(theta)) =
+        (dims.and_then(Dimensions::centre_offset), orientation(r))
+    {
+        let (s, c) = theta.to_radians().sin_cos();
+        let g = move_en(ell, lat, lon, fwd * s + stbd * c, fwd * c - stbd * s);
+        (lat, lon) = (g.lat_deg, g.lon_deg);
+    }
+    let end = r.sog_kn.and_then(|sog| {
+        if sog == 0.0 {
+            return Some((lat, lon));
+        }
+        let cog = r.cog_deg?;
+        let d = sog * KNOT_M_S * MAX_EXTRAPOLATION_S;
+        let (s, c) = cog.to_radians().sin_cos();
+        let g = move_en(ell, lat, lon, d * s, d * c);
+        Some((g.lat_deg, g.lon_deg))
+    });
+    Node {
+        time_s: r.time_s,
+        lat,
+        lon,
+        end,
+    }
+}
+
+/// (lat, lon) a fraction `s` of the way from `a` to `b`, the longitude
+/// across the antimeridian the short way.
+fn lerp(a: (f64, f64), b: (f64, f64), s: f64) -> (f64, f64) {
+    let mut dlon = b.1 - a.1;
+    if dlon > 180.0 {
+        dlon -= 360.0;
+    } else if dlon < -180.0 {
+        dlon += 360.0;
+    }
+    let mut lon = a.1 + s * dlon;
+    if lon > 180.0 {
+        lon -= 360.0;
+    } else if lon <= -180.0 {
+        lon += 360.0;
+    }
+    (a.0 + s * (b.0 - a.0), lon)
+}
+
 /// One ship's waterline point at `t` (see the module's model).
-fn state_at(
-    ell: &Ellipsoid,
-    mmsi: u32,
-    reports: &[Report],
-    dims: Option<&Dimensions>,
-    t: f64,
-) -> Option<ShipState> {
+fn state_at(mmsi: u32, nodes: &[Node], t: f64) -> Option<ShipState> {
     // The last report at or before t.
-    let i = reports.partition_point(|r| r.time_s <= t).checked_sub(1)?;
-    let r0 = reports.get(i)?;
-    let next = reports
+    let i = nodes.partition_point(|r| r.time_s <= t).checked_sub(1)?;
+    let r0 = nodes.get(i)?;
+    let next = nodes
         .get(i + 1)
         .filter(|r1| r1.time_s - r0.time_s <= MAX_GAP_S);
-    let (lat, lon, orient, dt, growth, travel) = match next {
-        Some(r1) if r1.time_s > r0.time_s => {
+    let ((lat_deg, lon_deg), dt, growth) = match next {
+        // Past the partition point: r1.time_s > t ≥ r0.time_s.
+        Some(r1) => {
             let s = (t - r0.time_s) / (r1.time_s - r0.time_s);
-            let mut dlon = r1.lon_deg - r0.lon_deg;
-            if dlon > 180.0 {
-                dlon -= 360.0;
-            } else if dlon < -180.0 {
-                dlon += 360.0;
-            }
-            let near = if s < 0.5 { r0 } else { r1 };
-            let lat = r0.lat_deg + s * (r1.lat_deg - r0.lat_deg);
-            let growth = (t - r0.time_s) * (r1.time_s - t);
-            (
-                lat,
-                r0.lon_deg + s * dlon,
-                orientation(near),
-                0.0,
-                growth,
-                0.0,
-            )
+            let p = lerp((r0.lat, r0.lon), (r1.lat, r1.lon), s);
+            (p, 0.0, (t - r0.time_s) * (r1.time_s - t))
         }
-        _ => {
+        None => {
             let dt = t - r0.time_s;
             if dt > MAX_EXTRAPOLATION_S {
                 return None;
             }
-            let speed = if dt > 0.0 {
-                r0.sog_kn.map(|k| k * KNOT_M_S)?
+            let p = if dt == 0.0 {
+                (r0.lat, r0.lon)
             } else {
-                0.0
+                lerp((r0.lat, r0.lon), r0.end?, dt / MAX_EXTRAPOLATION_S)
             };
-            if speed > 0.0 && r0.cog_deg.is_none() {
-                return None;
-            }
-            (
-                r0.lat_deg,
-                r0.lon_deg,
-                orientation(r0),
-                dt,
-                dt * dt,
-                speed * dt,
-            )
+            (p, dt, dt * dt)
         }
-    };
-    let mut east = 0.0;
-    let mut north = 0.0;
-    if travel > 0.0 {
-        let (s, c) = r0.cog_deg.unwrap_or(0.0).to_radians().sin_cos();
-        east += travel * s;
-        north += travel * c;
-    }
-    if let (Some((fwd, stbd)), Some(theta)) = (dims.and_then(Dimensions::centre_offset), orient) {
-        let (s, c) = theta.to_radians().sin_cos();
-        east += fwd * s + stbd * c;
-        north += fwd * c - stbd * s;
-    }
-    let (lat_deg, lon_deg) = if east == 0.0 && north == 0.0 {
-        (lat, lon)
-    } else {
-        let g = move_en(ell, lat, lon, east, north);
-        (g.lat_deg, g.lon_deg)
     };
     Some(ShipState {
         mmsi,

@@ -96,7 +96,11 @@ fn dead_reckoning_follows_sog_and_cog() {
         ..AisData::default()
     };
     let s = at(&data, 120.0).unwrap();
-    assert!(err_m(s.lat_deg, s.lon_deg, lat2, lon2) < 1e-4);
+    // Interpolated in latitude and longitude toward the point 30 s out:
+    // the line in degrees is off the geodesic by millimetres.
+    let e = err_m(s.lat_deg, s.lon_deg, lat2, lon2);
+    eprintln!("dead reckoning off GeographicLib by {e} m");
+    assert!(e < 0.01, "{e} m");
     assert_eq!(s.extrapolated_s, 20.0);
     assert_eq!(s.growth_s2, 400.0);
     assert!(at(&data, 99.9).is_none(), "never before the first report");
