@@ -58,3 +58,53 @@ fn default_gate_is_the_997_point_of_two_dof() {
     assert!((1.0 - (-g / 2.0).exp() - 0.997).abs() < 1e-15);
     assert!((g - 11.618).abs() < 1e-3);
 }
+
+#[test]
+fn along_and_across_the_line_of_sight() {
+    use shorefix_ais::track::move_en;
+    use shorefix_ais::{AisData, Detection, Report};
+    let camera = support::gdynia();
+    let f = camera.locate(1200.0, 750.0).unwrap();
+    // The line of sight's azimuth at the fix, from the camera's nadir.
+    let az = f.east_m.atan2(f.north_m);
+    let p = Predictor::new(&camera, &Sigmas::default(), 10.0, 2.0).unwrap();
+    for (along, right) in [
+        (20.0, 0.0),
+        (-12.0, 0.0),
+        (0.0, 15.0),
+        (0.0, -8.0),
+        (6.0, 4.0),
+    ] {
+        let (e, n) = (
+            along * az.sin() + right * az.cos(),
+            along * az.cos() - right * az.sin(),
+        );
+        let g = move_en(camera.ellipsoid(), f.lat_deg, f.lon_deg, e, n);
+        let r = Report {
+            time_s: 0.0,
+            mmsi: 9,
+            lat_deg: g.lat_deg,
+            lon_deg: g.lon_deg,
+            sog_kn: Some(0.0),
+            cog_deg: None,
+            heading_deg: None,
+        };
+        let data = AisData {
+            reports: vec![r],
+            ..AisData::default()
+        };
+        let tracks = Tracks::new(*camera.ellipsoid(), &data);
+        let det = [Detection {
+            time_s: 0.0,
+            u: 1200.0,
+            v: 750.0,
+        }];
+        let out = associate(&p, &tracks, &det, gate_for(GATE_PROBABILITY));
+        let m = out[0].ship.expect("matched");
+        let (da, dc) = (m.d_along_m.unwrap(), m.d_cross_m.unwrap());
+        assert!(
+            (da - along).abs() < 0.02 && (dc - right).abs() < 0.02,
+            "{along} {right}: {da} {dc}"
+        );
+    }
+}

@@ -174,3 +174,56 @@ fn detections_without_header_is_a_one_line_error() {
         assert!(stderr.contains(flag), "{stderr}");
     }
 }
+
+#[test]
+fn ais_csv_input_matches_a_ship_at_its_projection() {
+    let dir = tempfile::tempdir().unwrap();
+    let camera = support::gdynia();
+    std::fs::write(dir.path().join("camera.toml"), CAMERA).unwrap();
+    // Two ships 10 s apart in their reports; detections at their
+    // interpolated points' pixels, halfway, and one far from both.
+    let (a, b) = (
+        camera.locate(700.0, 800.0).unwrap(),
+        camera.locate(1300.0, 700.0).unwrap(),
+    );
+    let ais = format!(
+        "time,mmsi,lat,lon,sog,cog,heading\n\
+         100.0,244000001,{},{},0,0,0\n100.0,244000002,{},{},0,0,0\n\
+         110.0,244000001,{},{},0,0,0\n110.0,244000002,{},{},0,0,0\n",
+        a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg, a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg
+    );
+    std::fs::write(dir.path().join("ais.nmea"), ais).unwrap();
+    let h = camera.surface_height();
+    let pa = camera.project(a.lat_deg, a.lon_deg, h).unwrap();
+    let pb = camera.project(b.lat_deg, b.lon_deg, h).unwrap();
+    let det = format!(
+        "time,u,v\n105,{},{}\n105,{},{}\n105,100,1000\n",
+        pb.u, pb.v, pa.u, pa.v
+    );
+    std::fs::write(dir.path().join("detections.csv"), det).unwrap();
+    let out = shorefix(dir.path(), &[]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(dir.path().join("matches.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 3);
+    assert_eq!(
+        (rows[0][3], rows[1][3], rows[2][3]),
+        ("244000002", "244000001", "")
+    );
+    for r in &rows[..2] {
+        let m: f64 = r[10].parse().unwrap();
+        assert!(m < 1e-3, "{r:?}");
+        // The fix and the ship's point coincide: both distances near zero.
+        let (along, cross): (f64, f64) = (r[8].parse().unwrap(), r[9].parse().unwrap());
+        assert!(along.abs() < 0.01 && cross.abs() < 0.01, "{r:?}");
+        assert_eq!((r[4], r[5]), (r[6], r[7]));
+    }
+}
