@@ -160,6 +160,16 @@ fn every_camera_file_key_is_in_camera_file_md() {
         assert!(tables.iter().any(|t| t == expected), "{tables:?}");
     }
     for table in &tables {
+        let probe = camera_file(table, "no_such_key = 1");
+        let e = shorefix_config::parse(&probe).expect_err("not a table").0;
+        if !e.starts_with(&format!("{table}.no_such_key")) {
+            // A top-level key, not a table (`crs`): a row of the section
+            // whose heading names it.
+            if !section(&doc, &format!("`{table}`")).contains(&format!("| `{table}` |")) {
+                missing.push(table.clone());
+            }
+            continue;
+        }
         let heading = format!("`[{table}]`");
         let sec = section(&doc, &heading);
         let keys = expected_names(

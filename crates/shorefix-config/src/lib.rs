@@ -9,10 +9,11 @@
 //! parsing, so a loaded camera is a valid camera.
 //!
 //! Feature `crs` (off by default; links the system PROJ through
-//! `shorefix-geo`): the `[crs]` table, points as `{ x, y, z }` in a CRS and
-//! CIRN `azimuth`/`tilt`/`swing` poses, converted when the file is read.
-//! Without it the keys are still known and a `[crs]` table is an error
-//! naming the feature.
+//! `shorefix-geo`): the keys `crs` and `vertical` (top level, and in
+//! `[pose]`), points as `{ x, y, z }` in that CRS and CIRN
+//! `azimuth`/`tilt`/`swing` poses, converted when the file is read.
+//! Without it the keys are still known and giving one is an error naming
+//! the feature.
 
 mod crs;
 pub mod points;
@@ -46,6 +47,10 @@ impl std::error::Error for FileError {}
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct FileT {
+    /// The file's CRS (top level, before any table).
+    crs: Option<String>,
+    /// The vertical CRS of z for a horizontal-only `crs`.
+    vertical: Option<String>,
     ellipsoid: Option<EllipsoidT>,
     datum: Option<DatumT>,
     camera: CameraT,
@@ -53,7 +58,6 @@ struct FileT {
     surface: Option<SurfaceT>,
     #[allow(dead_code)] // read by `uncertainty()`; here so the table is a known key
     uncertainty: Option<uncertainty::UncertaintyT>,
-    crs: Option<crs::CrsT>,
 }
 
 #[derive(Deserialize)]
@@ -100,7 +104,7 @@ struct PointT {
 
 /// Where a point is: latitude and longitude (its height still to come from
 /// `h` or `orthometric`), or the whole geodetic point from (x, y, z) in
-/// `[crs]`.
+/// the pose's CRS.
 enum Place {
     LatLon(f64, f64),
     Grid(Geodetic),
@@ -113,7 +117,7 @@ impl Place {
                 let lat = p.lat.ok_or_else(|| {
                     err(
                         &format!("{field}.lat"),
-                        "missing (give lat, lon and h, or x, y and z in [crs])",
+                        "missing (give lat, lon and h, or x, y and z in a crs)",
                     )
                 })?;
                 let lon = p
@@ -125,13 +129,13 @@ impl Place {
                 if p.lat.is_some() || p.lon.is_some() || p.h.is_some() || p.orthometric.is_some() {
                     return Err(err(
                         &format!("{field}.x"),
-                        "give x, y, z (in [crs]) or lat, lon and a height, not both",
+                        "give x, y, z (in a crs) or lat, lon and a height, not both",
                     ));
                 }
                 let site = site.ok_or_else(|| {
                     err(
                         &format!("{field}.x"),
-                        "x, y, z need [crs] (the CRS they are in)",
+                        "x, y, z need crs (the CRS they are in; top level or in [pose])",
                     )
                 })?;
                 Ok(Place::Grid(site.geodetic(x, y, z, field)?))
@@ -146,7 +150,7 @@ impl Place {
                 };
                 Err(err(
                     &format!("{field}.{missing}"),
-                    "missing: a point in [crs] needs x, y and z",
+                    "missing: a point in a crs needs x, y and z",
                 ))
             }
         }
@@ -163,6 +167,10 @@ impl Place {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PoseT {
+    /// The CRS of the pose's points and azimuth, over the top-level `crs`.
+    crs: Option<String>,
+    /// The vertical CRS of z, over the top-level `vertical`.
+    vertical: Option<String>,
     camera: PointT,
     target: Option<PointT>,
     yaw: Option<f64>,
@@ -333,7 +341,7 @@ impl Datums {
         })
     }
 
-    /// A point: from (x, y, z) in `[crs]`, or from lat, lon and its
+    /// A point: from (x, y, z) in the pose's CRS, or from lat, lon and its
     /// ellipsoidal height from `h` or `orthometric` (exactly one).
     fn point(
         &self,
@@ -429,11 +437,15 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
             ));
         }
     };
-    let site = f
-        .crs
-        .as_ref()
-        .map(|t| crs::Site::new(t, &ellipsoid))
-        .transpose()?;
+    let site = crs::Site::new(
+        &crs::Keys {
+            crs: f.crs.as_deref(),
+            vertical: f.vertical.as_deref(),
+            pose_crs: f.pose.crs.as_deref(),
+            pose_vertical: f.pose.vertical.as_deref(),
+        },
+        &ellipsoid,
+    )?;
     let site = site.as_ref();
     let camera_place = Place::of(&f.pose.camera, "pose.camera", site)?;
     let datums = Datums::resolve(f.datum, camera_place.lat_lon(), base)?;
@@ -573,7 +585,7 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
 }
 
 /// A CIRN pose (`azimuth`, `tilt`, `swing` against the grid north of
-/// `[crs]`) as the explicit pose yaw = azimuth + γ, pitch = tilt − 90°,
+/// the pose's CRS) as the explicit pose yaw = azimuth + γ, pitch = tilt − 90°,
 /// roll = −swing, γ the meridian convergence at the camera.
 fn cirn_attitude(
     p: &PoseT,
@@ -589,7 +601,7 @@ fn cirn_attitude(
     let site = site.ok_or_else(|| {
         err(
             "pose.azimuth",
-            "azimuth, tilt and swing are against a CRS's grid north: they need [crs]",
+            "azimuth, tilt and swing are against a CRS's grid north: they need crs (top level or in [pose])",
         )
     })?;
     let azimuth = p.azimuth.ok_or_else(|| {

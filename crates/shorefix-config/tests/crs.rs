@@ -1,7 +1,7 @@
-//! The camera file's `[crs]`: points as (x, y, z) in a CRS and CIRN
-//! attitudes, against pyproj's numbers (`crates/shorefix-geo/tests/data`,
-//! made by its `gen_crs_vectors.py`). Without the `crs` feature, a `[crs]`
-//! table is an error saying so.
+//! The camera file's `crs` and `vertical` (top level and in `[pose]`):
+//! points as (x, y, z) in a CRS and CIRN attitudes, against pyproj's numbers
+//! (`crates/shorefix-geo/tests/data`, made by its `gen_crs_vectors.py`).
+//! Without the `crs` feature, each key is an error saying so.
 
 const LENS: &str =
     "[camera]\nwidth = 1920\nheight = 1080\nfx = 2200.0\nfy = 2200.0\ncx = 959.5\ncy = 539.5\n";
@@ -9,16 +9,22 @@ const LENS: &str =
 #[cfg(not(feature = "crs"))]
 #[test]
 fn without_the_feature_crs_is_an_error_naming_it() {
-    let text = format!(
-        "{LENS}[crs]\ndefinition = \"EPSG:32634\"\n[pose]\ncamera = {{ x = 1.0, y = 2.0, z = 3.0 }}\nyaw = 0\npitch = -5\n"
-    );
-    let e = shorefix_config::parse(&text).unwrap_err().0;
-    assert!(
-        e.starts_with(
-            "crs: this build of shorefix does not read [crs] (shorefix-config's `crs` feature"
-        ),
-        "{e}"
-    );
+    let pose = "camera = { x = 1.0, y = 2.0, z = 3.0 }\nyaw = 0\npitch = -5\n";
+    for (top, in_pose, key) in [
+        ("crs = \"EPSG:32634\"\n", "", "crs"),
+        ("vertical = \"EPSG:5773\"\n", "", "vertical"),
+        ("", "crs = \"EPSG:32634\"\n", "pose.crs"),
+        ("", "vertical = \"EPSG:5773\"\n", "pose.vertical"),
+    ] {
+        let text = format!("{top}{LENS}[pose]\n{in_pose}{pose}");
+        let e = shorefix_config::parse(&text).unwrap_err().0;
+        assert!(
+            e.starts_with(&format!(
+                "{key}: this build of shorefix does not read CRSs (shorefix-config's `crs` feature"
+            )),
+            "{e}"
+        );
+    }
 }
 
 #[cfg(feature = "crs")]
@@ -52,15 +58,21 @@ mod with_proj {
         shorefix_config::parse(text).map_err(|e| e.0)
     }
 
+    /// The Gdynia camera and target as x, y, z, with `top` before the lens
+    /// and `in_pose` at the start of `[pose]`.
+    fn gdynia_file(top: &str, in_pose: &str) -> String {
+        let [c, t] = gdynia();
+        format!(
+            "{top}{LENS}[pose]\n{in_pose}\
+             camera = {{ x = {}, y = {}, z = {} }}\ntarget = {{ x = {}, y = {}, z = {} }}\n",
+            c[0], c[1], c[2], t[0], t[1], t[2]
+        )
+    }
+
     #[test]
     fn points_in_utm_with_egm96_heights_are_pyprojs_geodetic_points() {
         let [c, t] = gdynia();
-        let text = format!(
-            "{LENS}[crs]\ndefinition = \"EPSG:32634+5773\"\n[pose]\n\
-             camera = {{ x = {}, y = {}, z = {} }}\ntarget = {{ x = {}, y = {}, z = {} }}\n",
-            c[0], c[1], c[2], t[0], t[1], t[2]
-        );
-        let cfg = parse(&text).unwrap();
+        let cfg = parse(&gdynia_file("crs = \"EPSG:32634+5773\"\n", "")).unwrap();
         let cam = cfg.pose.camera;
         assert!((cam.lat_deg - c[3]).abs() < 1e-9 && (cam.lon_deg - c[4]).abs() < 1e-9);
         assert!((cam.h_m - c[5]).abs() < 1e-3, "{cam:?}");
@@ -69,12 +81,32 @@ mod with_proj {
         };
         assert!((target.lat_deg - t[3]).abs() < 1e-9 && (target.lon_deg - t[4]).abs() < 1e-9);
         assert!((target.h_m - t[5]).abs() < 1e-3, "{target:?}");
-        // The same file with the EGM96 heights named apart from UTM 34N.
-        let apart = text.replace(
-            "definition = \"EPSG:32634+5773\"",
-            "definition = \"EPSG:32634\"\nvertical = \"EPSG:5773\"",
-        );
-        assert_eq!(parse(&apart).unwrap().pose, cfg.pose);
+        // The same points with the EGM96 heights named apart from UTM 34N,
+        // or the keys in [pose], or [pose]'s over other top-level ones.
+        for (top, in_pose) in [
+            ("crs = \"EPSG:32634\"\nvertical = \"EPSG:5773\"\n", ""),
+            ("", "crs = \"EPSG:32634+5773\"\n"),
+            ("", "crs = \"EPSG:32634\"\nvertical = \"EPSG:5773\"\n"),
+            ("crs = \"EPSG:32634\"\n", "vertical = \"EPSG:5773\"\n"),
+            ("crs = \"EPSG:32633\"\n", "crs = \"EPSG:32634+5773\"\n"),
+            (
+                "crs = \"EPSG:32634\"\nvertical = \"EPSG:5773\"\n",
+                "crs = \"EPSG:32634+5773\"\n",
+            ),
+        ] {
+            let other = parse(&gdynia_file(top, in_pose)).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(other.pose, cfg.pose, "{top}{in_pose}");
+        }
+        // Without the EGM96 part, z is taken as ellipsoidal: N (about 30 m
+        // at Gdynia) lower.
+        let ellipsoidal = parse(&gdynia_file("crs = \"EPSG:32634\"\n", "")).unwrap();
+        assert!((cam.h_m - ellipsoidal.pose.camera.h_m - 30.0).abs() < 2.0);
+        let overridden = parse(&gdynia_file(
+            "crs = \"EPSG:32634+5773\"\n",
+            "crs = \"EPSG:32634\"\n",
+        ))
+        .unwrap();
+        assert_eq!(overridden.pose, ellipsoidal.pose);
     }
 
     /// γ at (54.5, 18.2) in UTM 34N from GeographicLib (convergence.csv).
@@ -87,14 +119,13 @@ mod with_proj {
             .unwrap()
     }
 
-    #[test]
-    fn cirn_angles_become_yaw_pitch_roll_with_the_convergence() {
+    fn cirn_yaw(top: &str, in_pose: &str) -> [f64; 3] {
         let text = format!(
-            "{LENS}[crs]\ndefinition = \"EPSG:32634\"\n[pose]\n\
+            "{top}{LENS}[pose]\n{in_pose}\
              camera = {{ lat = 54.5, lon = 18.2, h = 60.0 }}\nazimuth = 250.0\ntilt = 80.0\nswing = 1.5\n\
              [surface]\nheight = 30.0\n"
         );
-        let cfg = parse(&text).unwrap();
+        let cfg = parse(&text).unwrap_or_else(|e| panic!("{e}"));
         let Attitude::Explicit {
             yaw_deg,
             pitch_deg,
@@ -103,6 +134,12 @@ mod with_proj {
         else {
             panic!("not an explicit pose");
         };
+        [yaw_deg, pitch_deg, roll_deg]
+    }
+
+    #[test]
+    fn cirn_angles_become_yaw_pitch_roll_with_the_convergence() {
+        let [yaw_deg, pitch_deg, roll_deg] = cirn_yaw("crs = \"EPSG:32634\"\n", "");
         let gamma = gamma_54_5_18_2();
         assert!(gamma < -2.0, "west of the central meridian: {gamma}");
         assert!(
@@ -111,10 +148,17 @@ mod with_proj {
         );
         assert!((pitch_deg - -10.0).abs() < 1e-12);
         assert!((roll_deg - -1.5).abs() < 1e-12);
+        // The azimuth is against the grid north of [pose]'s crs: in
+        // geographic coordinates grid north is true north (γ = 0), and
+        // UTM 34N in [pose] wins over it at the top level.
+        let [yaw_deg, ..] = cirn_yaw("crs = \"EPSG:4326\"\n", "");
+        assert!((yaw_deg - 250.0).abs() < 1e-9, "{yaw_deg}");
+        let [yaw_deg, ..] = cirn_yaw("crs = \"EPSG:4326\"\n", "crs = \"EPSG:32634\"\n");
+        assert!((yaw_deg - (250.0 + gamma)).abs() < 1e-8, "{yaw_deg}");
     }
 
-    fn error(extra_crs: &str, pose: &str) -> String {
-        let text = format!("{LENS}{extra_crs}[pose]\n{pose}\n[surface]\nheight = 30.0\n");
+    fn error(top: &str, pose: &str) -> String {
+        let text = format!("{top}{LENS}[pose]\n{pose}\n[surface]\nheight = 30.0\n");
         let e = parse(&text).expect_err("an error");
         assert!(!e.contains('\n'), "{e}");
         e
@@ -122,27 +166,30 @@ mod with_proj {
 
     #[test]
     fn errors_name_the_key() {
-        let utm = "[crs]\ndefinition = \"EPSG:32634\"\n";
+        let utm = "crs = \"EPSG:32634\"\n";
         let at = "camera = { lat = 54.5, lon = 18.2, h = 60.0 }";
         let e = error(
             "",
             "camera = { x = 1.0, y = 2.0, z = 3.0 }\nyaw = 0\npitch = -5",
         );
-        assert_eq!(e, "pose.camera.x: x, y, z need [crs] (the CRS they are in)");
+        assert_eq!(
+            e,
+            "pose.camera.x: x, y, z need crs (the CRS they are in; top level or in [pose])"
+        );
         let e = error(
             utm,
             "camera = { x = 342318.8, y = 6045557.9 }\nyaw = 0\npitch = -5",
         );
         assert_eq!(
             e,
-            "pose.camera.z: missing: a point in [crs] needs x, y and z"
+            "pose.camera.z: missing: a point in a crs needs x, y and z"
         );
         let e = error(
             utm,
             "camera = { x = 1.0, y = 2.0, z = 3.0, lat = 1.0 }\nyaw = 0\npitch = -5",
         );
         assert!(
-            e.starts_with("pose.camera.x: give x, y, z (in [crs]) or lat"),
+            e.starts_with("pose.camera.x: give x, y, z (in a crs) or lat"),
             "{e}"
         );
         let e = error(utm, "camera = { h = 60.0 }\nyaw = 0\npitch = -5");
@@ -172,30 +219,84 @@ mod with_proj {
             e.starts_with("pose.tilt: must be in [0, 180] degrees"),
             "{e}"
         );
-        let e = error("[crs]\ndefinition = \"EPSG:999999\"\n", at);
-        assert!(
-            e.starts_with("crs.definition: CRS \"EPSG:999999\": PROJ cannot make a CRS of it"),
-            "{e}"
+    }
+
+    #[test]
+    fn errors_of_the_crs_keys_name_them() {
+        let at = "camera = { lat = 54.5, lon = 18.2, h = 60.0 }";
+        let starts = |top: &str, in_pose: &str, start: &str| {
+            let e = error(top, &format!("{in_pose}{at}"));
+            assert!(e.starts_with(start), "{top}{in_pose}: {e}");
+        };
+        let unknown = "CRS \"EPSG:999999\": PROJ cannot make a CRS of it";
+        starts("crs = \"EPSG:999999\"\n", "", &format!("crs: {unknown}"));
+        starts(
+            "",
+            "crs = \"EPSG:999999\"\n",
+            &format!("pose.crs: {unknown}"),
         );
-        let e = error("[crs]\nvertical = \"EPSG:5773\"\n", at);
-        assert!(e.contains("missing field `definition`"), "{e}");
+        // A wrong top-level crs is an error even where [pose] has its own.
+        starts(
+            "crs = \"EPSG:999999\"\n",
+            "crs = \"EPSG:32634\"\n",
+            &format!("crs: {unknown}"),
+        );
+        starts(
+            "vertical = \"EPSG:5773\"\n",
+            "",
+            "vertical: the vertical datum of z for a horizontal-only crs: give crs too",
+        );
+        starts(
+            "",
+            "vertical = \"EPSG:5773\"\n",
+            "pose.vertical: the vertical datum of z for a horizontal-only crs: give crs or pose.crs too",
+        );
+        let not_vertical = "CRS \"EPSG:32634\": vertical CRS \"EPSG:32633\" is a projected CRS";
+        starts(
+            "crs = \"EPSG:32634\"\nvertical = \"EPSG:32633\"\n",
+            "",
+            &format!("vertical: {not_vertical}"),
+        );
+        starts(
+            "crs = \"EPSG:32634\"\n",
+            "vertical = \"EPSG:32633\"\n",
+            &format!("pose.vertical: {not_vertical}"),
+        );
+        starts(
+            "",
+            "crs = \"EPSG:32634+5773\"\nvertical = \"EPSG:5773\"\n",
+            "pose.vertical: CRS \"EPSG:32634+5773\": a compound CRS has its own vertical part",
+        );
+        starts(
+            "crs = \"garbage\"\n",
+            "",
+            "crs: CRS \"garbage\": PROJ cannot make a CRS of it",
+        );
     }
 
     #[test]
     fn the_crs_must_be_on_the_files_ellipsoid() {
         // EPSG:32119 is on NAD83 (GRS 1980); the file's default is WGS 84.
-        let nc = "[crs]\ndefinition = \"EPSG:32119\"\n";
+        let nc = "crs = \"EPSG:32119\"\n";
         let e = error(
             nc,
             "camera = { lat = 35.2, lon = -75.6, h = 30.0 }\nyaw = 0\npitch = -5",
         );
         assert!(
-            e.starts_with("crs.definition: CRS \"EPSG:32119\" is on the ellipsoid GRS 1980"),
+            e.starts_with("crs: CRS \"EPSG:32119\" is on the ellipsoid GRS 1980"),
             "{e}"
         );
         assert!(e.ends_with("set [ellipsoid] to match"), "{e}");
+        let e = error(
+            "",
+            &format!("{nc}camera = {{ lat = 35.2, lon = -75.6, h = 30.0 }}\nyaw = 0\npitch = -5"),
+        );
+        assert!(
+            e.starts_with("pose.crs: CRS \"EPSG:32119\" is on the ellipsoid GRS 1980"),
+            "{e}"
+        );
         let text = format!(
-            "{LENS}[ellipsoid]\nname = \"GRS80\"\n{nc}[pose]\ncamera = {{ x = 901000.0, y = 250000.0, z = 30.0 }}\n\
+            "{nc}{LENS}[ellipsoid]\nname = \"GRS80\"\n[pose]\ncamera = {{ x = 901000.0, y = 250000.0, z = 30.0 }}\n\
              yaw = 0\npitch = -5\n[surface]\nheight = 0.0\n"
         );
         let cfg = parse(&text).unwrap();
@@ -210,24 +311,35 @@ mod with_proj {
     fn a_missing_geoid_grid_is_named() {
         // NAVD88 heights need a NOAA grid Debian's proj-data lacks; where it
         // is installed this file loads instead.
-        let text = format!(
-            "{LENS}[ellipsoid]\nname = \"GRS80\"\n[crs]\ndefinition = \"EPSG:32119+5703\"\n[pose]\n\
-             camera = {{ x = 901000.0, y = 250000.0, z = 30.0 }}\nyaw = 0\npitch = -5\n[surface]\nheight = 0.0\n"
-        );
-        match parse(&text) {
-            Err(e) => assert!(
-                e.starts_with(
-                    "crs.definition: CRS \"EPSG:32119+5703\": heights in NAVD88 height need"
-                ) && e.contains("us_noaa_g2018u0.tif"),
-                "{e}"
+        let text = |top: &str| {
+            format!(
+                "{top}{LENS}[ellipsoid]\nname = \"GRS80\"\n[pose]\n\
+                 camera = {{ x = 901000.0, y = 250000.0, z = 30.0 }}\nyaw = 0\npitch = -5\n[surface]\nheight = 0.0\n"
+            )
+        };
+        for (top, start) in [
+            (
+                "crs = \"EPSG:32119+5703\"\n",
+                "crs: CRS \"EPSG:32119+5703\": heights in NAVD88 height need",
             ),
-            // A NAVD88 grid is installed: N (about −35 m in North Carolina)
-            // must then have been applied.
-            Ok(cfg) => assert!(
-                (cfg.pose.camera.h_m - 30.0).abs() > 20.0,
-                "{:?}",
-                cfg.pose.camera
+            (
+                "crs = \"EPSG:32119\"\nvertical = \"EPSG:5703\"\n",
+                "vertical: CRS \"EPSG:32119\": heights in NAVD88 height need",
             ),
+        ] {
+            match parse(&text(top)) {
+                Err(e) => assert!(
+                    e.starts_with(start) && e.contains("us_noaa_g2018u0.tif"),
+                    "{e}"
+                ),
+                // A NAVD88 grid is installed: N (about −35 m in North
+                // Carolina) must then have been applied.
+                Ok(cfg) => assert!(
+                    (cfg.pose.camera.h_m - 30.0).abs() > 20.0,
+                    "{:?}",
+                    cfg.pose.camera
+                ),
+            }
         }
     }
 
@@ -238,9 +350,10 @@ mod with_proj {
             "/../../docs/camera-file.md"
         ))
         .unwrap();
-        let start = doc.find("```toml\n[crs]\n").expect("the [crs] example") + 8;
+        let start = doc.find("```toml\ncrs = ").expect("the crs example") + 8;
         let example = &doc[start..start + doc[start..].find("```").unwrap()];
-        let text = format!("{LENS}{example}[surface]\nheight = 31.4\n");
+        let (top, pose) = example.split_once("[pose]\n").expect("a [pose]");
+        let text = format!("{top}{LENS}[pose]\n{pose}[surface]\nheight = 31.4\n");
         let camera = shorefix_config::load_str(&text).unwrap_or_else(|e| panic!("{e}"));
         let Attitude::Explicit { pitch_deg, .. } = camera.config().pose.attitude else {
             panic!("not an explicit pose");

@@ -13,7 +13,7 @@ Writes, next to this file:
 - nc_nad83.wkt, nc_nad83.wkt1, nc_nad83.json: EPSG:32119 as WKT2 (2019),
   WKT 1 (GDAL) and PROJJSON, for those forms of a CRS.
 - gdynia_utm34n_egm96.csv: the Gdynia example's camera and target in
-  EPSG:32634+5773, for the camera file's [crs] (shorefix-config's tests).
+  EPSG:32634+5773, for the camera file's crs key (shorefix-config's tests).
 - convergence.csv: the meridian convergence gamma (degrees, the true azimuth
   of grid north) at points on both sides of each CRS's central meridian, as
   the mean of the geodesic azimuth from P to the grid point d units north of
@@ -153,7 +153,7 @@ def main():
 
     # The Gdynia example camera (examples/cameras/gdynia.toml: camera and
     # target, ellipsoidal heights on WGS 84) in UTM 34N + EGM96 heights, for
-    # the camera file's [crs] (shorefix-config's tests).
+    # the camera file's crs key (shorefix-config's tests).
     crs = CRS.from_user_input("EPSG:32634+5773")
     t = transformer(crs, base_3d(crs))
     path = os.path.join(HERE, "gdynia_utm34n_egm96.csv")
