@@ -11,6 +11,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod cmd;
+mod crs;
 mod output;
 mod stream;
 
@@ -38,10 +39,10 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Pixel(s) → position on the water: `shorefix locate CAMERA.toml U V [U V …]`,
-    /// or many from a file or a pipe: `--input FILE|-`.
+    /// or many from a file or a pipe: `--input FILE|-`; `--crs C`: also as x, y, z.
     Locate(cmd::locate::Args),
-    /// Position → pixel: `shorefix project CAMERA.toml LAT LON [H]`, or many
-    /// from a file or a pipe: `--input FILE|-`.
+    /// Position → pixel: `shorefix project CAMERA.toml LAT LON [H]`, or `X Y [Z]`
+    /// in `--crs C`, or many from a file or a pipe: `--input FILE|-`.
     Project(cmd::project::Args),
     /// Full-frame lookup map (OpenEXR): `shorefix lut CAMERA.toml -o MAP.exr`.
     Lut(cmd::lut::Args),

@@ -18,6 +18,9 @@ pub struct LocateLine {
     status: &'static str,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     fix: Option<FixJson>,
+    /// Decimals of x and y in the table (`--crs`).
+    #[serde(skip)]
+    xy_decimals: usize,
 }
 
 #[derive(Serialize, Debug)]
@@ -25,6 +28,13 @@ struct FixJson {
     lat: f64,
     lon: f64,
     h: f64,
+    /// The fix in the CRS of `--crs`: x, y in its unit, z its height.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    x: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    y: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    z: Option<f64>,
     range: f64,
     east: f64,
     north: f64,
@@ -48,10 +58,14 @@ impl LocateLine {
                 u,
                 v,
                 status: "ok",
+                xy_decimals: 0,
                 fix: Some(FixJson {
                     lat: f.lat_deg,
                     lon: f.lon_deg,
                     h: f.h_m,
+                    x: None,
+                    y: None,
+                    z: None,
                     range: f.range_m,
                     east: f.east_m,
                     north: f.north_m,
@@ -68,6 +82,7 @@ impl LocateLine {
                 v,
                 status: e.status(),
                 fix: None,
+                xy_decimals: 0,
             },
         }
     }
@@ -82,11 +97,40 @@ impl LocateLine {
         }
         self
     }
+
+    /// The fix's (x, y, z) in the CRS of `--crs` (a fix only), after h;
+    /// `xy_decimals` of x and y in the table.
+    #[must_use]
+    pub fn with_xyz(mut self, xyz: Option<[f64; 3]>, xy_decimals: usize) -> Self {
+        if let (Some(f), Some([x, y, z])) = (&mut self.fix, xyz) {
+            (f.x, f.y, f.z) = (Some(x), Some(y), Some(z));
+        }
+        self.xy_decimals = xy_decimals;
+        self
+    }
+
+    /// The fix's latitude, longitude (degrees) and ellipsoidal height
+    /// (metres), None for a pixel without one.
+    #[must_use]
+    pub fn geodetic(&self) -> Option<[f64; 3]> {
+        self.fix.as_ref().map(|f| [f.lat, f.lon, f.h])
+    }
 }
 
 /// One `project` result (fields in output order).
 #[derive(Serialize, Debug)]
 pub struct ProjectLine {
+    /// The point in the CRS of `--crs`, as given (z: the water surface's
+    /// when left out).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    x: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    y: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    z: Option<f64>,
+    /// Decimals of x and y in the table.
+    #[serde(skip)]
+    xy_decimals: usize,
     lat: f64,
     lon: f64,
     h: f64,
@@ -106,6 +150,10 @@ impl ProjectLine {
             Err(e) => (e.status(), None),
         };
         Self {
+            x: None,
+            y: None,
+            z: None,
+            xy_decimals: 0,
             lat,
             lon,
             h,
@@ -113,6 +161,15 @@ impl ProjectLine {
             u: px.map(|p| p.0),
             v: px.map(|p| p.1),
         }
+    }
+
+    /// The point as given in the CRS of `--crs`, first in the line;
+    /// `xy_decimals` of x and y in the table.
+    #[must_use]
+    pub fn with_xyz(mut self, [x, y, z]: [f64; 3], xy_decimals: usize) -> Self {
+        (self.x, self.y, self.z) = (Some(x), Some(y), Some(z));
+        self.xy_decimals = xy_decimals;
+        self
     }
 }
 
@@ -178,16 +235,24 @@ fn write_id(id: Option<&str>, out: &mut Vec<u8>) {
 }
 
 /// The header line of the `locate` table; with `sigmas` (the camera file has
-/// an `[uncertainty]` table) the `sig_along`, `sig_cross` columns, with `id`
-/// the id column first.
-pub fn locate_header(sigmas: bool, id: bool) -> String {
+/// an `[uncertainty]` table) the `sig_along`, `sig_cross` columns, with `xyz`
+/// (`--crs`) the `x`, `y`, `z` columns after `h`, with `id` the id column
+/// first.
+pub fn locate_header(sigmas: bool, xyz: bool, id: bool) -> String {
     let mut s = String::new();
     if id {
         s.push_str(&format!("{:<10} ", "id"));
     }
     s.push_str(&format!(
-        "{:>10} {:>10}  {:<14} {:>13} {:>14} {:>8} {:>11} {:>11} {:>11} {:>9} {:>9}",
-        "u", "v", "status", "lat", "lon", "h", "range", "east", "north", "along", "cross"
+        "{:>10} {:>10}  {:<14} {:>13} {:>14} {:>8}",
+        "u", "v", "status", "lat", "lon", "h"
+    ));
+    if xyz {
+        s.push_str(&format!(" {:>14} {:>14} {:>9}", "x", "y", "z"));
+    }
+    s.push_str(&format!(
+        " {:>11} {:>11} {:>11} {:>9} {:>9}",
+        "range", "east", "north", "along", "cross"
     ));
     if sigmas {
         s.push_str(&format!(" {:>9} {:>9}", "sig_along", "sig_cross"));
@@ -205,10 +270,21 @@ impl LocateLine {
         fixed(out, self.v, 3, 10);
         status_column(out, self.status);
         if let Some(f) = &self.fix {
+            for (x, prec, width) in [(f.lat, 8, 13), (f.lon, 8, 14), (f.h, 3, 8)] {
+                out.push(b' ');
+                fixed(out, x, prec, width);
+            }
+            if let (Some(x), Some(y), Some(z)) = (f.x, f.y, f.z) {
+                for (x, prec, width) in [
+                    (x, self.xy_decimals, 14),
+                    (y, self.xy_decimals, 14),
+                    (z, 3, 9),
+                ] {
+                    out.push(b' ');
+                    fixed(out, x, prec, width);
+                }
+            }
             for (x, prec, width) in [
-                (f.lat, 8, 13),
-                (f.lon, 8, 14),
-                (f.h, 3, 8),
                 (f.range, 3, 11),
                 (f.east, 3, 11),
                 (f.north, 3, 11),
@@ -240,6 +316,11 @@ impl LocateLine {
             json_number(out, b",\"lat\":", f.lat);
             json_number(out, b",\"lon\":", f.lon);
             json_number(out, b",\"h\":", f.h);
+            if let (Some(x), Some(y), Some(z)) = (f.x, f.y, f.z) {
+                json_number(out, b",\"x\":", x);
+                json_number(out, b",\"y\":", y);
+                json_number(out, b",\"z\":", z);
+            }
             json_number(out, b",\"range\":", f.range);
             json_number(out, b",\"east\":", f.east);
             json_number(out, b",\"north\":", f.north);
@@ -381,11 +462,15 @@ pub fn fixed(out: &mut Vec<u8>, x: f64, prec: usize, width: usize) {
     out.extend_from_slice(digits);
 }
 
-/// The header line of the `project` table, with `id` the id column first.
-pub fn project_header(id: bool) -> String {
+/// The header line of the `project` table, with `xyz` (`--crs`) the `x`,
+/// `y`, `z` columns first, with `id` the id column before them.
+pub fn project_header(xyz: bool, id: bool) -> String {
     let mut s = String::new();
     if id {
         s.push_str(&format!("{:<10} ", "id"));
+    }
+    if xyz {
+        s.push_str(&format!("{:>14} {:>14} {:>9} ", "x", "y", "z"));
     }
     s.push_str(&format!(
         "{:>13} {:>14} {:>9}  {:<14} {:>12} {:>12}\n",
@@ -398,6 +483,16 @@ impl ProjectLine {
     /// Appends this result as one table line to `out`.
     pub fn write_text(&self, id: Option<&str>, out: &mut Vec<u8>) {
         write_id(id, out);
+        if let (Some(x), Some(y), Some(z)) = (self.x, self.y, self.z) {
+            for (x, prec, width) in [
+                (x, self.xy_decimals, 14),
+                (y, self.xy_decimals, 14),
+                (z, 3, 9),
+            ] {
+                fixed(out, x, prec, width);
+                out.push(b' ');
+            }
+        }
         fixed(out, self.lat, 8, 13);
         out.push(b' ');
         fixed(out, self.lon, 8, 14);
@@ -417,7 +512,14 @@ impl ProjectLine {
     /// writes for [`ProjectLine`]).
     pub fn write_json(&self, id: Option<&str>, out: &mut Vec<u8>) {
         json_open(out, id);
-        json_number(out, b"\"lat\":", self.lat);
+        if let (Some(x), Some(y), Some(z)) = (self.x, self.y, self.z) {
+            json_number(out, b"\"x\":", x);
+            json_number(out, b",\"y\":", y);
+            json_number(out, b",\"z\":", z);
+            json_number(out, b",\"lat\":", self.lat);
+        } else {
+            json_number(out, b"\"lat\":", self.lat);
+        }
         json_number(out, b",\"lon\":", self.lon);
         json_number(out, b",\"h\":", self.h);
         json_status(out, self.status);
@@ -590,7 +692,10 @@ mod tests {
                 sigma_cross_m: n.next(),
                 covariance_en: [[0.0; 2]; 2],
             });
-            let line = LocateLine::new(u, v, r).with_uncertainty(unc);
+            let xyz = (k % 2 == 0).then(|| [n.next(), n.next(), n.next()]);
+            let line = LocateLine::new(u, v, r)
+                .with_uncertainty(unc)
+                .with_xyz(xyz, 3);
             let id = (k % 5 == 0).then_some("a \"b\"\\ c");
             let mut want = Vec::new();
             write_json(id, &line, &mut want);
@@ -614,7 +719,10 @@ mod tests {
                     v: n.next(),
                 }),
             };
-            let line = ProjectLine::new(lat, lon, h, r);
+            let mut line = ProjectLine::new(lat, lon, h, r);
+            if k % 3 == 1 {
+                line = line.with_xyz([n.next(), n.next(), n.next()], 9);
+            }
             let mut want = Vec::new();
             write_json(id, &line, &mut want);
             fast.clear();
@@ -641,20 +749,21 @@ mod tests {
                 sigma_cross_m: n.next(),
                 covariance_en: [[0.0; 2]; 2],
             });
-            let l = LocateLine::new(u, v, r).with_uncertainty(unc);
+            let dec = if k % 3 == 0 { 9 } else { 3 };
+            let xyz = (k % 2 == 0).then(|| [n.next(), n.next(), n.next()]);
+            let l = LocateLine::new(u, v, r)
+                .with_uncertainty(unc)
+                .with_xyz(xyz, dec);
             // The format strings the table was written with.
             let mut want = format!("{:>10.3} {:>10.3}  {:<14}", l.u, l.v, l.status);
             if let Some(f) = &l.fix {
+                want.push_str(&format!(" {:>13.8} {:>14.8} {:>8.3}", f.lat, f.lon, f.h));
+                if let Some([x, y, z]) = xyz {
+                    want.push_str(&format!(" {x:>14.dec$} {y:>14.dec$} {z:>9.3}"));
+                }
                 want.push_str(&format!(
-                    " {:>13.8} {:>14.8} {:>8.3} {:>11.3} {:>11.3} {:>11.3} {:>9.3} {:>9.3}",
-                    f.lat,
-                    f.lon,
-                    f.h,
-                    f.range,
-                    f.east,
-                    f.north,
-                    f.footprint_along,
-                    f.footprint_cross
+                    " {:>11.3} {:>11.3} {:>11.3} {:>9.3} {:>9.3}",
+                    f.range, f.east, f.north, f.footprint_along, f.footprint_cross
                 ));
                 if let (Some(a), Some(c)) = (f.sigma_along, f.sigma_cross) {
                     want.push_str(&format!(" {a:>9.3} {c:>9.3}"));
@@ -665,7 +774,7 @@ mod tests {
             l.write_text(None, &mut got);
             assert_eq!(String::from_utf8(got).unwrap(), want);
 
-            let p = ProjectLine::new(
+            let mut p = ProjectLine::new(
                 n.next(),
                 n.next(),
                 n.next(),
@@ -674,7 +783,13 @@ mod tests {
                     v: n.next(),
                 }),
             );
-            let want = format!(
+            let mut want = String::new();
+            if k % 2 == 1 {
+                let [x, y, z] = [n.next(), n.next(), n.next()];
+                p = p.with_xyz([x, y, z], dec);
+                want = format!("{x:>14.dec$} {y:>14.dec$} {z:>9.3} ");
+            }
+            want += &format!(
                 "{:>13.8} {:>14.8} {:>9.3}  {:<14} {:>12.6} {:>12.6}\n",
                 p.lat,
                 p.lon,

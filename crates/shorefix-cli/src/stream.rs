@@ -9,6 +9,10 @@
 //! the next chunk is read. Points given as arguments go through the same
 //! pieces and the same formatting, so both paths write the same bytes.
 //!
+//! With `--crs` each piece takes one PROJ object from the job's
+//! [`crate::crs::Pool`] for all its points (a PROJ object is not
+//! thread-safe) and gives it back after.
+//!
 //! Input lines: columns separated by commas (with optional blanks around
 //! them) or, in a line without a comma, by blanks; or one JSON object a line
 //! (`--json-input`). A line whose first non-blank character is `#`, and a
@@ -25,6 +29,7 @@ use serde::Deserialize;
 
 use crate::output::{self, BadLine};
 use crate::CliError;
+use shorefix_geo::Crs;
 
 /// The longest input line read, bytes (64 KiB): a point's line is a few
 /// dozen bytes; a longer one is refused before it is read whole, so that a
@@ -44,7 +49,7 @@ const ARG_PIECE: usize = 4096;
 /// The most characters of a bad value quoted in an error.
 const QUOTE_CHARS: usize = 40;
 
-/// One point's numbers in column order (`u v` or `lat lon h`); `n` of them
+/// One point's numbers in column order (`u v`, `lat lon h` or `x y z`); `n` of them
 /// given (an optional last column may be missing).
 #[derive(Debug, Clone, Copy)]
 pub struct Values {
@@ -72,8 +77,20 @@ pub trait Job: Sync {
     /// Checks a point's values beyond being finite numbers: the index of the
     /// offending column and what is wrong.
     fn check(&self, values: &Values) -> Result<(), (usize, String)>;
-    /// Computes the point's result and appends its line to `out`.
-    fn write(&self, values: &Values, id: Option<&str>, json: bool, out: &mut Vec<u8>);
+    /// The CRS of `--crs`, if any: each piece of points takes a PROJ object
+    /// from it, which [`Job::write`] gets.
+    fn crs(&self) -> Option<&crate::crs::Pool>;
+    /// Computes the point's result and appends its line to `out`; an error
+    /// (a point PROJ cannot convert) appends nothing and is the point's,
+    /// as a bad input line is.
+    fn write(
+        &self,
+        crs: Option<&Crs>,
+        values: &Values,
+        id: Option<&str>,
+        json: bool,
+        out: &mut Vec<u8>,
+    ) -> Result<(), String>;
     /// The table's header line (with the id column first when `id`).
     fn header(&self, id: bool) -> String;
     /// The widths of the table's value columns before the status, filled
@@ -103,8 +120,9 @@ pub struct StreamArgs {
     /// comment lines and blank lines are skipped.
     #[arg(long, value_name = "FILE")]
     pub input: Option<PathBuf>,
-    /// The input lines are JSON objects (the result keys: {"u":…,"v":…} or
-    /// {"lat":…,"lon":…,"h":…}) instead of columns.
+    /// The input lines are JSON objects (the result keys: {"u":…,"v":…},
+    /// {"lat":…,"lon":…,"h":…} or, with --crs, {"x":…,"y":…,"z":…}) instead
+    /// of columns.
     #[arg(long)]
     pub json_input: bool,
     /// Each input line carries an id (the first column, or the "id" key),
@@ -264,20 +282,37 @@ pub fn run_points<J: Job>(
         .div_ceil(rayon::current_num_threads() * PIECES_PER_THREAD)
         .clamp(1, ARG_PIECE);
     // A bounded number of pieces at a time, so that memory stays flat.
-    for group in points.chunks(per * rayon::current_num_threads() * PIECES_PER_THREAD) {
-        let outs: Vec<Vec<u8>> = group
+    let group_len = per * rayon::current_num_threads() * PIECES_PER_THREAD;
+    for (g, group) in points.chunks(group_len).enumerate() {
+        let outs: Vec<(Vec<u8>, Option<String>)> = group
             .par_chunks(per)
-            .map(|piece| {
+            .enumerate()
+            .map(|(k, piece)| {
                 let mut out = Vec::with_capacity(piece.len() * 64);
-                for p in piece {
-                    job.write(p, None, opts.json, &mut out);
+                let first = g * group_len + k * per + 1;
+                let crs = match job.crs().map(crate::crs::Pool::take).transpose() {
+                    Ok(crs) => crs,
+                    Err(e) => return (out, Some(format!("point {first}: {e}"))),
+                };
+                let mut fatal = None;
+                for (i, p) in piece.iter().enumerate() {
+                    if let Err(e) = job.write(crs.as_ref(), p, None, opts.json, &mut out) {
+                        fatal = Some(format!("point {}: {e}", first + i));
+                        break;
+                    }
                 }
-                out
+                if let (Some(pool), Some(crs)) = (job.crs(), crs) {
+                    pool.give_back(crs);
+                }
+                (out, fatal)
             })
             .collect();
-        for out in &outs {
-            if !sink.write(out)? {
+        for (out, fatal) in outs {
+            if !sink.write(&out)? {
                 return Ok(());
+            }
+            if let Some(e) = fatal {
+                return Err(CliError(e));
             }
         }
     }
@@ -368,7 +403,7 @@ fn count_lines(bytes: &[u8]) -> u64 {
 fn process<J: Job>(
     job: &J,
     bytes: &[u8],
-    mut line: u64,
+    line: u64,
     overlong: &[u64],
     opts: Options,
     piece: &mut Piece,
@@ -377,6 +412,29 @@ fn process<J: Job>(
     piece.fatal = None;
     piece.bad = 0;
     piece.first_bad = None;
+    let crs = match job.crs().map(crate::crs::Pool::take).transpose() {
+        Ok(crs) => crs,
+        Err(e) => {
+            piece.fatal = Some((line, e));
+            return;
+        }
+    };
+    process_lines(job, crs.as_ref(), bytes, line, overlong, opts, piece);
+    if let (Some(pool), Some(crs)) = (job.crs(), crs) {
+        pool.give_back(crs);
+    }
+}
+
+/// [`process`] with the piece's PROJ object, if any.
+fn process_lines<J: Job>(
+    job: &J,
+    crs: Option<&Crs>,
+    bytes: &[u8],
+    mut line: u64,
+    overlong: &[u64],
+    opts: Options,
+    piece: &mut Piece,
+) {
     let body = bytes.strip_suffix(b"\n").unwrap_or(bytes);
     for raw in body.split(|&b| b == b'\n') {
         let parsed = if overlong.binary_search(&line).is_ok() || raw.len() > LINE_CAP {
@@ -387,10 +445,18 @@ fn process<J: Job>(
         } else {
             read_line(job, raw, line, opts)
         };
-        match parsed {
-            None => {}
-            Some(Ok(p)) => job.write(&p.values, p.id.as_deref(), opts.json, &mut piece.out),
+        let written = match parsed {
+            Some(Ok(p)) => Some(
+                job.write(crs, &p.values, p.id.as_deref(), opts.json, &mut piece.out)
+                    .map_err(|e| (e, p.id)),
+            ),
+            None => None,
+            Some(Err((msg, id))) => Some(Err((msg, id.map(str::to_owned)))),
+        };
+        match written {
+            None | Some(Ok(())) => {}
             Some(Err((msg, id))) if opts.keep_going => {
+                let id = id.as_deref();
                 let bad = BadLine {
                     line,
                     status: "bad_input",
@@ -564,6 +630,9 @@ struct JsonPoint {
     lat: Option<f64>,
     lon: Option<f64>,
     h: Option<f64>,
+    x: Option<f64>,
+    y: Option<f64>,
+    z: Option<f64>,
     id: Option<serde_json::Value>,
 }
 
@@ -575,6 +644,9 @@ impl JsonPoint {
             "lat" => self.lat,
             "lon" => self.lon,
             "h" => self.h,
+            "x" => self.x,
+            "y" => self.y,
+            "z" => self.z,
             _ => None,
         }
     }
@@ -604,7 +676,7 @@ fn json_line<J: Job>(job: &J, text: &str, with_id: bool) -> Result<Point, String
         }
         format!("{msg} (at character {})", e.column())
     })?;
-    for key in ["u", "v", "lat", "lon", "h"] {
+    for key in ["u", "v", "lat", "lon", "h", "x", "y", "z"] {
         if !names.contains(&key) && p.get(key).is_some() {
             return Err(format!("unknown key `{key}`, expected {}", expected()));
         }

@@ -222,6 +222,13 @@ impl Crs {
         &self.base_name
     }
 
+    /// Whether the horizontal CRS is geographic: x, y are then longitude and
+    /// latitude in degrees, else easting and northing in the CRS's unit.
+    #[must_use]
+    pub fn is_geographic(&self) -> bool {
+        self.horizontal == Horizontal::Geographic
+    }
+
     /// The vertical CRS the heights z are in, None when they are ellipsoidal.
     #[must_use]
     pub fn vertical_name(&self) -> Option<&str> {

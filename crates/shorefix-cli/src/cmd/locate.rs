@@ -1,9 +1,12 @@
-//! `shorefix locate CAMERA.toml U V [U V …]`, or the pixels of `--input`.
+//! `shorefix locate CAMERA.toml U V [U V …]`, or the pixels of `--input`;
+//! with `--crs`, each fix also in that CRS (x, y, z).
 
 use std::path::PathBuf;
 
 use shorefix_core::{Camera, Sigmas};
+use shorefix_geo::Crs;
 
+use crate::crs::{self, CrsArgs, Pool};
 use crate::output::{self, LocateLine};
 use crate::stream::{self, Job, Values};
 use crate::CliError;
@@ -28,6 +31,9 @@ pub struct Args {
     /// Points from a file or a pipe, and where results go.
     #[command(flatten)]
     pub stream: stream::StreamArgs,
+    /// Each fix also as x, y, z in a CRS.
+    #[command(flatten)]
+    pub crs: CrsArgs,
 }
 
 /// `locate` of one pixel: the fix, and its 1σ ellipse when the camera file
@@ -35,6 +41,7 @@ pub struct Args {
 struct Locate {
     camera: Camera,
     sigmas: Option<Sigmas>,
+    crs: Option<Pool>,
 }
 
 impl Job for Locate {
@@ -50,23 +57,40 @@ impl Job for Locate {
         Ok(())
     }
 
-    fn write(&self, p: &Values, id: Option<&str>, json: bool, out: &mut Vec<u8>) {
+    fn crs(&self) -> Option<&Pool> {
+        self.crs.as_ref()
+    }
+
+    fn write(
+        &self,
+        crs: Option<&Crs>,
+        p: &Values,
+        id: Option<&str>,
+        json: bool,
+        out: &mut Vec<u8>,
+    ) -> Result<(), String> {
         let (u, v) = (p.v[0], p.v[1]);
         let unc = self
             .sigmas
             .as_ref()
             .and_then(|s| self.camera.locate_with_uncertainty(u, v, s).ok());
-        let line =
+        let mut line =
             LocateLine::new(u, v, self.camera.locate(u, v)).with_uncertainty(unc.map(|x| x.1));
+        if let (Some(crs), Some(pool), Some([lat, lon, h])) = (crs, &self.crs, line.geodetic()) {
+            let xyz = crs::from_geodetic(crs, lat, lon, h)
+                .map_err(|e| format!("pixel ({u}, {v}): its fix in --crs: {e}"))?;
+            line = line.with_xyz(Some(xyz), pool.xy_decimals());
+        }
         if json {
             line.write_json(id, out);
         } else {
             line.write_text(id, out);
         }
+        Ok(())
     }
 
     fn header(&self, id: bool) -> String {
-        output::locate_header(self.sigmas.is_some(), id)
+        output::locate_header(self.sigmas.is_some(), self.crs.is_some(), id)
     }
 
     fn dashes(&self) -> &'static [usize] {
@@ -98,6 +122,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
             n: 2,
         })
         .collect();
-    let job = Locate { camera, sigmas };
+    let crs = Pool::new(&args.crs, &camera)?;
+    let job = Locate {
+        camera,
+        sigmas,
+        crs,
+    };
     stream::run_job(&job, &args.camera, &points, args.json, &args.stream)
 }
