@@ -12,8 +12,12 @@
 //! | `u,v,horizon` | a pixel on the visible sea horizon |
 //! | `u,v,horizon,sigma_px` | the same with its 1σ across the horizon |
 //!
-//! An optional header line `u,v,lat,lon,h` or `u,v,lat,lon,h,sigma_px` may come
-//! first. A point without σ gets 1 px; the parameters' σ are scaled by the
+//! With a CRS ([`parse_points_in`], `shorefix calibrate --crs`) the control
+//! rows are `u,v,x,y,z[,sigma_px]` instead: (x, y, z) in the CRS, converted
+//! by the caller's function.
+//!
+//! An optional header line `u,v,lat,lon,h` or `u,v,lat,lon,h,sigma_px` (with a
+//! CRS: `u,v,x,y,z` or `u,v,x,y,z,sigma_px`) may come first. A point without σ gets 1 px; the parameters' σ are scaled by the
 //! a-posteriori variance factor, so only the ratios of the σ matter. A bad
 //! line is an error naming its line number ("row", 1-based, counting every
 //! line of the file) and the column (1-based, with its name).
@@ -37,10 +41,32 @@ pub struct Points {
 }
 
 const COLUMNS: [&str; 6] = ["u", "v", "lat", "lon", "h", "sigma_px"];
+const CRS_COLUMNS: [&str; 6] = ["u", "v", "x", "y", "z", "sigma_px"];
+
+/// A function from (x, y, z) in a CRS to the geodetic point, its error one
+/// line.
+pub type ToGeodetic<'a> = &'a mut dyn FnMut(f64, f64, f64) -> Result<Geodetic, String>;
 
 /// Parses points-file text (see the module docs); errors name the row and
 /// the column.
 pub fn parse_points(text: &str) -> Result<Points, FileError> {
+    parse_points_in(text, None)
+}
+
+/// Parses points-file text whose control rows are `u,v,x,y,z[,sigma_px]`
+/// when `to_geodetic` is given (see the module docs): each (x, y, z)
+/// becomes its geodetic point through it. A header of the other form is
+/// an error saying which columns are expected.
+pub fn parse_points_in(
+    text: &str,
+    mut to_geodetic: Option<ToGeodetic<'_>>,
+) -> Result<Points, FileError> {
+    let columns = if to_geodetic.is_some() {
+        CRS_COLUMNS
+    } else {
+        COLUMNS
+    };
+    let [_, _, c3, c4, c5, _] = columns;
     let mut pts = Points::default();
     let mut first = true;
     // A UTF-8 byte order mark (Excel's "CSV UTF-8" writes one) is no part of
@@ -59,18 +85,23 @@ pub fn parse_points(text: &str) -> Result<Points, FileError> {
                 let ok = (fields.len() == 5 || fields.len() == 6)
                     && fields
                         .iter()
-                        .zip(COLUMNS)
+                        .zip(columns)
                         .all(|(f, c)| f.eq_ignore_ascii_case(c));
                 if !ok {
+                    let other = if to_geodetic.is_some() {
+                        " (x, y, z in the CRS of --crs)"
+                    } else {
+                        " (x, y, z columns need --crs)"
+                    };
                     return Err(FileError(format!(
-                        "row {row}: the header must be u,v,lat,lon,h or u,v,lat,lon,h,sigma_px, got {line:?}"
+                        "row {row}: the header must be u,v,{c3},{c4},{c5} or u,v,{c3},{c4},{c5},sigma_px{other}, got {line:?}"
                     )));
                 }
                 continue;
             }
         }
         let num = |col: usize| -> Result<f64, FileError> {
-            let name = COLUMNS.get(col).copied().unwrap_or("?");
+            let name = columns.get(col).copied().unwrap_or("?");
             let text = fields.get(col).copied().unwrap_or("");
             match text.parse::<f64>() {
                 Ok(x) if x.is_finite() => Ok(x),
@@ -113,20 +144,26 @@ pub fn parse_points(text: &str) -> Result<Points, FileError> {
         }
         if !(fields.len() == 5 || fields.len() == 6) {
             return Err(FileError(format!(
-                "row {row}: expected u,v,lat,lon,h[,sigma_px] or u,v,horizon[,sigma_px], got {} columns",
+                "row {row}: expected u,v,{c3},{c4},{c5}[,sigma_px] or u,v,horizon[,sigma_px], got {} columns",
                 fields.len()
             )));
         }
-        let (u, v, lat, lon, h) = (num(0)?, num(1)?, num(2)?, num(3)?, num(4)?);
-        if !(-90.0..=90.0).contains(&lat) {
-            return Err(FileError(format!(
-                "row {row}, column 3 (lat): must be in [-90, 90], got {lat}"
-            )));
-        }
+        let (u, v, a, b, c) = (num(0)?, num(1)?, num(2)?, num(3)?, num(4)?);
+        let point = match to_geodetic.as_mut() {
+            Some(f) => f(a, b, c).map_err(|e| FileError(format!("row {row}: x, y, z: {e}")))?,
+            None => {
+                if !(-90.0..=90.0).contains(&a) {
+                    return Err(FileError(format!(
+                        "row {row}, column 3 (lat): must be in [-90, 90], got {a}"
+                    )));
+                }
+                Geodetic::new(a, b, c)
+            }
+        };
         pts.control.push(ControlPoint {
             u,
             v,
-            point: Geodetic::new(lat, lon, h),
+            point,
             sigma_px: sigma(5)?,
         });
         pts.control_rows.push(row);

@@ -3,7 +3,8 @@
 //! ## The points file (CSV)
 //!
 //! Described and parsed in `shorefix_config::points`: `u,v,lat,lon,h[,sigma_px]`
-//! control points and `u,v,horizon[,sigma_px]` horizon points, one a line.
+//! control points (with `--crs`: `u,v,x,y,z[,sigma_px]`, x, y, z in that
+//! CRS) and `u,v,horizon[,sigma_px]` horizon points, one a line.
 //!
 //! ## The written camera file
 //!
@@ -25,6 +26,7 @@ use shorefix_config::{parse_points, Points};
 use shorefix_core::calibrate::{calibrate, Calibration, Free, Options, PointKey, Residual};
 use shorefix_core::Sigmas;
 
+use crate::crs::{self, CrsArgs, Pool};
 use crate::CliError;
 
 /// A parameter `--free` can release.
@@ -45,8 +47,9 @@ pub enum FreeParam {
 pub struct Args {
     /// Camera file (TOML): the start pose and everything held fixed.
     pub camera: PathBuf,
-    /// Points file (CSV): `u,v,lat,lon,h[,sigma_px]` control points and
-    /// `u,v,horizon[,sigma_px]` horizon points.
+    /// Points file (CSV): `u,v,lat,lon,h[,sigma_px]` control points (with
+    /// --crs: `u,v,x,y,z[,sigma_px]`) and `u,v,horizon[,sigma_px]` horizon
+    /// points.
     pub points: PathBuf,
     /// Parameters to solve besides yaw, pitch and roll (comma-separated).
     #[arg(long, value_enum, value_delimiter = ',')]
@@ -59,14 +62,29 @@ pub struct Args {
     /// One JSON object per point, then one with the parameters, instead of tables.
     #[arg(long)]
     pub json: bool,
+    /// The control points as x, y, z in a CRS.
+    #[command(flatten)]
+    pub crs: CrsArgs,
 }
 
-/// Reads a points file (see the module docs); errors name the file, the row
-/// and the column.
-pub fn read_points(path: &Path) -> Result<Points, CliError> {
+/// Reads a points file (see the module docs), its control points as x, y, z
+/// in the CRS of `crs` when given; errors name the file, the row and the
+/// column.
+pub fn read_points(path: &Path, crs: Option<&Pool>) -> Result<Points, CliError> {
     let text = shorefix_io::read_text_capped(path, shorefix_io::POINTS_FILE_CAP, "points file")
         .map_err(|e| CliError(e.0))?;
-    parse_points(&text).map_err(|e| CliError(format!("{}: {e}", path.display())))
+    let in_file = |e: shorefix_config::FileError| CliError(format!("{}: {e}", path.display()));
+    let Some(pool) = crs else {
+        return parse_points(&text).map_err(in_file);
+    };
+    let proj = pool.take().map_err(CliError)?;
+    let mut to_geodetic = |x, y, z| {
+        crs::to_geodetic(&proj, x, y, z)
+            .map(|[lat, lon, h]| shorefix_core::Geodetic::new(lat, lon, h))
+    };
+    let pts = shorefix_config::parse_points_in(&text, Some(&mut to_geodetic)).map_err(in_file);
+    pool.give_back(proj);
+    pts
 }
 
 #[derive(Serialize)]
@@ -127,7 +145,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
     super::check_output(&args.output, &inputs)?;
     let input_sigmas = shorefix_config::uncertainty(&text)
         .map_err(|e| CliError(format!("{}: {e}", args.camera.display())))?;
-    let pts = read_points(&args.points)?;
+    let pool = Pool::new(&args.crs, &camera)?;
+    let pts = read_points(&args.points, pool.as_ref())?;
     let free = free_of(&args.free);
     let options = Options {
         free,

@@ -21,6 +21,12 @@ Writes, next to this file:
   surface of examples/cameras/gdynia.toml) in front of that camera, as
   latitude, longitude, h and as (x, y, z) in EPSG:32634 (z = h) and
   EPSG:32634+5773 (z an EGM96 height).
+- crs_nc_egm96_points.csv: control points in front of a camera in North
+  Carolina as (x, y, z) in EPSG:32119+5773 (NAD83 / North Carolina with
+  EGM96 heights), to the millimetre as a survey gives them, and as latitude,
+  longitude, ellipsoidal height on NAD83 converted by pyproj (its first
+  available operation, checked to be the inverse projection and EGM96's
+  vgridshift alone).
 
 Run from the repository root:
 
@@ -192,9 +198,41 @@ def gdynia_points():
     print(path)
 
 
+def nc_egm96_points():
+    path = os.path.join(HERE, "crs_nc_egm96_points.csv")
+    srs = "EPSG:32119+5773"
+    crs = CRS.from_user_input(srs)
+    geo = crs.sub_crs_list[0].geodetic_crs.to_3d()
+    group = pyproj.transformer.TransformerGroup(crs, geo, always_xy=True)
+    t = group.transformers[0]
+    steps = [step.split()[0] for step in t.definition.split(" step ")[1:]]
+    if steps != ["inv", "proj=vgridshift", "proj=unitconvert"] or "proj=lcc" not in t.definition:
+        sys.exit(f"{srs}: unexpected operation {t.definition}")
+    geod = Geod(ellps="GRS80")
+    cam_lat, cam_lon = 35.2, -75.6
+    rows = []
+    for k, (daz, dist, dh) in enumerate(
+        [(-18, 350, 0.0), (-9, 900, 4.2), (-2, 1600, 0.0), (6, 500, 2.5),
+         (12, 1200, 0.0), (17, 700, 6.0), (-13, 2200, 0.0), (3, 280, 1.0)]
+    ):
+        lon, lat, _ = geod.fwd(cam_lon, cam_lat, 70.0 + daz, dist)
+        h = -36.0 + dh
+        x, y, z = t.transform(lon, lat, h, direction="INVERSE", errcheck=True)
+        x, y, z = round(x, 3), round(y, 3), round(z, 3)
+        lo, la, hh = t.transform(x, y, z, errcheck=True)
+        rows.append([x, y, z, la, lo, hh])
+    with open(path, "w") as out:
+        header(out, f"control points in {srs} (mm) and on NAD83 (lat, lon deg, h m): {t.description}")
+        out.write("x,y,z,lat,lon,h\n")
+        for r in rows:
+            out.write(",".join(repr(float(v)) for v in r) + "\n")
+    print(path)
+
+
 def main():
     cirn_poses()
     gdynia_points()
+    nc_egm96_points()
 
 
 if __name__ == "__main__":
