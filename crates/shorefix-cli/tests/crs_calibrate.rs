@@ -2,7 +2,8 @@
 //! EPSG:32119+5773 (NAD83 / North Carolina, EGM96 heights) equals the
 //! calibration from the same points converted to latitude, longitude and
 //! ellipsoidal height by pyproj (`tests/data/crs_nc_egm96_points.csv`, made
-//! by `tests/data/gen_crs_cli.py`).
+//! by `tests/data/gen_crs_cli.py`), and is written back in the conventions
+//! of its camera file (`crs`, x, y, z, `[datum]`, a surface level).
 
 use std::path::{Path, PathBuf};
 
@@ -31,7 +32,11 @@ fn camera(yaw: f64, pitch: f64, roll: f64, h: f64) -> String {
 
 /// x, y, z, lat, lon, h of each control point.
 fn points() -> Vec<[f64; 6]> {
-    let path = root().join("crates/shorefix-cli/tests/data/crs_nc_egm96_points.csv");
+    rows("crs_nc_egm96_points.csv")
+}
+
+fn rows(file: &str) -> Vec<[f64; 6]> {
+    let path = root().join("crates/shorefix-cli/tests/data").join(file);
     std::fs::read_to_string(&path)
         .unwrap_or_else(|e| panic!("{path:?}: {e}"))
         .lines()
@@ -98,10 +103,26 @@ fn a_calibration_from_points_in_a_crs_equals_the_one_from_pyprojs_latitudes() {
     std::fs::write(path("crs.csv"), in_crs).unwrap();
     std::fs::write(path("geodetic.csv"), geodetic).unwrap();
     std::fs::write(path("start.toml"), camera(68.5, -5.0, 0.0, 28.0)).unwrap();
-    let calibrate = |points: &str, out: &str, crs: &[&str]| {
+    // The same start in the CRS, with the sea as a level above the geoid
+    // (N from the camera's z: h = z + N).
+    let [cam] = rows("crs_nc_egm96_camera.csv")[..] else {
+        panic!("one camera row")
+    };
+    let n = cam[5] - cam[2];
+    let in_crs_form = format!(
+        "crs = \"EPSG:32119+5773\"\n{LENS}[datum]\ngeoid_undulation = {n:?}\n[pose]\n\
+         camera = {{ x = {:?}, y = {:?}, z = {:?} }}\nyaw = 68.5\npitch = -5.0\nroll = 0.0\n\
+         [surface]\nlevel = {:?}\n",
+        cam[0],
+        cam[1],
+        cam[2],
+        -36.0 - n
+    );
+    std::fs::write(path("start-crs.toml"), in_crs_form).unwrap();
+    let calibrate = |start: &str, points: &str, out: &str, crs: &[&str]| {
         let mut args = vec![
             "calibrate".to_owned(),
-            path("start.toml"),
+            path(start),
             path(points),
             "--free".to_owned(),
             "position".to_owned(),
@@ -114,10 +135,29 @@ fn a_calibration_from_points_in_a_crs_equals_the_one_from_pyprojs_latitudes() {
         let summary = run_json(&refs, "").pop().expect("the summary line");
         let text = std::fs::read_to_string(path(out)).unwrap();
         let config = shorefix_config::parse(&text).expect("the written file loads");
-        (summary, config)
+        (summary, config, text)
     };
-    let (a, ca) = calibrate("crs.csv", "a.toml", &["--crs", "EPSG:32119+5773"]);
-    let (b, cb) = calibrate("geodetic.csv", "b.toml", &[]);
+    let (a, ca, text) = calibrate(
+        "start-crs.toml",
+        "crs.csv",
+        "a.toml",
+        &["--crs", "EPSG:32119+5773"],
+    );
+    let (b, cb, _) = calibrate("start.toml", "geodetic.csv", "b.toml", &[]);
+    // Written as it was given.
+    for part in [
+        "\ncrs = \"EPSG:32119+5773\"\n",
+        "\n[datum]\ngeoid_undulation = ",
+        "\ncamera = { x = ",
+        "\nlevel = ",
+        "\ndatum = \"geoid\"\n",
+    ] {
+        assert!(text.contains(part), "{part:?} not in {text}");
+    }
+    let surface = &text[text.find("[surface]").unwrap()..];
+    assert!(!surface.contains("height = "), "{surface}");
+    let (sa, sb) = (ca.surface.height_m.unwrap(), cb.surface.height_m.unwrap());
+    assert!((sa - sb).abs() < 1e-9, "{sa} {sb}");
     // The fit moved: it is a calibration, not the start pose.
     assert!((a["yaw"].as_f64().unwrap() - 68.5).abs() > 1.0, "{a}");
     for key in ["yaw", "pitch", "roll"] {
@@ -184,4 +224,50 @@ fn bad_points_in_a_crs_are_one_line_naming_the_row() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1));
     assert!(err.contains("(x, y, z columns need --crs)"), "{err}");
+}
+
+#[test]
+fn a_camera_file_with_a_datum_is_written_back_with_it() {
+    // Orthometric heights from the EGM96 grid and the sea as a level above
+    // a chart datum: all kept, the values those of the solved camera.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("cal.toml");
+    let input = "examples/cameras/gdynia-datum.toml";
+    let args = [
+        "calibrate",
+        input,
+        "examples/points/gdynia.csv",
+        "--free",
+        "position",
+        "--json",
+        "-o",
+        out.to_str().unwrap(),
+    ];
+    let summary = run_json(&args, "").pop().expect("the summary line");
+    let text = std::fs::read_to_string(&out).unwrap();
+    for part in [
+        "\n[datum]\ngeoid_grid = \"egm96_15.gtx\"\nvertical = { \"CD\" = -0.5 }\n",
+        "\ncamera = { lat = ",
+        ", orthometric = ",
+        "\nlevel = ",
+        "\ndatum = \"CD\"\n",
+    ] {
+        assert!(text.contains(part), "{part:?} not in {text}");
+    }
+    let cameras = root().join("examples/cameras");
+    let written = shorefix_config::parse_file(&text, Some(&cameras)).expect("loads");
+    let given = shorefix_config::load_parsed(&root().join(input))
+        .expect("loads")
+        .2;
+    let h = written.config.pose.camera.h_m;
+    assert!(
+        (h - summary["camera_h"].as_f64().unwrap()).abs() < 1e-6,
+        "{h} {summary}"
+    );
+    let (sw, sg) = (
+        written.config.surface.height_m.unwrap(),
+        given.config.surface.height_m.unwrap(),
+    );
+    assert!((sw - sg).abs() < 1e-6, "{sw} {sg}");
+    assert_eq!(written.conventions, given.conventions);
 }

@@ -129,6 +129,19 @@ impl Site {
         Ok(Geodetic::new(g.lat_deg, g.lon_deg, g.h_m))
     }
 
+    /// The geodetic point to (x, y, z) in the CRS.
+    pub(crate) fn grid(&self, g: Geodetic, field: &str) -> Result<[f64; 3], FileError> {
+        let p = self
+            .crs
+            .from_geodetic(shorefix_geo::Geodetic {
+                lat_deg: g.lat_deg,
+                lon_deg: g.lon_deg,
+                h_m: g.h_m,
+            })
+            .map_err(|e| err(field, e))?;
+        Ok([p.x, p.y, p.z])
+    }
+
     /// CIRN azimuth/tilt/swing (degrees) of a camera at `camera` to yaw,
     /// pitch, roll (degrees), with the meridian convergence at the camera.
     pub(crate) fn yaw_pitch_roll(
@@ -203,6 +216,11 @@ impl Site {
         _: f64,
         field: &str,
     ) -> Result<Geodetic, FileError> {
+        Err(err(field, "no CRS support in this build"))
+    }
+
+    /// Never called: there is no `Site` without the feature.
+    pub(crate) fn grid(&self, _: Geodetic, field: &str) -> Result<[f64; 3], FileError> {
         Err(err(field, "no CRS support in this build"))
     }
 

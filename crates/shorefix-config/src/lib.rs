@@ -22,7 +22,7 @@ mod write;
 
 pub use points::{parse_points, parse_points_in, Points};
 pub use uncertainty::uncertainty;
-pub use write::to_toml;
+pub use write::{to_toml, to_toml_as};
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -81,7 +81,7 @@ struct CameraT {
     distortion: Option<Vec<f64>>,
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, Clone)]
 #[serde(deny_unknown_fields)]
 struct DatumT {
     geoid_undulation: Option<f64>,
@@ -273,6 +273,55 @@ pub struct Parsed {
     /// `surface.height` nor `surface.level` but a geoid in `[datum]` puts
     /// the sea at level 0 above the geoid, and this says so with N.
     pub surface_note: Option<String>,
+    /// How the file gave its heights and positions, for writing a camera
+    /// back in the same form ([`to_toml_as`]).
+    pub conventions: Conventions,
+}
+
+/// How a camera file gave what [`to_toml_as`] writes back: its CRS keys,
+/// its `[datum]` table, the form of `pose.camera` and the datum of a
+/// surface `level`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Conventions {
+    /// The top-level `crs` and `vertical`, as written.
+    pub crs: Option<String>,
+    /// The top-level `vertical`.
+    pub vertical: Option<String>,
+    /// `pose.crs`, as written.
+    pub pose_crs: Option<String>,
+    /// `pose.vertical`.
+    pub pose_vertical: Option<String>,
+    /// `[datum]`, as written.
+    pub datum: Option<DatumKeys>,
+    /// How `pose.camera` was given.
+    pub camera: PointForm,
+    /// The datum of `surface.level` (`"geoid"` when it was left out), None
+    /// when the surface was given as `height` or not at all.
+    pub surface_datum: Option<String>,
+}
+
+/// The keys of a `[datum]` table.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DatumKeys {
+    /// `geoid_undulation`, metres.
+    pub geoid_undulation: Option<f64>,
+    /// `geoid_grid`, as written (a relative name is looked for from the
+    /// camera file's folder).
+    pub geoid_grid: Option<String>,
+    /// `vertical`: each named datum's zero above the geoid, metres.
+    pub vertical: std::collections::BTreeMap<String, f64>,
+}
+
+/// The form a point was given in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PointForm {
+    /// `{ lat, lon, h }`.
+    #[default]
+    Ellipsoidal,
+    /// `{ lat, lon, orthometric }`: H above the geoid of `[datum]`.
+    Orthometric,
+    /// `{ x, y, z }` in the pose's CRS.
+    Grid,
 }
 
 /// The site's vertical references from `[datum]` (conversions:
@@ -448,6 +497,23 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
     )?;
     let site = site.as_ref();
     let camera_place = Place::of(&f.pose.camera, "pose.camera", site)?;
+    let mut conventions = Conventions {
+        crs: f.crs.clone(),
+        vertical: f.vertical.clone(),
+        pose_crs: f.pose.crs.clone(),
+        pose_vertical: f.pose.vertical.clone(),
+        datum: f.datum.clone().map(|d| DatumKeys {
+            geoid_undulation: d.geoid_undulation,
+            geoid_grid: d.geoid_grid,
+            vertical: d.vertical,
+        }),
+        camera: match (&camera_place, f.pose.camera.orthometric) {
+            (Place::Grid(_), _) => PointForm::Grid,
+            (Place::LatLon(..), Some(_)) => PointForm::Orthometric,
+            (Place::LatLon(..), None) => PointForm::Ellipsoidal,
+        },
+        surface_datum: None,
+    };
     let datums = Datums::resolve(f.datum, camera_place.lat_lon(), base)?;
     let c = f.camera;
     let distortion = match c.distortion {
@@ -536,6 +602,7 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
             ))
         }
         (None, Some(level), datum) => {
+            conventions.surface_datum = Some(datum.unwrap_or("geoid").to_owned());
             let reference = datums.reference(datum.unwrap_or("geoid"))?;
             surface_reference = reference;
             let n = if reference.needs_undulation() {
@@ -581,6 +648,7 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
         undulation: datums.n,
         surface_reference,
         surface_note,
+        conventions,
     })
 }
 

@@ -1,11 +1,38 @@
 //! Writing a camera file from a configuration: what `shorefix
-//! calibrate` saves. Every height is written ellipsoidal (`h`), the surface
-//! height explicitly, numbers in Rust's shortest round-trip form, so
+//! calibrate` saves. [`to_toml`] writes every height ellipsoidal (`h`), the
+//! surface height explicitly, numbers in Rust's shortest round-trip form, so
 //! [`crate::parse`] of the text gives the same configuration back bit for bit.
+//! [`to_toml_as`] writes in the conventions the input file was given in
+//! ([`Conventions`]): its `crs` keys, its `[datum]`, the camera as `{ x, y, z }`
+//! or with an `orthometric` height, the surface as a `level` above its datum.
 
 use std::fmt::Write as _;
 
-use shorefix_core::{Attitude, CameraConfig, Ellipsoid, Normal, Sigmas, SurfaceModel};
+use shorefix_core::{
+    Attitude, CameraConfig, Ellipsoid, Geodetic, HeightRef, Normal, Sigmas, SurfaceModel,
+};
+
+use crate::{crs, err, Conventions, FileError, PointForm, Undulation};
+
+/// The camera position and the surface as [`to_toml_as`] writes them.
+struct As<'a> {
+    conv: &'a Conventions,
+    /// `orthometric = H` or `{ x, y, z }` in place of h.
+    camera: Camera,
+    /// `level = L` in place of `height`.
+    level: Option<f64>,
+}
+
+enum Camera {
+    Ellipsoidal,
+    Orthometric(f64),
+    Grid([f64; 3]),
+}
+
+/// TOML's quoted form of a string.
+fn quoted(text: &str) -> String {
+    toml::Value::String(text.to_owned()).to_string()
+}
 
 /// f64 as TOML: shortest round-trip digits, always with a decimal point or an
 /// exponent so TOML reads a float.
@@ -22,11 +49,118 @@ fn num(x: f64) -> String {
 /// of `comment` prefixed with `# `) and, when given, an `[uncertainty]` table.
 #[must_use]
 pub fn to_toml(config: &CameraConfig, uncertainty: Option<&Sigmas>, comment: &str) -> String {
+    render(config, uncertainty, comment, None)
+}
+
+/// [`to_toml`] in the conventions `conv` of the file the configuration came
+/// from: its `crs`, `vertical` (top level and in `[pose]`) and `[datum]`
+/// kept, `pose.camera` as `{ x, y, z }` in the pose's CRS or with an
+/// `orthometric` height when it was given so, and the surface as a `level`
+/// above the datum it was given in. N is that of `[datum]` at the (new)
+/// camera, as reading the file takes it: `geoid_undulation`, or the grid
+/// `undulation` was read from. A file that loads gives back the
+/// configuration to within the CRS's and the grid's rounding (below a
+/// micrometre).
+pub fn to_toml_as(
+    config: &CameraConfig,
+    uncertainty: Option<&Sigmas>,
+    comment: &str,
+    conv: &Conventions,
+    undulation: Option<&Undulation>,
+) -> Result<String, FileError> {
+    let camera = config.pose.camera;
+    let n = || -> Result<f64, FileError> {
+        let d = conv.datum.as_ref();
+        if let Some(n) = d.and_then(|d| d.geoid_undulation) {
+            return Ok(n);
+        }
+        let path = undulation.and_then(|u| u.grid.as_deref()).ok_or_else(|| {
+            err(
+                "datum",
+                "no geoid undulation to write heights above the geoid",
+            )
+        })?;
+        let grid = shorefix_geoid::Grid::open(path).map_err(|e| err("datum.geoid_grid", e))?;
+        grid.undulation(camera.lat_deg, camera.lon_deg)
+            .map_err(|e| err("datum.geoid_grid", e))
+    };
+    let camera_as = match conv.camera {
+        PointForm::Ellipsoidal => Camera::Ellipsoidal,
+        PointForm::Orthometric => Camera::Orthometric(camera.h_m - n()?),
+        PointForm::Grid => {
+            let keys = crs::Keys {
+                crs: conv.crs.as_deref(),
+                vertical: conv.vertical.as_deref(),
+                pose_crs: conv.pose_crs.as_deref(),
+                pose_vertical: conv.pose_vertical.as_deref(),
+            };
+            let site = crs::Site::new(&keys, &config.ellipsoid)?
+                .ok_or_else(|| err("pose.camera", "x, y, z without a crs"))?;
+            Camera::Grid(site.grid(
+                Geodetic::new(camera.lat_deg, camera.lon_deg, camera.h_m),
+                "pose.camera",
+            )?)
+        }
+    };
+    let level = match (&conv.surface_datum, config.surface.height_m) {
+        (Some(name), Some(h)) => {
+            let reference = match name.as_str() {
+                "ellipsoid" => HeightRef::Ellipsoidal,
+                "geoid" => HeightRef::Orthometric,
+                other => HeightRef::AboveDatum {
+                    offset_m: conv
+                        .datum
+                        .as_ref()
+                        .and_then(|d| d.vertical.get(other).copied())
+                        .ok_or_else(|| err("surface.datum", format!("unknown datum {other:?}")))?,
+                },
+            };
+            let n = if reference.needs_undulation() {
+                n()?
+            } else {
+                0.0
+            };
+            Some(reference.from_ellipsoidal(h, n))
+        }
+        _ => None,
+    };
+    Ok(render(
+        config,
+        uncertainty,
+        comment,
+        Some(&As {
+            conv,
+            camera: camera_as,
+            level,
+        }),
+    ))
+}
+
+fn render(
+    config: &CameraConfig,
+    uncertainty: Option<&Sigmas>,
+    comment: &str,
+    as_given: Option<&As<'_>>,
+) -> String {
     let mut s = String::new();
     for line in comment.lines() {
         let _ = writeln!(s, "# {line}");
     }
     if !comment.is_empty() {
+        s.push('\n');
+    }
+    let conv = as_given.map(|a| a.conv);
+    let mut top = false;
+    for (key, value) in [
+        ("crs", conv.and_then(|c| c.crs.as_deref())),
+        ("vertical", conv.and_then(|c| c.vertical.as_deref())),
+    ] {
+        if let Some(v) = value {
+            let _ = writeln!(s, "{key} = {}", quoted(v));
+            top = true;
+        }
+    }
+    if top {
         s.push('\n');
     }
     let e = config.ellipsoid;
@@ -59,15 +193,58 @@ pub fn to_toml(config: &CameraConfig, uncertainty: Option<&Sigmas>, comment: &st
     let used = k.iter().rposition(|&c| c != 0.0).map_or(0, |i| i + 1);
     let list: Vec<String> = k.iter().take(used).map(|&c| num(c)).collect();
     let _ = writeln!(s, "distortion = [{}]\n", list.join(", "));
+    if let Some(d) = conv.and_then(|c| c.datum.as_ref()) {
+        s.push_str("[datum]\n");
+        if let Some(n) = d.geoid_undulation {
+            let _ = writeln!(s, "geoid_undulation = {}", num(n));
+        }
+        if let Some(g) = &d.geoid_grid {
+            let _ = writeln!(s, "geoid_grid = {}", quoted(g));
+        }
+        if !d.vertical.is_empty() {
+            let list: Vec<String> = d
+                .vertical
+                .iter()
+                .map(|(k, v)| format!("{} = {}", quoted(k), num(*v)))
+                .collect();
+            let _ = writeln!(s, "vertical = {{ {} }}", list.join(", "));
+        }
+        s.push('\n');
+    }
     let p = config.pose;
     let c = p.camera;
-    let _ = writeln!(
-        s,
-        "[pose]\ncamera = {{ lat = {}, lon = {}, h = {} }}",
-        num(c.lat_deg),
-        num(c.lon_deg),
-        num(c.h_m)
-    );
+    s.push_str("[pose]\n");
+    for (key, value) in [
+        ("crs", conv.and_then(|c| c.pose_crs.as_deref())),
+        ("vertical", conv.and_then(|c| c.pose_vertical.as_deref())),
+    ] {
+        if let Some(v) = value {
+            let _ = writeln!(s, "{key} = {}", quoted(v));
+        }
+    }
+    let _ = match as_given.map(|a| &a.camera) {
+        Some(Camera::Grid([x, y, z])) => writeln!(
+            s,
+            "camera = {{ x = {}, y = {}, z = {} }}",
+            num(*x),
+            num(*y),
+            num(*z)
+        ),
+        Some(Camera::Orthometric(big_h)) => writeln!(
+            s,
+            "camera = {{ lat = {}, lon = {}, orthometric = {} }}",
+            num(c.lat_deg),
+            num(c.lon_deg),
+            num(*big_h)
+        ),
+        _ => writeln!(
+            s,
+            "camera = {{ lat = {}, lon = {}, h = {} }}",
+            num(c.lat_deg),
+            num(c.lon_deg),
+            num(c.h_m)
+        ),
+    };
     match p.attitude {
         Attitude::Explicit {
             yaw_deg,
@@ -103,8 +280,18 @@ pub fn to_toml(config: &CameraConfig, uncertainty: Option<&Sigmas>, comment: &st
             SurfaceModel::Plane => "plane",
         }
     );
-    if let Some(h) = sf.height_m {
-        let _ = writeln!(s, "height = {}", num(h));
+    match (
+        as_given.and_then(|a| a.level),
+        conv.and_then(|c| c.surface_datum.as_deref()),
+    ) {
+        (Some(level), Some(datum)) => {
+            let _ = writeln!(s, "level = {}\ndatum = {}", num(level), quoted(datum));
+        }
+        _ => {
+            if let Some(h) = sf.height_m {
+                let _ = writeln!(s, "height = {}", num(h));
+            }
+        }
     }
     let _ = writeln!(
         s,

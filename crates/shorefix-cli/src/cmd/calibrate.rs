@@ -9,8 +9,11 @@
 //! ## The written camera file
 //!
 //! The input camera with the explicit pose (yaw, pitch, roll, and the camera
-//! position if freed), fx/fy and k1 if freed, the surface height written out,
-//! every height ellipsoidal, and an `[uncertainty]` table: `sigma_yaw`,
+//! position if freed), fx/fy and k1 if freed, the surface written out, in
+//! the input's conventions (its `crs` keys and `[datum]` kept, the camera as
+//! `{ x, y, z }` or with an orthometric height and the surface as a level
+//! above its datum when the input gave them so; else ellipsoidal), and an
+//! `[uncertainty]` table: `sigma_yaw`,
 //! `sigma_pitch`, `sigma_roll` (and `sigma_camera_h` if the height was freed)
 //! from the calibration; `sigma_px` = s₀ × the RMS of the points' σ (the pixel
 //! σ the residuals show); `sigma_water` and an unfreed `sigma_camera_h` kept
@@ -176,7 +179,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         input_sigmas.unwrap_or_default(),
     );
     let comment = file_comment(&args.points, &pts, free, &cal);
-    write_calibrated(&args.output, &cal, &sigmas, &comment)?;
+    write_calibrated(&args, &parsed, &cal, &sigmas, &comment)?;
     let report = if args.json {
         json_report(&cal, &pts, &residuals, &rows, free, &args.output)?
     } else {
@@ -263,18 +266,30 @@ fn file_comment(points: &Path, pts: &Points, free: Free, cal: &Calibration) -> S
     )
 }
 
-/// Writes the calibrated camera file through [`shorefix_io::write_file`]
-/// (atomic for a file), after checking that its text loads.
+/// Writes the calibrated camera file in the conventions of the input
+/// (`parsed`) through [`shorefix_io::write_file`] (atomic for a file), after
+/// checking that its text loads (a relative geoid grid looked for from the
+/// input camera file's folder, as the input's was).
 fn write_calibrated(
-    output: &Path,
+    args: &Args,
+    parsed: &shorefix_config::Parsed,
     cal: &Calibration,
     sigmas: &Sigmas,
     comment: &str,
 ) -> Result<(), CliError> {
-    let toml = shorefix_config::to_toml(&cal.config, Some(sigmas), comment);
+    let toml = shorefix_config::to_toml_as(
+        &cal.config,
+        Some(sigmas),
+        comment,
+        &parsed.conventions,
+        parsed.undulation.as_ref(),
+    )
+    .map_err(|e| CliError(format!("{}: writing: {e}", args.output.display())))?;
     // The file must load as what was solved.
-    shorefix_config::load_str(&toml).map_err(|e| CliError(format!("internal: {e}")))?;
-    shorefix_io::write_file(output, toml.as_bytes()).map_err(|e| CliError(e.0))
+    let back = shorefix_config::parse_file(&toml, args.camera.parent())
+        .map_err(|e| CliError(format!("internal: {e}")))?;
+    shorefix_core::Camera::new(&back.config).map_err(|e| CliError(format!("internal: {e}")))?;
+    shorefix_io::write_file(&args.output, toml.as_bytes()).map_err(|e| CliError(e.0))
 }
 
 /// Each point's (kind, measured u, measured v), control points first.

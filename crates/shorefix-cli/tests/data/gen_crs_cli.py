@@ -26,7 +26,8 @@ Writes, next to this file:
   EGM96 heights), to the millimetre as a survey gives them, and as latitude,
   longitude, ellipsoidal height on NAD83 converted by pyproj (its first
   available operation, checked to be the inverse projection and EGM96's
-  vgridshift alone).
+  vgridshift alone); crs_nc_egm96_camera.csv: the calibration's start
+  camera in the same two forms.
 
 Run from the repository root:
 
@@ -226,6 +227,15 @@ def nc_egm96_points():
         out.write("x,y,z,lat,lon,h\n")
         for r in rows:
             out.write(",".join(repr(float(v)) for v in r) + "\n")
+    print(path)
+    # The start camera of the calibration, at (35.2, -75.6, h = 28 m), in
+    # the same CRS.
+    path = os.path.join(HERE, "crs_nc_egm96_camera.csv")
+    x, y, z = t.transform(cam_lon, cam_lat, 28.0, direction="INVERSE", errcheck=True)
+    with open(path, "w") as out:
+        header(out, f"the start camera in {srs} and on NAD83: {t.description}")
+        out.write("x,y,z,lat,lon,h\n")
+        out.write(",".join(repr(float(v)) for v in (x, y, z, cam_lat, cam_lon, 28.0)) + "\n")
     print(path)
 
 
