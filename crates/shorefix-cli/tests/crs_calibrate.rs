@@ -271,3 +271,108 @@ fn a_camera_file_with_a_datum_is_written_back_with_it() {
     assert!((sw - sg).abs() < 1e-6, "{sw} {sg}");
     assert_eq!(written.conventions, given.conventions);
 }
+
+#[test]
+fn points_with_heights_above_the_geoid_or_a_datum_calibrate_as_ellipsoidal_ones() {
+    // h = H + N and h = L + Z_D + N with the camera file's N and chart
+    // datum: the same points in the three forms give the same calibration.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let (n, cd) = (29.5, -0.5);
+    let example = std::fs::read_to_string(root().join("examples/cameras/gdynia.toml")).unwrap();
+    let cam = dir.path().join("cam.toml");
+    std::fs::write(
+        &cam,
+        format!("[datum]\ngeoid_undulation = {n:?}\nvertical = {{ CD = {cd:?} }}\n{example}"),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(root().join("examples/points/gdynia.csv")).unwrap();
+    let (mut ortho, mut level) = (
+        String::from("u,v,lat,lon,orthometric,sigma_px\n"),
+        String::from("U,V,LAT,LON,LEVEL,DATUM,SIGMA_PX\n"),
+    );
+    let mut k = 0;
+    for line in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        if f[2] == "horizon" {
+            ortho.push_str(&format!("{line}\n"));
+            level.push_str(&format!("{line}\n"));
+            continue;
+        }
+        let h: f64 = f[4].parse().unwrap();
+        let sigma = f.get(5).map(|s| format!(",{s}")).unwrap_or_default();
+        let head = f[..4].join(",");
+        ortho.push_str(&format!("{head},{:?}{sigma}\n", h - n));
+        let (value, datum) = match k % 3 {
+            0 => (h - n - cd, "CD"),
+            1 => (h - n, "geoid"),
+            _ => (h, "ellipsoid"),
+        };
+        level.push_str(&format!("{head},{value:?},{datum}{sigma}\n"));
+        k += 1;
+    }
+    let run = |points: &str, csv: &str| {
+        let pts = dir.path().join(points);
+        std::fs::write(&pts, csv).unwrap();
+        let out = dir.path().join(format!("{points}.toml"));
+        let args = [
+            "calibrate",
+            cam.to_str().unwrap(),
+            pts.to_str().unwrap(),
+            "--free",
+            "height",
+            "--json",
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        run_json(&args, "").pop().expect("the summary")
+    };
+    let plain = run("plain.csv", &text);
+    for (name, csv) in [("ortho.csv", &ortho), ("level.csv", &level)] {
+        let other = run(name, csv);
+        for key in ["yaw", "pitch", "roll", "camera_h"] {
+            let d = (plain[key].as_f64().unwrap() - other[key].as_f64().unwrap()).abs();
+            assert!(d < 1e-9, "{name} {key}: {d}");
+        }
+    }
+    // A named datum the camera file does not have, and no N at all.
+    let pts = dir.path().join("bad.csv");
+    std::fs::write(
+        &pts,
+        "u,v,lat,lon,level,datum\n150.34,759.90,54.5355134,18.5666133,1.9,LAT\n",
+    )
+    .unwrap();
+    let out = shorefix()
+        .arg("calibrate")
+        .args([&cam, &pts])
+        .arg("-o")
+        .arg(dir.path().join("bad.toml"))
+        .output()
+        .expect("runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        err.contains(
+            "row 2, column 6 (datum): unknown datum \"LAT\" (known: ellipsoid, geoid, CD)"
+        ),
+        "{err}"
+    );
+    std::fs::write(
+        &pts,
+        "u,v,lat,lon,orthometric\n150.34,759.90,54.5355134,18.5666133,1.9\n",
+    )
+    .unwrap();
+    let out = shorefix()
+        .arg("calibrate")
+        .arg(root().join("examples/cameras/gdynia.toml"))
+        .arg(&pts)
+        .arg("-o")
+        .arg(dir.path().join("bad.toml"))
+        .output()
+        .expect("runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        err.contains("row 2, column 5 (orthometric): needs the geoid undulation"),
+        "{err}"
+    );
+}

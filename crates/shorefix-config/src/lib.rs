@@ -20,7 +20,7 @@ pub mod points;
 mod uncertainty;
 mod write;
 
-pub use points::{parse_points, parse_points_in, Points};
+pub use points::{parse_points, parse_points_in, Heights, Points};
 pub use uncertainty::uncertainty;
 pub use write::{to_toml, to_toml_as};
 

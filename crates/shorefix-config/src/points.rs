@@ -17,7 +17,12 @@
 //! by the caller's function.
 //!
 //! An optional header line `u,v,lat,lon,h` or `u,v,lat,lon,h,sigma_px` (with a
-//! CRS: `u,v,x,y,z` or `u,v,x,y,z,sigma_px`) may come first. A point without σ gets 1 px; the parameters' σ are scaled by the
+//! CRS: `u,v,x,y,z` or `u,v,x,y,z,sigma_px`) may come first. The header may
+//! also give the heights as the camera file's `[datum]` does ([`Heights`]):
+//! `u,v,lat,lon,orthometric[,sigma_px]` (H above the geoid, h = H + N) or
+//! `u,v,lat,lon,level,datum[,sigma_px]` (a level L above the datum named in
+//! each row — `geoid`, `ellipsoid` or a name of `[datum] vertical` —,
+//! h = L + Z_D + N). A point without σ gets 1 px; the parameters' σ are scaled by the
 //! a-posteriori variance factor, so only the ratios of the σ matter. A bad
 //! line is an error naming its line number ("row", 1-based, counting every
 //! line of the file) and the column (1-based, with its name).
@@ -47,26 +52,95 @@ const CRS_COLUMNS: [&str; 6] = ["u", "v", "x", "y", "z", "sigma_px"];
 /// line.
 pub type ToGeodetic<'a> = &'a mut dyn FnMut(f64, f64, f64) -> Result<Geodetic, String>;
 
+/// The camera file's vertical references for heights above a datum: N
+/// (metres, the geoid above the ellipsoid at the camera) and each named
+/// datum's zero above the geoid (`[datum] vertical`, metres).
+#[derive(Debug, Clone, Default)]
+pub struct Heights {
+    /// N, when the camera file's `[datum]` gives one.
+    pub n_m: Option<f64>,
+    /// Z_D of each named datum.
+    pub vertical: std::collections::BTreeMap<String, f64>,
+}
+
+impl Heights {
+    /// The ellipsoidal height of `value` metres above `datum`: `ellipsoid`
+    /// (h itself), `geoid` (h = H + N) or a named datum (h = L + Z_D + N).
+    pub fn ellipsoidal(&self, value: f64, datum: &str) -> Result<f64, String> {
+        let offset = match datum {
+            "ellipsoid" => return Ok(value),
+            "geoid" => 0.0,
+            name => *self.vertical.get(name).ok_or_else(|| {
+                let mut known = vec!["ellipsoid", "geoid"];
+                known.extend(self.vertical.keys().map(String::as_str));
+                format!("unknown datum {name:?} (known: {})", known.join(", "))
+            })?,
+        };
+        let n = self.n_m.ok_or_else(|| {
+            "needs the geoid undulation: set datum.geoid_undulation or datum.geoid_grid in the camera file"
+                .to_owned()
+        })?;
+        Ok(value + offset + n)
+    }
+}
+
+/// The control rows' form, as the header says.
+#[derive(Clone, Copy, PartialEq)]
+enum Form {
+    Ellipsoidal,
+    Orthometric,
+    Level,
+    Grid,
+}
+
+/// The header's form: its columns before `sigma_px`.
+fn header_form(fields: &[&str]) -> Option<(Form, bool)> {
+    let lower: Vec<String> = fields.iter().map(|f| f.to_ascii_lowercase()).collect();
+    let mut names: Vec<&str> = lower.iter().map(String::as_str).collect();
+    let sigma = names.last() == Some(&"sigma_px");
+    if sigma {
+        names.pop();
+    }
+    let form = match names[..] {
+        ["u", "v", "lat", "lon", "h"] => Form::Ellipsoidal,
+        ["u", "v", "lat", "lon", "orthometric"] => Form::Orthometric,
+        ["u", "v", "lat", "lon", "level", "datum"] => Form::Level,
+        ["u", "v", "x", "y", "z"] => Form::Grid,
+        _ => return None,
+    };
+    Some((form, sigma))
+}
+
 /// Parses points-file text (see the module docs); errors name the row and
 /// the column.
 pub fn parse_points(text: &str) -> Result<Points, FileError> {
-    parse_points_in(text, None)
+    parse_points_in(text, None, None)
 }
 
 /// Parses points-file text whose control rows are `u,v,x,y,z[,sigma_px]`
 /// when `to_geodetic` is given (see the module docs): each (x, y, z)
-/// becomes its geodetic point through it. A header of the other form is
-/// an error saying which columns are expected.
+/// becomes its geodetic point through it. A header of another form is an
+/// error saying which columns are expected. `heights` are the camera
+/// file's vertical references, for the `orthometric` and `level,datum`
+/// headers.
 pub fn parse_points_in(
     text: &str,
     mut to_geodetic: Option<ToGeodetic<'_>>,
+    heights: Option<&Heights>,
 ) -> Result<Points, FileError> {
-    let columns = if to_geodetic.is_some() {
-        CRS_COLUMNS
+    let mut columns: Vec<&str> = if to_geodetic.is_some() {
+        CRS_COLUMNS.to_vec()
     } else {
-        COLUMNS
+        COLUMNS.to_vec()
     };
-    let [_, _, c3, c4, c5, _] = columns;
+    let (c3, c4, c5) = (columns[2], columns[3], columns[4]);
+    let mut form = if to_geodetic.is_some() {
+        Form::Grid
+    } else {
+        Form::Ellipsoidal
+    };
+    let no_heights = Heights::default();
+    let heights = heights.unwrap_or(&no_heights);
     let mut pts = Points::default();
     let mut first = true;
     // A UTF-8 byte order mark (Excel's "CSV UTF-8" writes one) is no part of
@@ -82,20 +156,31 @@ pub fn parse_points_in(
         if first {
             first = false;
             if fields.first().is_some_and(|f| f.eq_ignore_ascii_case("u")) {
-                let ok = (fields.len() == 5 || fields.len() == 6)
-                    && fields
-                        .iter()
-                        .zip(columns)
-                        .all(|(f, c)| f.eq_ignore_ascii_case(c));
+                let given = header_form(&fields);
+                let ok = match given {
+                    Some((Form::Grid, _)) => to_geodetic.is_some(),
+                    Some(_) => to_geodetic.is_none(),
+                    None => false,
+                };
                 if !ok {
                     let other = if to_geodetic.is_some() {
                         " (x, y, z in the CRS of --crs)"
                     } else {
-                        " (x, y, z columns need --crs)"
+                        ", or h as orthometric or as level,datum (x, y, z columns need --crs)"
                     };
                     return Err(FileError(format!(
                         "row {row}: the header must be u,v,{c3},{c4},{c5} or u,v,{c3},{c4},{c5},sigma_px{other}, got {line:?}"
                     )));
+                }
+                if let Some((f, _)) = given {
+                    form = f;
+                    match f {
+                        Form::Orthometric => columns[4] = "orthometric",
+                        Form::Level => {
+                            columns = vec!["u", "v", "lat", "lon", "level", "datum", "sigma_px"]
+                        }
+                        _ => {}
+                    }
                 }
                 continue;
             }
@@ -142,9 +227,15 @@ pub fn parse_points_in(
             pts.horizon_rows.push(row);
             continue;
         }
-        if !(fields.len() == 5 || fields.len() == 6) {
+        let base = if form == Form::Level { 6 } else { 5 };
+        if !(fields.len() == base || fields.len() == base + 1) {
+            let what = if form == Form::Level {
+                "u,v,lat,lon,level,datum".to_owned()
+            } else {
+                format!("u,v,{},{},{}", columns[2], columns[3], columns[4])
+            };
             return Err(FileError(format!(
-                "row {row}: expected u,v,{c3},{c4},{c5}[,sigma_px] or u,v,horizon[,sigma_px], got {} columns",
+                "row {row}: expected {what}[,sigma_px] or u,v,horizon[,sigma_px], got {} columns",
                 fields.len()
             )));
         }
@@ -157,14 +248,23 @@ pub fn parse_points_in(
                         "row {row}, column 3 (lat): must be in [-90, 90], got {a}"
                     )));
                 }
-                Geodetic::new(a, b, c)
+                let h = match form {
+                    Form::Orthometric => heights.ellipsoidal(c, "geoid").map_err(|e| {
+                        FileError(format!("row {row}, column 5 (orthometric): {e}"))
+                    })?,
+                    Form::Level => heights
+                        .ellipsoidal(c, fields[5])
+                        .map_err(|e| FileError(format!("row {row}, column 6 (datum): {e}")))?,
+                    _ => c,
+                };
+                Geodetic::new(a, b, h)
             }
         };
         pts.control.push(ControlPoint {
             u,
             v,
             point,
-            sigma_px: sigma(5)?,
+            sigma_px: sigma(base)?,
         });
         pts.control_rows.push(row);
     }

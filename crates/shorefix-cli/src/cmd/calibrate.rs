@@ -25,7 +25,7 @@
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
-use shorefix_config::{parse_points, Points};
+use shorefix_config::Points;
 use shorefix_core::calibrate::{calibrate, Calibration, Free, Options, PointKey, Residual};
 use shorefix_core::Sigmas;
 
@@ -70,22 +70,41 @@ pub struct Args {
     pub crs: CrsArgs,
 }
 
+/// The camera file's vertical references, for points files whose heights
+/// are above the geoid or a named datum.
+pub fn heights_of(parsed: &shorefix_config::Parsed) -> shorefix_config::Heights {
+    shorefix_config::Heights {
+        n_m: parsed.undulation.as_ref().map(|u| u.n_m),
+        vertical: parsed
+            .conventions
+            .datum
+            .as_ref()
+            .map(|d| d.vertical.clone())
+            .unwrap_or_default(),
+    }
+}
+
 /// Reads a points file (see the module docs), its control points as x, y, z
-/// in the CRS of `crs` when given; errors name the file, the row and the
-/// column.
-pub fn read_points(path: &Path, crs: Option<&Pool>) -> Result<Points, CliError> {
+/// in the CRS of `crs` when given, heights above a datum through `heights`
+/// (the camera file's); errors name the file, the row and the column.
+pub fn read_points(
+    path: &Path,
+    crs: Option<&Pool>,
+    heights: &shorefix_config::Heights,
+) -> Result<Points, CliError> {
     let text = shorefix_io::read_text_capped(path, shorefix_io::POINTS_FILE_CAP, "points file")
         .map_err(|e| CliError(e.0))?;
     let in_file = |e: shorefix_config::FileError| CliError(format!("{}: {e}", path.display()));
     let Some(pool) = crs else {
-        return parse_points(&text).map_err(in_file);
+        return shorefix_config::parse_points_in(&text, None, Some(heights)).map_err(in_file);
     };
     let proj = pool.take().map_err(CliError)?;
     let mut to_geodetic = |x, y, z| {
         crs::to_geodetic(&proj, x, y, z)
             .map(|[lat, lon, h]| shorefix_core::Geodetic::new(lat, lon, h))
     };
-    let pts = shorefix_config::parse_points_in(&text, Some(&mut to_geodetic)).map_err(in_file);
+    let pts = shorefix_config::parse_points_in(&text, Some(&mut to_geodetic), Some(heights))
+        .map_err(in_file);
     pool.give_back(proj);
     pts
 }
@@ -149,7 +168,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let input_sigmas = shorefix_config::uncertainty(&text)
         .map_err(|e| CliError(format!("{}: {e}", args.camera.display())))?;
     let pool = Pool::new(&args.crs, &camera)?;
-    let pts = read_points(&args.points, pool.as_ref())?;
+    let pts = read_points(&args.points, pool.as_ref(), &heights_of(&parsed))?;
     let free = free_of(&args.free);
     let options = Options {
         free,

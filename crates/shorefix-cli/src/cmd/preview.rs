@@ -256,7 +256,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let points = args
         .points
         .as_deref()
-        .map(|p| super::calibrate::read_points(p, None))
+        .map(|p| super::calibrate::read_points(p, None, &super::calibrate::heights_of(&parsed)))
         .transpose()?;
     check_size(&cam)?;
     let font = FontRef::try_from_slice(FONT).map_err(|e| CliError(format!("font: {e}")))?;
