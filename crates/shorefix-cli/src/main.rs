@@ -55,6 +55,12 @@ enum Command {
     /// Detections named by AIS ships: `shorefix ais CAMERA.toml --ais FILE
     /// --detections FILE -o MATCHES.csv`.
     Ais(cmd::ais::Args),
+    /// Camera file from an OpenCV or CIRN calibration:
+    /// `shorefix import opencv|cirn FILE [--crs C] [--z Z] -o CAMERA.toml`.
+    Import(cmd::import::Args),
+    /// OpenCV or CIRN calibration from a camera file:
+    /// `shorefix export opencv|cirn CAMERA.toml [--crs C] -o FILE`.
+    Export(cmd::export::Args),
 }
 
 /// A usage or input error: printed as one line, exit status 1.
@@ -126,6 +132,8 @@ fn main() -> ExitCode {
         Command::Calibrate(a) => cmd::calibrate::run(a),
         Command::Preview(a) => cmd::preview::run(a),
         Command::Ais(a) => cmd::ais::run(a),
+        Command::Import(a) => cmd::import::run(a),
+        Command::Export(a) => cmd::export::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,7 +1,10 @@
 //! One module a subcommand.
 
 pub mod ais;
+pub mod calfile;
 pub mod calibrate;
+pub mod export;
+pub mod import;
 pub mod locate;
 pub mod lut;
 pub mod preview;
