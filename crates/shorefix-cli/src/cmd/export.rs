@@ -12,8 +12,8 @@
 //!   the inverse of `import`). Otherwise the loaded camera is converted:
 //!   its position through the CRS (PROJ), azimuth = yaw − γ, tilt = pitch
 //!   + 90°, swing = −roll, γ the meridian convergence at the camera.
-//! - OpenCV files get the lens only: a shorefix pose is geodetic and
-//!   OpenCV's `rvec`/`tvec` need a Cartesian world frame.
+//! - OpenCV files get `rvec`/`tvec` from the same extrinsics
+//!   ([`super::opencv_pose::from_cirn`]), the world frame the CRS's x, y, z.
 
 use std::path::{Path, PathBuf};
 
@@ -221,6 +221,27 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .as_ref()
         .and_then(|p| p.crs.clone())
         .or_else(|| raw.crs.clone());
+    let crs = args.crs.clone().or(file_crs);
+    let extrinsics = match (&camera, crs) {
+        (Some(camera), Some(crs)) => {
+            let vertical = if args.crs.is_some() {
+                args.vertical.clone()
+            } else {
+                raw.pose
+                    .as_ref()
+                    .and_then(|p| p.vertical.clone())
+                    .or_else(|| raw.vertical.clone())
+            };
+            Some(extrinsics(camera, &raw, &crs, vertical.as_deref())?)
+        }
+        (Some(_), None) => {
+            crate::output::warn(
+                "note: the pose is not exported: the camera file has no crs; give --crs for the extrinsics",
+            );
+            None
+        }
+        (None, _) => None,
+    };
     match args.format {
         Format::Opencv => {
             let format = if args.output == Path::new("-") {
@@ -233,13 +254,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
                     ))
                 })?
             };
-            let out = opencv::to_string(&OpenCvCalibration { lens, pose: None }, format)?;
+            let pose = extrinsics.as_ref().map(super::opencv_pose::from_cirn);
+            let out = opencv::to_string(&OpenCvCalibration { lens, pose }, format)?;
             calfile::write_output(&args.output, &out, &inputs)?;
-            if camera.is_some() {
-                crate::output::warn(
-                    "note: the pose is not exported to OpenCV (rvec/tvec need a Cartesian world frame): the lens only",
-                );
-            }
         }
         Format::Cirn => {
             if args
@@ -254,27 +271,6 @@ pub fn run(args: Args) -> Result<(), CliError> {
             }
             let intrinsics = CirnIntrinsics::from_lens(&lens)
                 .map_err(|e| CliError(format!("{}: {e}", args.camera.display())))?;
-            let crs = args.crs.clone().or(file_crs);
-            let extrinsics = match (&camera, crs) {
-                (Some(camera), Some(crs)) => {
-                    let vertical = if args.crs.is_some() {
-                        args.vertical.clone()
-                    } else {
-                        raw.pose
-                            .as_ref()
-                            .and_then(|p| p.vertical.clone())
-                            .or_else(|| raw.vertical.clone())
-                    };
-                    Some(extrinsics(camera, &raw, &crs, vertical.as_deref())?)
-                }
-                (Some(_), None) => {
-                    crate::output::warn(
-                        "note: the pose is not exported: the camera file has no crs; give --crs for CIRN extrinsics",
-                    );
-                    None
-                }
-                (None, _) => None,
-            };
             let out = cirn::text::to_string(&CirnCalibration {
                 intrinsics,
                 extrinsics,

@@ -12,8 +12,9 @@
 //!   horizontal-only CRS without `--vertical`), becomes `[surface] height`,
 //!   ellipsoidal: h = the height PROJ gives for (x, y, Z) at the camera's
 //!   x and y, h = Z + N there for a geoid model.
-//! - OpenCV's `rvec`/`tvec` are not converted (their world frame is
-//!   Cartesian, a shorefix pose is geodetic): a note on stderr says so.
+//! - OpenCV's `rvec`/`tvec` with `--crs` become the same keys: the camera
+//!   C = −Rᵀ t and CIRN's angles of R, the world frame the CRS's x, y, z
+//!   ([`super::opencv_pose`]); without `--crs` the lens alone, and a note.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -35,9 +36,9 @@ pub struct Args {
     pub format: Format,
     /// The calibration file.
     pub file: PathBuf,
-    /// The CRS of the extrinsics' world frame (an EPSG code such as
-    /// EPSG:32119, a compound EPSG:32119+5703, a PROJ string, WKT);
-    /// required when the file has CIRN extrinsics.
+    /// The CRS of the pose's world frame, CIRN extrinsics or OpenCV
+    /// rvec/tvec (an EPSG code such as EPSG:32119, a compound
+    /// EPSG:32119+5703, a PROJ string, WKT); required with CIRN extrinsics.
     #[arg(long, value_name = "CRS")]
     pub crs: Option<String>,
     /// The vertical CRS of z for a horizontal-only --crs (EPSG:5773,
@@ -82,7 +83,7 @@ impl CirnPose {
 struct Read {
     lens: Lens,
     extrinsics: Option<CirnExtrinsics>,
-    /// The file had OpenCV's rvec/tvec (not converted).
+    /// The extrinsics came from OpenCV's rvec/tvec (optional without --crs).
     opencv_pose: bool,
 }
 
@@ -92,7 +93,7 @@ fn read(args: &Args) -> Result<Read, CliError> {
             let c = opencv::read(&args.file)?;
             Read {
                 lens: c.lens,
-                extrinsics: None,
+                extrinsics: c.pose.as_ref().map(super::opencv_pose::to_cirn),
                 opencv_pose: c.pose.is_some(),
             }
         }
@@ -170,7 +171,7 @@ fn camera_file(
     if let Some(p) = pose {
         let _ = writeln!(
             s,
-            "\n# CIRN extrinsics: the camera in the CRS; azimuth, tilt, swing in degrees\n[pose]\ncamera = {{ x = {}, y = {}, z = {} }}\nazimuth = {}\ntilt = {}\nswing = {}",
+            "\n# The camera in the CRS; azimuth, tilt, swing in degrees\n[pose]\ncamera = {{ x = {}, y = {}, z = {} }}\nazimuth = {}\ntilt = {}\nswing = {}",
             num(p.x),
             num(p.y),
             num(p.z),
@@ -224,6 +225,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         None => None,
     };
     let pose = match (&read.extrinsics, &crs) {
+        (Some(_), None) if read.opencv_pose => None,
         (Some(_), None) => {
             return Err(CliError(format!(
                 "{}: has extrinsics (x y z azimuth tilt swing): --crs must name the CRS of their world frame",
@@ -249,9 +251,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
     } else {
         args.output.display().to_string()
     };
-    if read.opencv_pose {
+    if read.opencv_pose && pose.is_none() {
         crate::output::warn(&format!(
-            "note: {shown}: rvec/tvec not imported (an OpenCV world frame is Cartesian, a shorefix pose geodetic): fill in [pose]"
+            "note: {shown}: rvec/tvec not imported: give --crs, the CRS of their world frame"
         ));
     }
     match (pose.is_some(), surface_h.is_some()) {

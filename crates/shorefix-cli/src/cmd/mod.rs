@@ -7,6 +7,7 @@ pub mod export;
 pub mod import;
 pub mod locate;
 pub mod lut;
+pub mod opencv_pose;
 pub mod preview;
 pub mod project;
 
