@@ -8,6 +8,7 @@
 use std::path::{Path, PathBuf};
 
 use assert_cmd::Command;
+use serde_json::Value;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -383,4 +384,331 @@ fn cirn_lens_import_export_import_is_exact() {
     let second = dir.path().join("second.toml");
     ok(&["import", "cirn", s(&text), "-o", s(&second)]);
     assert_eq!(camera_table(&first), camera_table(&second));
+}
+
+/// The points of `cirn_station_points.csv`: (lat, lon, h, u, v, flat U, flat V).
+fn station_points() -> Vec<[f64; 7]> {
+    let text = std::fs::read_to_string(data("cirn_station_points.csv")).expect("points");
+    text.lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().expect("number")).collect();
+            [v[0], v[1], v[2], v[3], v[4], v[5], v[6]]
+        })
+        .collect()
+}
+
+fn json_lines(out: &[u8]) -> Vec<Value> {
+    String::from_utf8_lossy(out)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("JSON line"))
+        .collect()
+}
+
+/// Imports the CIRN station with its CRS and water height.
+fn import_station(dir: &Path) -> PathBuf {
+    let cam = dir.join("station.toml");
+    ok(&[
+        "import",
+        "cirn",
+        s(&data("cirn_station.txt")),
+        "--crs",
+        "EPSG:32119",
+        "--z",
+        "-36.9",
+        "-o",
+        s(&cam),
+    ]);
+    cam
+}
+
+/// A CIRN station imported with `--crs EPSG:32119 --z` (heights
+/// ellipsoidal): `project` of the water points gives CIRN's pixels within
+/// 1e-6 px, and `locate` of those pixels gives the points back within
+/// 1e-9 degrees. CIRN's pixels are computed by its own equations in the
+/// camera's grid-aligned local frame (`gen_cirn_station.py`); taken flat on
+/// the CRS's coordinates, as CIRN itself does, they are within 0.1 px.
+#[test]
+fn an_imported_cirn_station_projects_and_locates_as_cirn() {
+    let dir = tmp();
+    let cam = import_station(dir.path());
+    let pts = station_points();
+    assert!(pts.len() >= 40, "{} points", pts.len());
+    let input = dir.path().join("latlon.txt");
+    let lines: Vec<String> = pts
+        .iter()
+        .map(|p| format!("{:?} {:?} {:?}", p[0], p[1], p[2]))
+        .collect();
+    std::fs::write(&input, lines.join("\n") + "\n").expect("write");
+    let out = shorefix()
+        .args(["project", s(&cam), "--input", s(&input), "--json"])
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let px = json_lines(&out.stdout);
+    assert_eq!(px.len(), pts.len());
+    let (mut worst, mut worst_flat) = (0.0_f64, 0.0_f64);
+    for (p, r) in pts.iter().zip(&px) {
+        assert_eq!(r["status"], "ok", "{r}");
+        let (u, v) = (r["u"].as_f64().expect("u"), r["v"].as_f64().expect("v"));
+        worst = worst.max((u - p[3]).hypot(v - p[4]));
+        worst_flat = worst_flat.max((u + 1.0 - p[5]).hypot(v + 1.0 - p[6]));
+    }
+    assert!(worst <= 1e-6, "project vs CIRN: {worst:e} px");
+    assert!(
+        worst_flat <= 0.1,
+        "project vs CIRN on flat CRS coordinates: {worst_flat} px"
+    );
+    let input = dir.path().join("uv.txt");
+    let lines: Vec<String> = pts
+        .iter()
+        .map(|p| format!("{:?} {:?}", p[3], p[4]))
+        .collect();
+    std::fs::write(&input, lines.join("\n") + "\n").expect("write");
+    let out = shorefix()
+        .args(["locate", s(&cam), "--input", s(&input), "--json"])
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let fixes = json_lines(&out.stdout);
+    assert_eq!(fixes.len(), pts.len());
+    let mut worst_deg = 0.0_f64;
+    for (p, r) in pts.iter().zip(&fixes) {
+        assert_eq!(r["status"], "ok", "{r}");
+        let (lat, lon) = (
+            r["lat"].as_f64().expect("lat"),
+            r["lon"].as_f64().expect("lon"),
+        );
+        worst_deg = worst_deg.max((lat - p[0]).abs()).max((lon - p[1]).abs());
+    }
+    assert!(worst_deg <= 1e-9, "locate vs CIRN: {worst_deg:e} degrees");
+}
+
+/// CIRN with extrinsics: import → export → import gives the same camera
+/// file (every key and number), export → import → export the same text
+/// byte for byte; the radians come back within 1 ulp.
+#[test]
+fn cirn_station_import_export_import_is_exact() {
+    let dir = tmp();
+    let first = import_station(dir.path());
+    let text1 = dir.path().join("one.txt");
+    ok(&["export", "cirn", s(&first), "-o", s(&text1)]);
+    let second = dir.path().join("second.toml");
+    ok(&[
+        "import",
+        "cirn",
+        s(&text1),
+        "--crs",
+        "EPSG:32119",
+        "--z",
+        "-36.9",
+        "-o",
+        s(&second),
+    ]);
+    let t = |p: &Path| -> toml::Table {
+        std::fs::read_to_string(p)
+            .expect("read")
+            .parse()
+            .expect("TOML")
+    };
+    assert_eq!(t(&first), t(&second));
+    let text2 = dir.path().join("two.txt");
+    ok(&["export", "cirn", s(&second), "-o", s(&text2)]);
+    let read = |p: &Path| std::fs::read_to_string(p).expect("read");
+    assert_eq!(read(&text1), read(&text2));
+    let station = read(&data("cirn_station.txt"));
+    let numbers = |text: &str| -> Vec<f64> {
+        let line = text
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .nth(1)
+            .expect("extrinsics");
+        line.split([',', ' '])
+            .filter(|x| !x.is_empty())
+            .map(|x| x.parse().expect("number"))
+            .collect()
+    };
+    let (a, b) = (numbers(&station), numbers(&read(&text1)));
+    assert_eq!(a[..3], b[..3], "x y z");
+    for i in 3..6 {
+        assert!(
+            (a[i] - b[i]).abs() <= f64::EPSILON * a[i].abs(),
+            "angle {i}: {} vs {}",
+            a[i],
+            b[i]
+        );
+    }
+}
+
+/// Without --z the file has no [surface]: a note says so, and the file
+/// then gives a clear error naming surface.height.
+#[test]
+fn without_z_the_surface_is_to_be_filled_in() {
+    let dir = tmp();
+    let cam = dir.path().join("nosurface.toml");
+    let err = ok(&[
+        "import",
+        "cirn",
+        s(&data("cirn_station.txt")),
+        "--crs",
+        "EPSG:32119",
+        "-o",
+        s(&cam),
+    ]);
+    assert!(
+        err.contains("has no [surface]: fill in surface.height"),
+        "{err}"
+    );
+    let text = std::fs::read_to_string(&cam).expect("read");
+    assert!(!text.contains("[surface]"), "{text}");
+    let err = fails(&["locate", s(&cam), "600", "700"]);
+    assert!(err.contains("surface.height: missing"), "{err}");
+}
+
+/// Projects `lat lon h` lines through `cam`; the (u, v) of each.
+fn project_all(cam: &Path, dir: &Path, pts: &[[f64; 3]]) -> Vec<(f64, f64)> {
+    let input = dir.join("project.txt");
+    let lines: Vec<String> = pts
+        .iter()
+        .map(|p| format!("{:?} {:?} {:?}", p[0], p[1], p[2]))
+        .collect();
+    std::fs::write(&input, lines.join("\n") + "\n").expect("write");
+    let out = shorefix()
+        .args(["project", s(cam), "--input", s(&input), "--json"])
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    json_lines(&out.stdout)
+        .iter()
+        .map(|r| {
+            assert_eq!(r["status"], "ok", "{r}");
+            (r["u"].as_f64().expect("u"), r["v"].as_f64().expect("v"))
+        })
+        .collect()
+}
+
+/// An OpenCV file with rvec/tvec (written by cv2.FileStorage) imported with
+/// `--crs EPSG:32119 --z`: `project` of water points gives
+/// `cv2.projectPoints`' pixels within 1e-6 px (`gen_opencv_station.py`);
+/// exported back to OpenCV and imported again, within 1e-6 px too.
+#[test]
+fn an_imported_opencv_pose_projects_as_cv2() {
+    let dir = tmp();
+    let cam = dir.path().join("ocv.toml");
+    let args = ["--crs", "EPSG:32119", "--z", "-36.9", "-o"];
+    let file = data("opencv_station.yaml");
+    let mut a = vec!["import", "opencv", s(&file)];
+    a.extend(args);
+    a.push(s(&cam));
+    ok(&a);
+    let text = std::fs::read_to_string(data("opencv_station_points.csv")).expect("points");
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().expect("number")).collect())
+        .collect();
+    assert!(rows.len() >= 30, "{} points", rows.len());
+    let pts: Vec<[f64; 3]> = rows.iter().map(|r| [r[0], r[1], r[2]]).collect();
+    let check = |cam: &Path, what: &str| {
+        let px = project_all(cam, dir.path(), &pts);
+        let worst = px
+            .iter()
+            .zip(&rows)
+            .map(|((u, v), r)| (u - r[3]).hypot(v - r[4]))
+            .fold(0.0, f64::max);
+        assert!(worst <= 1e-6, "{what}: {worst:e} px");
+    };
+    check(&cam, "imported");
+    for ext in ["yml", "xml"] {
+        let exported = dir.path().join(format!("back.{ext}"));
+        ok(&["export", "opencv", s(&cam), "-o", s(&exported)]);
+        let again = dir.path().join(format!("again_{ext}.toml"));
+        let mut a = vec!["import", "opencv", s(&exported)];
+        a.extend(args);
+        a.push(s(&again));
+        ok(&a);
+        check(&again, ext);
+    }
+}
+
+/// A camera file in latitude, longitude and yaw/pitch/roll (west of its UTM
+/// zone's central meridian, so γ ≠ 0) exported as CIRN extrinsics in
+/// EPSG:32630 and imported again locates the same points within 1e-9°.
+#[test]
+fn a_geodetic_pose_exports_to_cirn_and_back() {
+    let dir = tmp();
+    let cam = dir.path().join("cliff.toml");
+    std::fs::write(
+        &cam,
+        "[camera]\nwidth = 3840\nheight = 2160\nfx = 2100.0\nfy = 2098.5\ncx = 1921.3\ncy = 1078.2\n\
+         distortion = [-0.28, 0.09, 0.0006, -0.0004, -0.012]\n\n[pose]\n\
+         camera = { lat = 50.7361, lon = -1.9792, h = 248.0 }\nyaw = 215.0\npitch = -4.5\nroll = 0.3\n\n\
+         [surface]\nheight = 48.2\n",
+    )
+    .expect("write");
+    let txt = dir.path().join("cliff.txt");
+    ok(&[
+        "export",
+        "cirn",
+        s(&cam),
+        "--crs",
+        "EPSG:32630",
+        "-o",
+        s(&txt),
+    ]);
+    let back = dir.path().join("back.toml");
+    ok(&[
+        "import",
+        "cirn",
+        s(&txt),
+        "--crs",
+        "EPSG:32630",
+        "--z",
+        "48.2",
+        "-o",
+        s(&back),
+    ]);
+    let locate = |c: &Path| -> Vec<Value> {
+        let out = shorefix()
+            .args([
+                "locate",
+                s(c),
+                "100",
+                "2000",
+                "1920",
+                "1500",
+                "3700",
+                "1900",
+                "--json",
+            ])
+            .output()
+            .expect("runs");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        json_lines(&out.stdout)
+    };
+    for (a, b) in locate(&cam).iter().zip(&locate(&back)) {
+        assert_eq!(a["status"], "ok", "{a}");
+        for key in ["lat", "lon"] {
+            let d = (a[key].as_f64().expect(key) - b[key].as_f64().expect(key)).abs();
+            assert!(d <= 1e-9, "{key}: {a} vs {b}");
+        }
+    }
 }
