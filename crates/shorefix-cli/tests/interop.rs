@@ -712,3 +712,44 @@ fn a_geodetic_pose_exports_to_cirn_and_back() {
         }
     }
 }
+
+/// CIRN extrinsics shorefix cannot take — a tilt past zenith, a camera
+/// outside the projection's domain — are refused when imported, with or
+/// without --z, naming the file and nothing written.
+#[test]
+fn bad_extrinsics_are_refused_at_import() {
+    let inputs = tmp();
+    let dir = tmp();
+    let lens = "1392 1040 696.5 520.5 1510.2 1511.7 -0.21 0.11 -0.02 0.0003 -0.0005\n";
+    for (extrinsics, needle) in [
+        (
+            "342318.83, 6045557.99, 43.92, 1.0, 3.5, 0.0",
+            "extrinsics: tilt: must be in [0, 180] degrees",
+        ),
+        (
+            "1e9, 1e9, 43.92, 1.0, 1.4, 0.0",
+            "outside the projection's domain",
+        ),
+    ] {
+        let file = inputs.path().join("bad.txt");
+        std::fs::write(&file, format!("{lens}{extrinsics}\n")).expect("write");
+        let out = dir.path().join("never.toml");
+        for z in [None, Some("0")] {
+            let mut args = vec![
+                "import",
+                "cirn",
+                s(&file),
+                "--crs",
+                "EPSG:32634",
+                "-o",
+                s(&out),
+            ];
+            if let Some(z) = z {
+                args.extend(["--z", z]);
+            }
+            let err = fails(&args);
+            assert!(err.contains(needle) && err.contains("bad.txt"), "{err}");
+            assert!(std::fs::read_dir(dir.path()).expect("dir").next().is_none());
+        }
+    }
+}

@@ -58,6 +58,22 @@ struct Raw {
     pose: Option<RawPose>,
 }
 
+impl Raw {
+    /// The CRS of the pose and its vertical: `pose.crs` with
+    /// `pose.vertical`, else `crs` with `pose.vertical` or `vertical`.
+    fn pose_crs(&self) -> (Option<String>, Option<String>) {
+        let pose = self.pose.as_ref();
+        match pose.and_then(|p| p.crs.clone()) {
+            Some(crs) => (Some(crs), pose.and_then(|p| p.vertical.clone())),
+            None => (
+                self.crs.clone(),
+                pose.and_then(|p| p.vertical.clone())
+                    .or_else(|| self.vertical.clone()),
+            ),
+        }
+    }
+}
+
 #[derive(Deserialize)]
 struct RawPose {
     crs: Option<String>,
@@ -123,10 +139,7 @@ fn extrinsics(
 ) -> Result<CirnExtrinsics, CliError> {
     let err = |e: shorefix_geo::GeoError| CliError(format!("--crs: {e}"));
     let pose = raw.pose.as_ref();
-    let file_crs = pose.and_then(|p| p.crs.clone()).or_else(|| raw.crs.clone());
-    let file_vertical = pose
-        .and_then(|p| p.vertical.clone())
-        .or_else(|| raw.vertical.clone());
+    let (file_crs, file_vertical) = raw.pose_crs();
     // The file's own numbers when it is in this CRS.
     if file_crs.as_deref() == Some(crs_def) && file_vertical.as_deref() == vertical {
         if let Some(p) = pose {
@@ -216,24 +229,14 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .map_err(|e| CliError(format!("{}: {}", args.camera.display(), e.message().trim())))?;
     let (lens, camera) = load(&args.camera, &raw)?;
     let inputs = [("camera file", args.camera.as_path())];
-    let file_crs = raw
-        .pose
-        .as_ref()
-        .and_then(|p| p.crs.clone())
-        .or_else(|| raw.crs.clone());
-    let crs = args.crs.clone().or(file_crs);
+    let (file_crs, file_vertical) = raw.pose_crs();
+    let (crs, vertical) = if args.crs.is_some() {
+        (args.crs.clone(), args.vertical.clone())
+    } else {
+        (file_crs, file_vertical)
+    };
     let extrinsics = match (&camera, crs) {
-        (Some(camera), Some(crs)) => {
-            let vertical = if args.crs.is_some() {
-                args.vertical.clone()
-            } else {
-                raw.pose
-                    .as_ref()
-                    .and_then(|p| p.vertical.clone())
-                    .or_else(|| raw.vertical.clone())
-            };
-            Some(extrinsics(camera, &raw, &crs, vertical.as_deref())?)
-        }
+        (Some(camera), Some(crs)) => Some(extrinsics(camera, &raw, &crs, vertical.as_deref())?),
         (Some(_), None) => {
             crate::output::warn(
                 "note: the pose is not exported: the camera file has no crs; give --crs for the extrinsics",

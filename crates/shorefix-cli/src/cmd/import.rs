@@ -235,6 +235,22 @@ pub fn run(args: Args) -> Result<(), CliError> {
         (Some(e), Some(_)) => Some(CirnPose::of(e)),
         (None, _) => None,
     };
+    if let (Some(p), Some(crs)) = (&pose, &crs) {
+        // Checked here too, for a file written without --z (not loaded).
+        let cirn = shorefix_geo::Cirn {
+            azimuth_deg: p.azimuth_deg,
+            tilt_deg: p.tilt_deg,
+            swing_deg: p.swing_deg,
+        };
+        shorefix_geo::cirn_to_yaw_pitch_roll(cirn, 0.0)
+            .map_err(|e| CliError(format!("{}: extrinsics: {e}", args.file.display())))?;
+        crs.to_geodetic(CrsPoint {
+            x: p.x,
+            y: p.y,
+            z: p.z,
+        })
+        .map_err(|e| CliError(format!("{}: extrinsics: {e}", args.file.display())))?;
+    }
     let surface_h = match args.z {
         Some(z) => Some(surface_height(z, crs.as_ref(), pose.as_ref(), &args.file)?),
         None => None,
