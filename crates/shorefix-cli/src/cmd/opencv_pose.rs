@@ -9,7 +9,7 @@
 //!
 //! - A world point X is X_cam = R X + t in OpenCV's camera frame (x right,
 //!   y down, z forward), R = Rodrigues(rvec): R = cos θ I + (1 − cos θ) k kᵀ
-//!   + sin θ [k]ₓ, θ = |rvec|, k = rvec/θ. The camera centre is C = −Rᵀ t.
+//!   + sin θ \[k\]ₓ, θ = |rvec|, k = rvec/θ. The camera centre is C = −Rᵀ t.
 //! - CIRN's `CIRNangles2R(a, t, s)` is world → camera too, with its image
 //!   axes Xc right to left and Yc bottom to top (its K has −fx, −fy) and
 //!   Zc forward: R = diag(−1, −1, 1) R_cirn, whose rows are
