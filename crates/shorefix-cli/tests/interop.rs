@@ -753,3 +753,37 @@ fn bad_extrinsics_are_refused_at_import() {
         }
     }
 }
+
+/// An output that is the input is refused, and the input stays as it was.
+#[test]
+fn the_output_may_not_be_the_input() {
+    let dir = tmp();
+    let file = dir.path().join("station.txt");
+    std::fs::copy(data("cirn_station.txt"), &file).expect("copy");
+    let before = std::fs::read(&file).expect("read");
+    let err = fails(&[
+        "import",
+        "cirn",
+        s(&file),
+        "--crs",
+        "EPSG:32119",
+        "-o",
+        s(&file),
+    ]);
+    assert!(err.contains("is the same file as the calibration"), "{err}");
+    let cam = dir.path().join("cam.toml");
+    ok(&[
+        "import",
+        "cirn",
+        s(&file),
+        "--crs",
+        "EPSG:32119",
+        "--z",
+        "-36.9",
+        "-o",
+        s(&cam),
+    ]);
+    let err = fails(&["export", "cirn", s(&cam), "-o", s(&cam)]);
+    assert!(err.contains("is the same file as the camera file"), "{err}");
+    assert_eq!(std::fs::read(&file).expect("read"), before);
+}
