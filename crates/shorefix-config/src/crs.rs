@@ -169,6 +169,35 @@ impl Site {
         })?;
         Ok([a.yaw_deg, a.pitch_deg, a.roll_deg])
     }
+
+    /// The inverse of [`Site::yaw_pitch_roll`]: yaw, pitch, roll (degrees)
+    /// of a camera at `camera` to CIRN azimuth = yaw − γ, tilt = pitch + 90°,
+    /// swing = −roll (degrees), γ the meridian convergence at the camera.
+    pub(crate) fn cirn(
+        &self,
+        camera: Geodetic,
+        yaw_deg: f64,
+        pitch_deg: f64,
+        roll_deg: f64,
+    ) -> Result<[f64; 3], FileError> {
+        let gamma = self
+            .crs
+            .convergence_deg(camera.lat_deg, camera.lon_deg)
+            .map_err(|e| err("pose.camera", e))?;
+        let c = shorefix_geo::yaw_pitch_roll_to_cirn(
+            shorefix_geo::YawPitchRoll {
+                yaw_deg,
+                pitch_deg,
+                roll_deg,
+            },
+            gamma,
+        )
+        .map_err(|e| match e {
+            shorefix_geo::GeoError::Angle { name, reason } => err(&format!("pose.{name}"), reason),
+            other => err("pose.yaw", other),
+        })?;
+        Ok([c.azimuth_deg, c.tilt_deg, c.swing_deg])
+    }
 }
 
 /// The CRS of a choice, its errors named by the key at fault: the vertical
@@ -232,6 +261,11 @@ impl Site {
         _: f64,
         _: f64,
     ) -> Result<[f64; 3], FileError> {
+        Err(err("pose.azimuth", "no CRS support in this build"))
+    }
+
+    /// Never called: there is no `Site` without the feature.
+    pub(crate) fn cirn(&self, _: Geodetic, _: f64, _: f64, _: f64) -> Result<[f64; 3], FileError> {
         Err(err("pose.azimuth", "no CRS support in this build"))
     }
 }

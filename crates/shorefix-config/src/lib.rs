@@ -295,6 +295,8 @@ pub struct Conventions {
     pub datum: Option<DatumKeys>,
     /// How `pose.camera` was given.
     pub camera: PointForm,
+    /// How the pose's attitude was given.
+    pub attitude: AttitudeForm,
     /// The datum of `surface.level` (`"geoid"` when it was left out), None
     /// when the surface was given as `height` or not at all.
     pub surface_datum: Option<String>,
@@ -322,6 +324,18 @@ pub enum PointForm {
     Orthometric,
     /// `{ x, y, z }` in the pose's CRS.
     Grid,
+}
+
+/// The form the pose's attitude was given in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AttitudeForm {
+    /// `yaw`, `pitch`, `roll`, or a two-point `target` (written back as
+    /// yaw, pitch, roll).
+    #[default]
+    YawPitchRoll,
+    /// CIRN `azimuth`, `tilt`, `swing` against the grid north of the pose's
+    /// CRS.
+    Cirn,
 }
 
 /// The site's vertical references from `[datum]` (conversions:
@@ -512,6 +526,7 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
             (Place::LatLon(..), Some(_)) => PointForm::Orthometric,
             (Place::LatLon(..), None) => PointForm::Ellipsoidal,
         },
+        attitude: AttitudeForm::YawPitchRoll,
         surface_datum: None,
     };
     let datums = Datums::resolve(f.datum, camera_place.lat_lon(), base)?;
@@ -543,7 +558,10 @@ fn convert(f: FileT, base: Option<&Path>) -> Result<Parsed, FileError> {
     let roll_deg = p.roll.unwrap_or(0.0);
     let cirn = p.azimuth.is_some() || p.tilt.is_some() || p.swing.is_some();
     let attitude = match (&p.target, p.yaw, p.pitch) {
-        _ if cirn => cirn_attitude(&p, camera, site)?,
+        _ if cirn => {
+            conventions.attitude = AttitudeForm::Cirn;
+            cirn_attitude(&p, camera, site)?
+        }
         (Some(t), None, None) => Attitude::TwoPoint {
             target: datums.point(t, "pose.target", site)?,
             roll_deg,

@@ -4,7 +4,8 @@
 //! [`crate::parse`] of the text gives the same configuration back bit for bit.
 //! [`to_toml_as`] writes in the conventions the input file was given in
 //! ([`Conventions`]): its `crs` keys, its `[datum]`, the camera as `{ x, y, z }`
-//! or with an `orthometric` height, the surface as a `level` above its datum.
+//! or with an `orthometric` height, a CIRN pose as `azimuth`, `tilt`,
+//! `swing`, the surface as a `level` above its datum.
 
 use std::fmt::Write as _;
 
@@ -12,13 +13,16 @@ use shorefix_core::{
     Attitude, CameraConfig, Ellipsoid, Geodetic, HeightRef, Normal, Sigmas, SurfaceModel,
 };
 
-use crate::{crs, err, Conventions, FileError, PointForm, Undulation};
+use crate::{crs, err, AttitudeForm, Conventions, FileError, PointForm, Undulation};
 
 /// The camera position and the surface as [`to_toml_as`] writes them.
 struct As<'a> {
     conv: &'a Conventions,
     /// `orthometric = H` or `{ x, y, z }` in place of h.
     camera: Camera,
+    /// CIRN `azimuth`, `tilt`, `swing` (degrees) in place of yaw, pitch,
+    /// roll.
+    cirn: Option<[f64; 3]>,
     /// `level = L` in place of `height`.
     level: Option<f64>,
 }
@@ -55,8 +59,10 @@ pub fn to_toml(config: &CameraConfig, uncertainty: Option<&Sigmas>, comment: &st
 /// [`to_toml`] in the conventions `conv` of the file the configuration came
 /// from: its `crs`, `vertical` (top level and in `[pose]`) and `[datum]`
 /// kept, `pose.camera` as `{ x, y, z }` in the pose's CRS or with an
-/// `orthometric` height when it was given so, and the surface as a `level`
-/// above the datum it was given in. N is that of `[datum]` at the (new)
+/// `orthometric` height when it was given so, an explicit attitude as CIRN
+/// `azimuth` = yaw − γ, `tilt` = pitch + 90°, `swing` = −roll (degrees, γ the
+/// meridian convergence of the pose's CRS at the camera) when the pose was
+/// given so, and the surface as a `level` above the datum it was given in. N is that of `[datum]` at the (new)
 /// camera, as reading the file takes it: `geoid_undulation`, or the grid
 /// `undulation` was read from. A file that loads gives back the
 /// configuration to within the CRS's and the grid's rounding (below a
@@ -84,23 +90,38 @@ pub fn to_toml_as(
         grid.undulation(camera.lat_deg, camera.lon_deg)
             .map_err(|e| err("datum.geoid_grid", e))
     };
+    // The pose's CRS, made when a grid camera or a CIRN pose needs it.
+    let site = |field: &str, what: &str| -> Result<crs::Site, FileError> {
+        let keys = crs::Keys {
+            crs: conv.crs.as_deref(),
+            vertical: conv.vertical.as_deref(),
+            pose_crs: conv.pose_crs.as_deref(),
+            pose_vertical: conv.pose_vertical.as_deref(),
+        };
+        crs::Site::new(&keys, &config.ellipsoid)?
+            .ok_or_else(|| err(field, format!("{what} without a crs")))
+    };
+    let camera_at = Geodetic::new(camera.lat_deg, camera.lon_deg, camera.h_m);
     let camera_as = match conv.camera {
         PointForm::Ellipsoidal => Camera::Ellipsoidal,
         PointForm::Orthometric => Camera::Orthometric(camera.h_m - n()?),
         PointForm::Grid => {
-            let keys = crs::Keys {
-                crs: conv.crs.as_deref(),
-                vertical: conv.vertical.as_deref(),
-                pose_crs: conv.pose_crs.as_deref(),
-                pose_vertical: conv.pose_vertical.as_deref(),
-            };
-            let site = crs::Site::new(&keys, &config.ellipsoid)?
-                .ok_or_else(|| err("pose.camera", "x, y, z without a crs"))?;
-            Camera::Grid(site.grid(
-                Geodetic::new(camera.lat_deg, camera.lon_deg, camera.h_m),
-                "pose.camera",
-            )?)
+            Camera::Grid(site("pose.camera", "x, y, z")?.grid(camera_at, "pose.camera")?)
         }
+    };
+    let cirn = match (conv.attitude, config.pose.attitude) {
+        (
+            AttitudeForm::Cirn,
+            Attitude::Explicit {
+                yaw_deg,
+                pitch_deg,
+                roll_deg,
+            },
+        ) => Some(
+            site("pose.azimuth", "azimuth, tilt, swing")?
+                .cirn(camera_at, yaw_deg, pitch_deg, roll_deg)?,
+        ),
+        _ => None,
     };
     let level = match (&conv.surface_datum, config.surface.height_m) {
         (Some(name), Some(h)) => {
@@ -131,6 +152,7 @@ pub fn to_toml_as(
         Some(&As {
             conv,
             camera: camera_as,
+            cirn,
             level,
         }),
     ))
@@ -245,12 +267,24 @@ fn render(
             num(c.h_m)
         ),
     };
-    match p.attitude {
-        Attitude::Explicit {
-            yaw_deg,
-            pitch_deg,
-            roll_deg,
-        } => {
+    match (p.attitude, as_given.and_then(|a| a.cirn)) {
+        (_, Some([azimuth, tilt, swing])) => {
+            let _ = writeln!(
+                s,
+                "azimuth = {}\ntilt = {}\nswing = {}\n",
+                num(azimuth),
+                num(tilt),
+                num(swing)
+            );
+        }
+        (
+            Attitude::Explicit {
+                yaw_deg,
+                pitch_deg,
+                roll_deg,
+            },
+            None,
+        ) => {
             let _ = writeln!(
                 s,
                 "yaw = {}\npitch = {}\nroll = {}\n",
@@ -259,7 +293,7 @@ fn render(
                 num(roll_deg)
             );
         }
-        Attitude::TwoPoint { target, roll_deg } => {
+        (Attitude::TwoPoint { target, roll_deg }, None) => {
             let _ = writeln!(
                 s,
                 "target = {{ lat = {}, lon = {}, h = {} }}\nroll = {}\n",

@@ -157,6 +157,69 @@ mod with_proj {
         assert!((yaw_deg - (250.0 + gamma)).abs() < 1e-8, "{yaw_deg}");
     }
 
+    /// γ of UTM 34N at (lat, lon) from GeographicLib (convergence.csv).
+    fn gamma_utm34n(lat_lon: &str) -> f64 {
+        let prefix = format!("EPSG:32634,{lat_lon},");
+        data("convergence.csv")
+            .lines()
+            .find_map(|l| l.strip_prefix(prefix.as_str()))
+            .expect("the row")
+            .parse()
+            .unwrap()
+    }
+
+    #[test]
+    fn a_cirn_pose_is_written_back_as_cirn_with_the_convergence_at_the_new_camera() {
+        // The azimuth against [pose]'s UTM 34N, not the top-level
+        // geographic CRS; the camera moved east of the central meridian, so
+        // the azimuth written is yaw − γ there.
+        let text = format!(
+            "crs = \"EPSG:4326\"\n{LENS}[pose]\ncrs = \"EPSG:32634\"\n\
+             camera = {{ lat = 54.5, lon = 18.2, h = 60.0 }}\nazimuth = 250.0\ntilt = 80.0\n\
+             swing = 1.5\n[surface]\nheight = 30.0\n"
+        );
+        let parsed = shorefix_config::parse_file(&text, None).unwrap_or_else(|e| panic!("{e}"));
+        let mut config = parsed.config;
+        config.pose.camera.lon_deg = 23.8;
+        let written =
+            shorefix_config::to_toml_as(&config, None, "", &parsed.conventions, None).unwrap();
+        for key in ["yaw", "pitch", "roll"] {
+            assert!(!written.contains(&format!("\n{key} = ")), "{written}");
+        }
+        let value = |key: &str| -> f64 {
+            let line = written
+                .lines()
+                .find_map(|l| l.strip_prefix(&format!("{key} = ")))
+                .unwrap_or_else(|| panic!("{key} in {written}"));
+            line.parse().unwrap()
+        };
+        let want = 250.0 + gamma_utm34n("54.5,18.2") - gamma_utm34n("54.5,23.8");
+        assert!((value("azimuth") - want).abs() < 1e-8, "{written}");
+        assert!((value("tilt") - 80.0).abs() < 1e-12, "{written}");
+        assert!((value("swing") - 1.5).abs() < 1e-12, "{written}");
+        // Read back: the same pose and conventions.
+        let back = shorefix_config::parse_file(&written, None).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(back.conventions, parsed.conventions);
+        let (
+            Attitude::Explicit {
+                yaw_deg: a,
+                pitch_deg: b,
+                roll_deg: c,
+            },
+            Attitude::Explicit {
+                yaw_deg: x,
+                pitch_deg: y,
+                roll_deg: z,
+            },
+        ) = (back.config.pose.attitude, config.pose.attitude)
+        else {
+            panic!("not explicit poses");
+        };
+        for (got, was) in [(a, x), (b, y), (c, z)] {
+            assert!((got - was).abs() < 1e-9, "{got} {was}");
+        }
+    }
+
     fn error(top: &str, pose: &str) -> String {
         let text = format!("{top}{LENS}[pose]\n{pose}\n[surface]\nheight = 30.0\n");
         let e = parse(&text).expect_err("an error");

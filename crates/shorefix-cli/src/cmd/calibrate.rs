@@ -8,11 +8,13 @@
 //!
 //! ## The written camera file
 //!
-//! The input camera with the explicit pose (yaw, pitch, roll, and the camera
+//! The input camera with the solved pose (yaw, pitch, roll, and the camera
 //! position if freed), fx/fy and k1 if freed, the surface written out, in
 //! the input's conventions (its `crs` keys and `[datum]` kept, the camera as
-//! `{ x, y, z }` or with an orthometric height and the surface as a level
-//! above its datum when the input gave them so; else ellipsoidal), and an
+//! `{ x, y, z }` or with an orthometric height, the attitude as CIRN
+//! azimuth, tilt, swing (γ at the solved camera) and the surface as a level
+//! above its datum when the input gave them so; else ellipsoidal and yaw,
+//! pitch, roll), and an
 //! `[uncertainty]` table: `sigma_yaw`,
 //! `sigma_pitch`, `sigma_roll` (and `sigma_camera_h` if the height was freed)
 //! from the calibration; `sigma_px` = s₀ × the RMS of the points' σ (the pixel
