@@ -307,7 +307,7 @@ fn bad_input_is_one_line_and_writes_nothing() {
         "{err}"
     );
     assert!(!Path::new(o).exists(), "wrote {o}");
-    // Export: a .mat output, an unknown extension.
+    // Export: an unknown extension.
     let cam = dir.path().join("cam.toml");
     ok(&[
         "import",
@@ -316,20 +316,10 @@ fn bad_input_is_one_line_and_writes_nothing() {
         "-o",
         s(&cam),
     ]);
-    for (target, needle) in [
-        ("x.mat", "cannot write .mat files"),
-        ("x.json", "the extension picks the format"),
-    ] {
-        let format = if target.ends_with(".mat") {
-            "cirn"
-        } else {
-            "opencv"
-        };
-        let dest = dir.path().join(target);
-        let err = fails(&["export", format, s(&cam), "-o", s(&dest)]);
-        assert!(err.contains(needle), "{err}");
-        assert!(!dest.exists());
-    }
+    let dest = dir.path().join("x.json");
+    let err = fails(&["export", "opencv", s(&cam), "-o", s(&dest)]);
+    assert!(err.contains("the extension picks the format"), "{err}");
+    assert!(!dest.exists());
     // A lens CIRN cannot hold: k4..k6.
     let k8 = dir.path().join("k8.toml");
     ok(&[
@@ -525,6 +515,26 @@ fn cirn_station_import_export_import_is_exact() {
     ok(&["export", "cirn", s(&second), "-o", s(&text2)]);
     let read = |p: &Path| std::fs::read_to_string(p).expect("read");
     assert_eq!(read(&text1), read(&text2));
+    // The same through a .mat file (MATLAB level 5, read back by SciPy in
+    // shorefix-interop's tests): the same camera file again.
+    let mat = dir.path().join("one.mat");
+    ok(&["export", "cirn", s(&second), "-o", s(&mat)]);
+    assert!(std::fs::read(&mat)
+        .expect("mat")
+        .starts_with(b"MATLAB 5.0 MAT-file"));
+    let third = dir.path().join("third.toml");
+    ok(&[
+        "import",
+        "cirn",
+        s(&mat),
+        "--crs",
+        "EPSG:32119",
+        "--z",
+        "-36.9",
+        "-o",
+        s(&third),
+    ]);
+    assert_eq!(t(&first), t(&third));
     let station = read(&data("cirn_station.txt"));
     let numbers = |text: &str| -> Vec<f64> {
         let line = text

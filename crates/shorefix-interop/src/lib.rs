@@ -36,7 +36,8 @@
 //! `opencv/yaml.rs`), `roxmltree` for the XML, `matfile` for `.mat` files.
 //! The writers are hand-written: a fixed layout of a few lines, which no
 //! YAML or XML crate would write in OpenCV's dialect (`%YAML:1.0`,
-//! `!!opencv-matrix`, `type_id`), and `matfile` cannot write at all.
+//! `!!opencv-matrix`, `type_id`), and `matfile` cannot write at all (the
+//! `.mat` writer, `cirn/mat_write.rs`, is a fixed level 5 layout).
 //!
 //! ## Errors
 //!

@@ -1,6 +1,7 @@
 //! `shorefix export FORMAT CAMERA.toml [--crs C] [--vertical V] -o FILE`: a
 //! camera file's lens (and pose) as an OpenCV or CIRN calibration
-//! (`docs/cli.md`, `docs/interop.md`).
+//! (`docs/cli.md`, `docs/interop.md`). CIRN: `-o FILE.mat` writes a
+//! MATLAB level 5 `.mat` file, any other name (or `-`) the text form.
 //!
 //! - The lens is `[camera]`, converted exactly by `shorefix-interop`. A
 //!   file with `[camera]` and no `[pose]` (as `import` writes from a lens
@@ -30,7 +31,7 @@ use crate::CliError;
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The format to write: opencv (YAML for .yml/.yaml, XML for .xml) or
-    /// cirn (the text form: shorefix cannot write .mat files).
+    /// cirn (a MATLAB level 5 .mat file for .mat, else the text form).
     #[arg(value_enum)]
     pub format: Format,
     /// Camera file (TOML).
@@ -262,23 +263,24 @@ pub fn run(args: Args) -> Result<(), CliError> {
             calfile::write_output(&args.output, &out, &inputs)?;
         }
         Format::Cirn => {
+            let intrinsics = CirnIntrinsics::from_lens(&lens)
+                .map_err(|e| CliError(format!("{}: {e}", args.camera.display())))?;
+            let calibration = CirnCalibration {
+                intrinsics,
+                extrinsics,
+            };
             if args
                 .output
                 .extension()
                 .is_some_and(|e| e.eq_ignore_ascii_case("mat"))
             {
-                return Err(CliError(format!(
-                    "-o {}: shorefix cannot write .mat files (the matfile crate only reads them): write the text form (.txt)",
-                    args.output.display()
-                )));
+                let bytes = cirn::to_mat(&calibration)?;
+                super::check_output(&args.output, &inputs)?;
+                shorefix_io::write_file(&args.output, &bytes).map_err(|e| CliError(e.0))?;
+            } else {
+                let out = cirn::text::to_string(&calibration)?;
+                calfile::write_output(&args.output, &out, &inputs)?;
             }
-            let intrinsics = CirnIntrinsics::from_lens(&lens)
-                .map_err(|e| CliError(format!("{}: {e}", args.camera.display())))?;
-            let out = cirn::text::to_string(&CirnCalibration {
-                intrinsics,
-                extrinsics,
-            })?;
-            calfile::write_output(&args.output, &out, &inputs)?;
         }
     }
     Ok(())

@@ -21,11 +21,12 @@
 //! Files: MATLAB `.mat` (level 5, as `save` writes by default, compressed
 //! or not), the variables `intrinsics` (1 × 11 or 11 × 1) and `extrinsics`
 //! (1 × 6 or 6 × 1, optional), every other variable skipped; and a text
-//! form ([`text`]). The `matfile` crate reads `.mat` files but cannot write
-//! them, so calibrations are written as text only.
+//! form ([`text`]). `.mat` files are read with the `matfile` crate and
+//! written here (level 5, uncompressed, the doubles bit for bit).
 
 mod level5;
 mod mat;
+mod mat_write;
 pub mod text;
 
 use std::path::Path;
@@ -287,5 +288,20 @@ pub fn parse_mat(bytes: &[u8]) -> Result<CirnCalibration, Error> {
 pub fn write_text(path: &Path, calibration: &CirnCalibration) -> Result<(), Error> {
     let t = text::to_string(calibration).map_err(|e| e.in_file(path))?;
     shorefix_io::write_file(path, t.as_bytes())?;
+    Ok(())
+}
+
+/// A `.mat` file's bytes (MATLAB level 5, uncompressed): `intrinsics`
+/// (1 × 11) and, when present, `extrinsics` (1 × 6), as doubles kept bit
+/// for bit; the intrinsics are checked first.
+pub fn to_mat(calibration: &CirnCalibration) -> Result<Vec<u8>, Error> {
+    mat_write::to_bytes(calibration)
+}
+
+/// Writes a `.mat` file atomically (`shorefix_io::write_file`); the
+/// intrinsics are checked first.
+pub fn write_mat(path: &Path, calibration: &CirnCalibration) -> Result<(), Error> {
+    let bytes = to_mat(calibration).map_err(|e| e.in_file(path))?;
+    shorefix_io::write_file(path, &bytes)?;
     Ok(())
 }

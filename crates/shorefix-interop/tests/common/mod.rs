@@ -25,7 +25,7 @@ pub fn num(s: &str) -> f64 {
     s.parse().unwrap_or_else(|_| panic!("not a number: {s}"))
 }
 
-/// The venv's Python with cv2 (`target/venv-gen`, made as the generators'
+/// The venv's Python with cv2 and SciPy (`target/venv-gen`, made as the generators'
 /// docs say, and by scripts/test), or `None` after printing "skipped";
 /// under CI=true a missing venv fails the test.
 pub fn venv_python(test: &str) -> Option<PathBuf> {
@@ -33,14 +33,14 @@ pub fn venv_python(test: &str) -> Option<PathBuf> {
     let python = root.join("target/venv-gen/bin/python");
     let works = python.is_file()
         && std::process::Command::new(&python)
-            .args(["-c", "import cv2, numpy"])
+            .args(["-c", "import cv2, numpy, scipy.io"])
             .status()
             .is_ok_and(|s| s.success());
     if works {
         return Some(python);
     }
     let msg = format!(
-        "{test}: skipped: no target/venv-gen with opencv-python-headless (python3 -m venv target/venv-gen && target/venv-gen/bin/pip install 'opencv-python-headless<5' numpy scipy)"
+        "{test}: skipped: no target/venv-gen with opencv-python-headless and scipy (python3 -m venv target/venv-gen && target/venv-gen/bin/pip install 'opencv-python-headless<5' numpy scipy)"
     );
     if std::env::var("CI").is_ok_and(|v| v == "true") {
         panic!("{msg}; CI=true needs it");
