@@ -61,6 +61,10 @@ enum Command {
     /// OpenCV or CIRN calibration from a camera file:
     /// `shorefix export opencv|cirn CAMERA.toml [--crs C] -o FILE`.
     Export(cmd::export::Args),
+    /// Plan view (GeoTIFF) of camera frames on a north-up grid in a CRS:
+    /// `shorefix rectify CAMERA.toml FRAME [CAMERA.toml FRAME …] --crs C
+    /// --bounds XMIN,YMIN,XMAX,YMAX --resolution R -o PLAN.tif`.
+    Rectify(cmd::rectify::Args),
 }
 
 /// A usage or input error: printed as one line, exit status 1.
@@ -134,6 +138,7 @@ fn main() -> ExitCode {
         Command::Ais(a) => cmd::ais::run(a),
         Command::Import(a) => cmd::import::run(a),
         Command::Export(a) => cmd::export::run(a),
+        Command::Rectify(a) => cmd::rectify::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -10,6 +10,7 @@ pub mod lut;
 pub mod opencv_pose;
 pub mod preview;
 pub mod project;
+pub mod rectify;
 
 use std::path::Path;
 
