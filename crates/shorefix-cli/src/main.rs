@@ -85,6 +85,16 @@ pub fn note_once(note: &str) {
     SAID.call_once(|| output::warn(&format!("note: {note}")));
 }
 
+/// `-o -` of the commands that write a file of their own (a map, a camera
+/// file, a PNG, matches, a GeoTIFF): standard output, as `-o /dev/stdout`
+/// (a pipe or terminal is written into, a redirected file replaced
+/// atomically, the command's report moved to stderr: docs/files.md).
+fn stdout_alias(output: &mut std::path::PathBuf) {
+    if output.as_os_str() == "-" {
+        *output = std::path::PathBuf::from("/dev/stdout");
+    }
+}
+
 fn main() -> ExitCode {
     // Mesa's Vulkan device-selection layer looks for a Wayland or X display
     // when the GPU backend starts and prints "XDG_RUNTIME_DIR is invalid" on
@@ -132,13 +142,28 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Locate(a) => cmd::locate::run(a),
         Command::Project(a) => cmd::project::run(a),
-        Command::Lut(a) => cmd::lut::run(a),
-        Command::Calibrate(a) => cmd::calibrate::run(a),
-        Command::Preview(a) => cmd::preview::run(a),
-        Command::Ais(a) => cmd::ais::run(a),
+        Command::Lut(mut a) => {
+            stdout_alias(&mut a.output);
+            cmd::lut::run(a)
+        }
+        Command::Calibrate(mut a) => {
+            stdout_alias(&mut a.output);
+            cmd::calibrate::run(a)
+        }
+        Command::Preview(mut a) => {
+            stdout_alias(&mut a.output);
+            cmd::preview::run(a)
+        }
+        Command::Ais(mut a) => {
+            stdout_alias(&mut a.output);
+            cmd::ais::run(a)
+        }
         Command::Import(a) => cmd::import::run(a),
         Command::Export(a) => cmd::export::run(a),
-        Command::Rectify(a) => cmd::rectify::run(a),
+        Command::Rectify(mut a) => {
+            stdout_alias(&mut a.output);
+            cmd::rectify::run(a)
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -250,3 +250,62 @@ fn bad_input_is_one_line_naming_the_argument() {
     assert_eq!(run.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&run.stderr).contains("is the same file as the frame"));
 }
+
+/// `-o -`: the GeoTIFF on stdout, the same bytes as `-o FILE`, the report
+/// on stderr; and a map, a PNG and a calibrated camera file likewise.
+#[test]
+fn dash_writes_the_file_to_stdout() {
+    let dir = tempfile::tempdir().unwrap();
+    let frame = png(dir.path(), "f", 1920, 1080, 1);
+    let file = dir.path().join("plan.tif");
+    let args = |o: &str| -> Vec<String> {
+        [
+            "rectify",
+            GDYNIA,
+            s(&frame),
+            "--crs",
+            "EPSG:32634",
+            "--bounds",
+            BOUNDS,
+            "--resolution",
+            "10",
+            "-o",
+            o,
+        ]
+        .map(String::from)
+        .to_vec()
+    };
+    let run = shorefix().args(args(s(&file))).output().unwrap();
+    assert!(run.status.success());
+    let piped = shorefix().args(args("-")).output().unwrap();
+    assert!(
+        piped.status.success(),
+        "{}",
+        String::from_utf8_lossy(&piped.stderr)
+    );
+    assert_eq!(piped.stdout, std::fs::read(&file).unwrap());
+    assert!(String::from_utf8_lossy(&piped.stderr).contains("400 x 400 cells"));
+    assert!(!root().join("-").exists(), "a file named -");
+    // The others: their bytes on stdout, their reports on stderr.
+    for (args, magic) in [
+        (vec!["lut", GDYNIA, "-o", "-"], &b"\x76\x2f\x31\x01"[..]),
+        (vec!["preview", GDYNIA, "-o", "-"], &b"\x89PNG"[..]),
+        (
+            vec!["calibrate", GDYNIA, "examples/points/gdynia.csv", "-o", "-"],
+            &b"#"[..],
+        ),
+    ] {
+        let out = shorefix().args(&args).output().unwrap();
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(
+            out.stdout.starts_with(magic),
+            "{args:?}: {:?}",
+            &out.stdout[..16.min(out.stdout.len())]
+        );
+        assert!(!root().join("-").exists(), "{args:?}: a file named -");
+    }
+}
