@@ -45,20 +45,7 @@ impl Pool {
         let Some(definition) = &args.crs else {
             return Ok(None);
         };
-        let crs = Crs::with_vertical(definition, args.vertical.as_deref()).map_err(|e| {
-            let option = match (&e, &args.vertical) {
-                (GeoError::MissingGrid { .. } | GeoError::NoGeoidModel { .. }, Some(_)) => {
-                    "--vertical"
-                }
-                (GeoError::Crs { reason, .. }, Some(_))
-                    if reason.contains("vertical CRS") || reason.contains("vertical part") =>
-                {
-                    "--vertical"
-                }
-                _ => "--crs",
-            };
-            CliError(format!("{option}: {e}"))
-        })?;
+        let crs = open(definition, args.vertical.as_deref())?;
         let ell = camera.ellipsoid();
         crs.check_ellipsoid(ell.a(), ell.inv_f()).map_err(|e| {
             CliError(format!(
@@ -101,6 +88,24 @@ impl Pool {
             free.push(crs);
         }
     }
+}
+
+/// The CRS of `--crs C [--vertical V]`; the error names the option at
+/// fault: `--vertical` for what concerns its vertical CRS (its geoid grid
+/// included), else `--crs`.
+pub fn open(definition: &str, vertical: Option<&str>) -> Result<Crs, CliError> {
+    Crs::with_vertical(definition, vertical).map_err(|e| {
+        let option = match (&e, vertical) {
+            (GeoError::MissingGrid { .. } | GeoError::NoGeoidModel { .. }, Some(_)) => "--vertical",
+            (GeoError::Crs { reason, .. }, Some(_))
+                if reason.contains("vertical CRS") || reason.contains("vertical part") =>
+            {
+                "--vertical"
+            }
+            _ => "--crs",
+        };
+        CliError(format!("{option}: {e}"))
+    })
 }
 
 /// (x, y, z) in `crs` to latitude, longitude (degrees) and ellipsoidal

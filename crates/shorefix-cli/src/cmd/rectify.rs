@@ -10,7 +10,6 @@
 
 use std::path::PathBuf;
 
-use shorefix_geo::{Crs, GeoError};
 use shorefix_plan::{cell_points, geotiff, rectify, Frame, Grid, View};
 
 use crate::CliError;
@@ -94,17 +93,6 @@ fn views(args: &Args) -> Result<Vec<(PathBuf, PathBuf)>, CliError> {
         .collect()
 }
 
-/// The CRS, its errors naming the option at fault.
-fn crs(args: &Args) -> Result<Crs, CliError> {
-    Crs::with_vertical(&args.crs, args.vertical.as_deref()).map_err(|e| {
-        let option = match (&e, &args.vertical) {
-            (GeoError::MissingGrid { .. } | GeoError::NoGeoidModel { .. }, Some(_)) => "--vertical",
-            _ => "--crs",
-        };
-        CliError(format!("{option}: {e}"))
-    })
-}
-
 /// Runs `rectify`.
 pub fn run(args: Args) -> Result<(), CliError> {
     let pairs = views(&args)?;
@@ -115,7 +103,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     super::check_output(&args.output, &inputs)?;
     let grid = Grid::new(bounds(&args.bounds)?, args.resolution).map_err(CliError)?;
-    let crs = crs(&args)?;
+    let crs = crate::crs::open(&args.crs, args.vertical.as_deref())?;
     let mut views = Vec::with_capacity(pairs.len());
     for (camera_path, frame_path) in &pairs {
         let (camera, _) = super::load_camera(camera_path)?;
